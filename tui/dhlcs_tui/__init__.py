@@ -1,0 +1,1 @@
+"""dhlcs-tui: the Textual terminal demo (arrives with its own issue)."""
