@@ -1,0 +1,160 @@
+"""The paper's five enhanced approaches (section VI) for the matching pool.
+
+Each approach changes steps 2 and 4 of the execution cycle: step 2 computes
+a statistic of the specificities σ, step 4 admits to the matching pool only
+the matching classifiers whose σ passes a condition. Every approach is a pure
+function ``(specificity, has_hash, matched) -> admitted`` over boolean arrays
+of the whole store, registered by name in :data:`APPROACHES`.
+
+Each is implemented **exactly as printed** (with X = 1.25). Some printed
+conditions behave oddly; we say how in each docstring, and offer our reading
+under its own name ("A-intended", "B-intended", "E-intended"). Nothing here
+"fixes" the paper silently.
+
+σ changes only when the GA changes the rules, so the engine computes the
+threshold once per GA event (:meth:`Approach.eligible`) rather than every
+cycle; the result is identical to recomputing it in every cycle.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+X = 1.25
+"""X, the parameter of approaches C and D; paper: "in the experiment its value is 1.25"."""
+
+
+def mean_over(spec: np.ndarray, mask: np.ndarray) -> float:
+    """Mean(σ) over the classifiers in ``mask``; NaN if there are none."""
+    return float(spec[mask].mean()) if mask.any() else math.nan
+
+
+def stdev(spec: np.ndarray) -> float:
+    """STDEV(σ) over the whole store.
+
+    The paper writes VAR and STDEV in capitals, as spreadsheet functions; the
+    spreadsheet STDEV is the *sample* standard deviation (n - 1), so we use
+    ``ddof=1``. For a single classifier it is 0.
+    """
+    return float(spec.std(ddof=1)) if len(spec) > 1 else 0.0
+
+
+@dataclass(frozen=True)
+class Approach:
+    """One matching-pool rule: ``σ < threshold`` (or ``σ ≤`` when ``inclusive``).
+
+    ``threshold(specificity, has_hash, x)`` is step 2; ``inclusive`` tells which
+    comparison step 4 uses. ``printed`` quotes the paper's condition.
+    """
+
+    name: str
+    printed: str
+    threshold: Callable[[np.ndarray, np.ndarray, float], float]
+    inclusive: bool
+    summary: str
+
+    def eligible(self, specificity: np.ndarray, has_hash: np.ndarray, x: float = X
+                 ) -> np.ndarray:
+        """Which classifiers would be admitted if they matched (steps 2 and 4)."""
+        t = self.threshold(specificity, has_hash, x)
+        return specificity <= t if self.inclusive else specificity < t
+
+    def __call__(self, specificity: np.ndarray, has_hash: np.ndarray, matched: np.ndarray,
+                 x: float = X) -> np.ndarray:
+        """The admitted classifiers: matched and passing the approach's condition."""
+        return matched & self.eligible(specificity, has_hash, x)
+
+
+def _all(spec, has_hash, x):
+    return math.inf
+
+
+def _a_literal(spec, has_hash, x):
+    return mean_over(spec, has_hash) / len(spec)
+
+
+def _a_intended(spec, has_hash, x):
+    return mean_over(spec, has_hash)
+
+
+def _b_literal(spec, has_hash, x):
+    return float(spec.mean()) / len(spec)
+
+
+def _b_intended(spec, has_hash, x):
+    return float(spec.mean())
+
+
+def _c(spec, has_hash, x):
+    return mean_over(spec, has_hash) * x
+
+
+def _d(spec, has_hash, x):
+    return float(spec.mean()) * x
+
+
+def _e_literal(spec, has_hash, x):
+    m, s = float(spec.mean()), stdev(spec)
+    return (m + s) / (m + s) if m + s != 0 else math.nan
+
+
+def _e_intended(spec, has_hash, x):
+    return float(spec.mean()) + stdev(spec)
+
+
+BASELINE = Approach(
+    "baseline", "(none: every matching classifier enters the matching pool)", _all, True,
+    "The basic execution cycle: the matching pool is all matching classifiers.")
+
+A = Approach(
+    "A", "If mclassifier & (σ < (Mean(σ) / nclassifier)), Mean over rules with '#'",
+    _a_literal, False,
+    "As printed: the threshold Mean_#(σ)/n is tiny (about 0.003 for n = 164), so only "
+    "fully general rules (σ = 0) can ever enter the pool; with none, nothing is admitted.")
+
+A_INTENDED = Approach(
+    "A-intended", "our reading of A: σ < Mean(σ), Mean over rules with '#'", _a_intended, False,
+    "We read '/ nclassifier' as the definition of the mean (Σσ / n) printed into the "
+    "condition: admit matching rules more general than the average '#'-rule.")
+
+B = Approach(
+    "B", "If mclassifier & (σ < (Mean(σ) / nclassifier)), Mean over all classifiers",
+    _b_literal, False,
+    "As printed: like A, degenerate; the threshold Mean(σ)/n admits only σ = 0 rules.")
+
+B_INTENDED = Approach(
+    "B-intended", "our reading of B: σ < Mean(σ), Mean over all classifiers", _b_intended, False,
+    "Like A-intended with the mean taken over the whole store.")
+
+C = Approach(
+    "C", "If mclassifier & (σ < (Mean(σ) * X)), X = 1.25, Mean over rules with '#'", _c, False,
+    "As printed; behaves sensibly: admits matching rules up to 25% more specific than the "
+    "average '#'-rule. Note that fully specific rules (σ = 1) pass only if Mean_# > 0.8.")
+
+D = Approach(
+    "D", "If mclassifier & (σ ≤ (Mean(σ) * X)), X = 1.25, Mean over all classifiers", _d, True,
+    "As printed; like C with '≤' and the mean over the whole store.")
+
+E = Approach(
+    "E", "if mclassifier & (σ ≤ ((Mean(σ) + STDEV(σ)) / (Mean(σ) + STDEV(σ))))", _e_literal, True,
+    "As printed the threshold is (M + S)/(M + S) = 1 and σ ≤ 1 always holds: E admits every "
+    "matching classifier, exactly the baseline (VAR(σ) is computed and never used). "
+    "Edge case: if every rule is all-'#', M + S = 0, the threshold is 0/0 = NaN and nothing "
+    "is admitted.")
+
+E_INTENDED = Approach(
+    "E-intended", "our reading of E: σ ≤ Mean(σ) + STDEV(σ), over all classifiers",
+    _e_intended, True,
+    "We read the printed fraction as a typesetting slip for Mean + STDEV: admit matching "
+    "rules up to one standard deviation more specific than the mean.")
+
+APPROACHES: dict[str, Approach] = {a.name: a for a in (
+    BASELINE, A, B, C, D, E, A_INTENDED, B_INTENDED, E_INTENDED)}
+"""All approaches by name: "baseline", "A"–"E" as printed, and our "-intended" readings."""
+
+PRINTED = ("baseline", "A", "B", "C", "D", "E")
+INTENDED = ("A-intended", "B-intended", "E-intended")

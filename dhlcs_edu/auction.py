@@ -1,0 +1,59 @@
+"""The auction (apportionment of credit, section II).
+
+"All classifiers in matching pool are competed with each other. The bid of
+this classifier is calculated and the classifier with the highest bid is
+selected as the winning classifier."
+
+Paper's bid: ``bid = C_bid · strength``. Optional, after Goldberg's SCS:
+a specificity-weighted bid ``C_bid · (b1 + b2·σ) · strength`` and Gaussian
+noise on the *effective* bid used to pick the winner (the winner still pays
+its noiseless bid). All functions work on the last axis, so the same code
+serves one run (shape (N,)) and a batch of runs (shape (B, N)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def bid_coefficient(specificity: np.ndarray, c_bid: float, b1: float, b2: float) -> np.ndarray:
+    """``C_bid · (b1 + b2·σ)`` per classifier; it only changes when σ does."""
+    return c_bid * (b1 + b2 * specificity)
+
+
+def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
+    """``bid = C_bid · (b1 + b2·σ) · strength`` (the paper's: b1 = 1, b2 = 0)."""
+    return coefficient * strength
+
+
+def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float) -> np.ndarray:
+    """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws."""
+    return bid if noise is None or sigma == 0 else bid + sigma * noise
+
+
+def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float) -> int:
+    """Index of the highest effective bid in the pool, or -1 for an empty pool.
+
+    Ties are broken by the seeded uniform ``u`` in [0, 1): of the k tied
+    classifiers (in store order) the ``floor(u·k)``-th wins.
+    """
+    pool = np.flatnonzero(admitted)
+    if len(pool) == 0:
+        return -1
+    pool_bids = ebid[pool]
+    tied = pool[pool_bids == pool_bids.max()]
+    return int(tied[0] if len(tied) == 1 else tied[int(u * len(tied))])
+
+
+def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """:func:`select_winner` for a batch (B, N); -1 where a pool is empty."""
+    masked = np.where(admitted, ebid, -np.inf)
+    winner = masked.argmax(axis=1)
+    best = masked[np.arange(len(winner)), winner]
+    empty = best == -np.inf
+    winner[empty] = -1
+    tied = masked == best[:, None]
+    for r in np.flatnonzero((tied.sum(axis=1) > 1) & ~empty):  # rare: exact ties
+        candidates = np.flatnonzero(tied[r])
+        winner[r] = candidates[int(u[r] * len(candidates))]
+    return winner

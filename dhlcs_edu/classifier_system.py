@@ -1,0 +1,391 @@
+"""One Holland-style classifier system and its execution cycle.
+
+The cycle follows the paper's three components (section II) and the
+performance-system steps of section VI, each step a separate method in the
+paper's order:
+
+ 1. :meth:`read_detectors`  – place the detector message(s) on the message list
+ 2. :meth:`compute_statistics` – specificity statistics of the approach
+ 3. :meth:`match`           – which classifiers match
+ 4. :meth:`admit`           – which matching classifiers enter the matching pool
+ 5. :meth:`auction`         – bids; the highest (effective) bid wins
+ 6. :meth:`collect_taxes`   – Tax_bid and Tax_life
+ 7. :meth:`clear`           – clearinghouse: the winner pays its bid (bucket brigade)
+ 8. :meth:`effect`          – the winner's action goes to the effectors
+ 9. :meth:`reinforce`       – the environment's reward goes to the winner
+10. :meth:`run_ga_if_due`   – the GA, every ``ga_period`` cycles
+
+:meth:`step` runs a whole cycle and returns a plain :class:`Trace` record.
+The message list holds the detector messages only; the winner's action goes
+straight to the effectors (as in Goldberg's SCS, where one winner acts).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import auction, clearinghouse, ga, taxes
+from .approaches import APPROACHES
+from .errors import ParameterError
+from .params import PARAM_NAMES, Params
+from .performance import Performance
+from .randomness import BlockStream, generators
+from .rules import bits_to_str, match, parse_rules
+from .store import ClassifierStore, random_store, store_from_rules
+
+STATE_FORMAT = "dhlcs-edu/classifier-system"
+STATE_VERSION = 1
+_CACHE_LIMIT = 4096
+
+
+@dataclass(frozen=True)
+class Payment:
+    """Strength moved by the clearinghouse or the reinforcement program."""
+
+    payer: int  # -1: the environment
+    payee: int  # -1: out of the system
+    amount: float
+    kind: str  # "bid", "reward" or "punishment"
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Everything one cycle did; plain data for notebooks and the TUI.
+
+    ``matched`` and ``admitted`` are rule indices; ``bids`` are the bids of the
+    admitted rules in the same order; ``taxes`` has one entry per rule.
+    """
+
+    cycle: int
+    messages: tuple[str, ...]
+    matched: np.ndarray
+    admitted: np.ndarray
+    bids: np.ndarray
+    winner: int
+    winner_rule: str | None
+    action: str | None
+    taxes: np.ndarray
+    payments: tuple[Payment, ...]
+    reward: float
+    correct: bool | None
+    ga: tuple[ga.Birth, ...] = field(default=())
+
+    def to_dict(self) -> dict:
+        """A JSON-able dict."""
+        return {
+            "cycle": self.cycle, "messages": list(self.messages),
+            "matched": self.matched.tolist(), "admitted": self.admitted.tolist(),
+            "bids": self.bids.tolist(), "winner": self.winner, "winner_rule": self.winner_rule,
+            "action": self.action, "taxes": self.taxes.tolist(),
+            "payments": [vars(p) for p in self.payments], "reward": self.reward,
+            "correct": self.correct, "ga": [vars(b) for b in self.ga],
+        }
+
+
+class ClassifierSystem:
+    """A classifier store plus the execution cycle.
+
+    Give ``rules`` (text or a list of rule strings) to load a rule set, or
+    ``condition_lengths`` and ``action_length`` for ``params.n_rules`` random
+    rules. ``seed`` drives every random choice.
+    """
+
+    def __init__(self, params: Params | None = None, rules: str | Sequence[str] | None = None,
+                 seed: int = 0, condition_lengths: Sequence[int] | None = None,
+                 action_length: int | None = None):
+        self.params = params or Params()
+        self.seed = seed
+        self.rngs = generators(seed)
+        if rules is not None:
+            self.store = store_from_rules(parse_rules(rules), self.params.initial_strength)
+        else:
+            if condition_lengths is None or action_length is None:
+                raise ParameterError("rules", None, "give rules, or condition_lengths and "
+                                     "action_length for random rules")
+            self.store = random_store(self.params.n_rules, tuple(condition_lengths),
+                                      action_length, self.params.p_hash,
+                                      self.params.initial_strength, self.rngs["init"])
+        self.approach = APPROACHES[self.params.approach]
+        self.noise = BlockStream(self.rngs["noise"], "normal", width=self.store.n)
+        self.tie = BlockStream(self.rngs["tie"], "uniform")
+        self.performance = Performance()
+        self.cycle = 0
+        self.previous_winner = -1
+        self.record = True
+        self._invalidate()
+        self._reset_cycle()
+
+    # -- helpers ----------------------------------------------------------------
+    def _invalidate(self) -> None:
+        """Forget everything derived from the rules (after the GA)."""
+        self.eligible: np.ndarray | None = None
+        self._coef: np.ndarray | None = None
+        self._cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+    def _reset_cycle(self) -> None:
+        self.message = 0
+        self.matched = self.admitted = self.bids = self.ebids = None
+        self.winner, self.payment, self.payee = -1, 0.0, -1
+        self.taxes: np.ndarray | None = None
+        self.action: int | None = None
+        self.reward, self.correct, self.births = 0.0, None, []
+
+    @property
+    def message_length(self) -> int:
+        return self.store.condition_length
+
+    def encode(self, messages: int | str | Sequence[str]) -> int:
+        """Detector message(s) -> one integer; checks the length."""
+        length = self.message_length
+        if isinstance(messages, int | np.integer) and not isinstance(messages, bool):
+            if not 0 <= messages < 2 ** length:
+                raise ParameterError("message", int(messages),
+                                     f"an integer message must lie in [0, 2**{length})")
+            return int(messages)
+        text = messages if isinstance(messages, str) else "".join(messages)
+        text = text.replace(";", "")
+        if len(text) != length or set(text) - {"0", "1"}:
+            raise ParameterError("message", messages,
+                                 f"must be {length} bits of 0/1 (conditions {self.store.split})")
+        return int(text, 2)
+
+    def messages_text(self) -> tuple[str, ...]:
+        """The current message list as bit strings, one per condition."""
+        text = bits_to_str(self.message, self.message_length)
+        out, start = [], 0
+        for n in self.store.split:
+            out.append(text[start:start + n])
+            start += n
+        return tuple(out)
+
+    # -- the execution cycle ----------------------------------------------------
+    def read_detectors(self, messages: int | str | Sequence[str]) -> None:
+        """Step 1: read messages by detectors and place them on the message list."""
+        self._reset_cycle()
+        self.message = self.encode(messages)
+
+    def compute_statistics(self) -> np.ndarray:
+        """Step 2: the approach's specificity statistic, as the mask of rules whose σ
+        passes its condition (recomputed only when the rules changed)."""
+        if self.eligible is None:
+            s = self.store
+            self.eligible = self.approach.eligible(s.specificity, s.has_hash, self.params.x)
+            p = self.params
+            self._coef = auction.bid_coefficient(s.specificity, p.c_bid, p.bid_b1, p.bid_b2)
+        return self.eligible
+
+    def match(self) -> np.ndarray:
+        """Step 3: compare the message list with all conditions."""
+        hit = self._cache.get(self.message)
+        if hit is None:
+            matched = match(self.store.care, self.store.value, self.message)
+            admitted = matched & self.eligible
+            if self.params.empty_pool == "all_matched" and not admitted.any():
+                admitted = matched
+            hit = (matched, admitted)
+            if len(self._cache) < _CACHE_LIMIT:
+                self._cache[self.message] = hit
+        self.matched, self._admitted_for_message = hit
+        return self.matched
+
+    def admit(self) -> np.ndarray:
+        """Step 4: only matching classifiers passing the approach enter the matching
+        pool (``empty_pool`` says what happens when none does)."""
+        self.admitted = self._admitted_for_message
+        return self.admitted
+
+    def auction(self) -> int:
+        """Step 5: every pool member bids; the highest effective bid wins (-1: none)."""
+        p = self.params
+        self.bids = auction.bids(self._coef, self.store.strength)
+        noise = self.noise.next() if p.bid_noise > 0 else None
+        self.ebids = auction.effective_bids(self.bids, noise, p.bid_noise)
+        self.winner = auction.select_winner(self.ebids, self.admitted, float(self.tie.next()))
+        return self.winner
+
+    def collect_taxes(self) -> np.ndarray:
+        """Step 6: Tax_bid and Tax_life under ``tax_scheme``; returns the tax per rule."""
+        p = self.params
+        if p.tax_scheme == "paper":
+            winner_mask = np.zeros(self.store.n, dtype=bool)
+            if self.winner >= 0:
+                winner_mask[self.winner] = True
+            rates = taxes.paper_rates(self.matched, self.admitted, winner_mask,
+                                      p.tax_bid, p.tax_life)
+        else:
+            rates = taxes.goldberg_rates(self.matched, p.tax_bid, p.tax_life)
+        self.taxes = taxes.collect(self.store.strength, rates)
+        return self.taxes
+
+    def clear(self) -> None:
+        """Step 7: the clearinghouse; the winner pays the bid it made in step 5."""
+        if self.winner < 0:
+            return
+        self.payment = float(self.bids[self.winner])
+        self.payee = clearinghouse.clear(self.store.strength, self.winner, self.payment,
+                                         self.previous_winner, self.params.bucket_brigade)
+
+    def effect(self) -> int | None:
+        """Step 8: the winner's action goes to the effectors (None: no winner)."""
+        self.action = int(self.store.action_code[self.winner]) if self.winner >= 0 else None
+        return self.action
+
+    def reinforce(self, correct: bool) -> float:
+        """Step 9: reward (or punish) the winner; record the move for eq. (1)."""
+        self.correct = bool(correct)
+        self.performance.record(self.correct)
+        if self.winner >= 0:
+            p = self.params
+            self.reward = clearinghouse.reinforce(self.store.strength, self.winner,
+                                                  self.correct, p.reward, p.punishment)
+        return self.reward
+
+    def run_ga_if_due(self) -> list[ga.Birth]:
+        """Step 10: every ``ga_period`` cycles, run the GA and refresh derived data."""
+        p = self.params
+        if p.ga_period and self.cycle % p.ga_period == 0:
+            self.births = ga.run_ga(self.store, self.rngs["ga"], p.p_select, p.p_crossover,
+                                    p.p_mutation, p.replacement, p.crowding_factor,
+                                    p.crowding_subpop)
+            self._invalidate()
+            self.compute_statistics()
+        return self.births
+
+    # -- whole cycles -----------------------------------------------------------
+    def decide(self, messages: int | str | Sequence[str]) -> int | None:
+        """Steps 1-8: from detector messages to the effector action."""
+        self.read_detectors(messages)
+        self.compute_statistics()
+        self.match()
+        self.admit()
+        self.auction()
+        self.collect_taxes()
+        self.clear()
+        return self.effect()
+
+    def finish(self, correct: bool) -> Trace | None:
+        """Steps 9-10, then advance to the next cycle; returns the trace if recording."""
+        self.reinforce(correct)
+        self.cycle += 1
+        self.run_ga_if_due()
+        trace = self.trace() if self.record else None
+        self.previous_winner = self.winner
+        return trace
+
+    def step(self, messages: int | str | Sequence[str],
+             judge: Callable[[int | None], bool] | bool = False) -> Trace | None:
+        """One whole cycle. ``judge(action) -> correct`` (or a fixed bool)."""
+        action = self.decide(messages)
+        return self.finish(judge(action) if callable(judge) else judge)
+
+    def run(self, environment, steps: int) -> np.ndarray:
+        """``steps`` cycles against an environment with ``message()`` and
+        ``judge(action)``; returns the correct/incorrect flag of every move."""
+        correct = np.zeros(steps, dtype=bool)
+        record, self.record = self.record, False
+        try:
+            for t in range(steps):
+                action = self.decide(environment.message())
+                ok = environment.judge(action)
+                self.finish(ok)
+                correct[t] = ok
+        finally:
+            self.record = record
+        return correct
+
+    def trace(self) -> Trace:
+        """The record of the cycle just finished."""
+        payments = []
+        if self.winner >= 0:
+            payments.append(Payment(self.winner, self.payee, self.payment, "bid"))
+            if self.reward:
+                kind = "reward" if self.reward > 0 else "punishment"
+                payments.append(Payment(-1, self.winner, self.reward, kind))
+        admitted = np.flatnonzero(self.admitted)
+        return Trace(
+            cycle=self.cycle, messages=self.messages_text(),
+            matched=np.flatnonzero(self.matched), admitted=admitted,
+            bids=self.bids[admitted], winner=self.winner,
+            winner_rule=self.store.rule_text(self.winner) if self.winner >= 0 else None,
+            action=(bits_to_str(self.action, self.store.action_length)
+                    if self.action is not None else None),
+            taxes=self.taxes, payments=tuple(payments), reward=self.reward,
+            correct=self.correct, ga=tuple(self.births))
+
+    # -- save and load ----------------------------------------------------------
+    def state_dict(self) -> dict:
+        """The full state as JSON-able data (rules, strengths, parameters, RNG, cycle)."""
+        return {
+            "format": STATE_FORMAT, "version": STATE_VERSION, "seed": self.seed,
+            "params": self.params.to_dict(), "condition_lengths": list(self.store.split),
+            "rules": self.store.texts(), "strength": self.store.strength.tolist(),
+            "cycle": self.cycle, "previous_winner": self.previous_winner,
+            "performance": {"moves": self.performance.moves,
+                            "correct": self.performance.correct,
+                            "recent": self.performance._recent.tolist()},
+            "rng": {"init": self.rngs["init"].bit_generator.state,
+                    "ga": self.rngs["ga"].bit_generator.state,
+                    "noise": self.noise.state(), "tie": self.tie.state()},
+        }
+
+    @classmethod
+    def from_state(cls, state: dict) -> ClassifierSystem:
+        """Rebuild a system from :meth:`state_dict`, validating it first."""
+        _validate_state(state)
+        params = Params(**state["params"])
+        cs = cls(params, rules=state["rules"], seed=state["seed"])
+        if list(cs.store.split) != list(state["condition_lengths"]):
+            raise ParameterError("condition_lengths", state["condition_lengths"],
+                                 f"do not fit the rules {cs.store.split}")
+        cs.store.strength[:] = state["strength"]
+        cs.cycle, cs.previous_winner = state["cycle"], state["previous_winner"]
+        perf = state["performance"]
+        cs.performance.moves, cs.performance.correct = perf["moves"], perf["correct"]
+        cs.performance._recent[:] = perf["recent"]
+        rng = state["rng"]
+        cs.rngs["init"].bit_generator.state = rng["init"]
+        cs.rngs["ga"].bit_generator.state = rng["ga"]
+        cs.noise.set_state(rng["noise"])
+        cs.tie.set_state(rng["tie"])
+        return cs
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.state_dict()))
+
+    @classmethod
+    def load(cls, path: str | Path) -> ClassifierSystem:
+        return cls.from_state(json.loads(Path(path).read_text()))
+
+
+_STATE_KEYS = ("format", "version", "seed", "params", "condition_lengths", "rules",
+               "strength", "cycle", "previous_winner", "performance", "rng")
+
+
+def _validate_state(state: dict) -> None:
+    if not isinstance(state, dict):
+        raise ParameterError("state", type(state).__name__, "must be a JSON object")
+    missing = [k for k in _STATE_KEYS if k not in state]
+    if missing:
+        raise ParameterError("state", sorted(state), f"missing keys: {', '.join(missing)}")
+    if state["format"] != STATE_FORMAT or state["version"] != STATE_VERSION:
+        raise ParameterError("state.format", f"{state['format']} v{state['version']}",
+                             f"expected {STATE_FORMAT} v{STATE_VERSION}")
+    unknown = set(state["params"]) - set(PARAM_NAMES)
+    if unknown:
+        raise ParameterError("state.params", sorted(unknown), "unknown parameter names")
+    strength = np.asarray(state["strength"], dtype=float)
+    if strength.shape != (len(state["rules"]),) or not np.isfinite(strength).all() \
+            or (strength < 0).any():
+        raise ParameterError("state.strength", f"{len(strength)} values",
+                             f"need {len(state['rules'])} finite values >= 0")
+    if not isinstance(state["cycle"], int) or state["cycle"] < 0:
+        raise ParameterError("state.cycle", state["cycle"], "must be an integer >= 0")
+    n = len(state["rules"])
+    if not isinstance(state["previous_winner"], int) or not -1 <= state["previous_winner"] < n:
+        raise ParameterError("state.previous_winner", state["previous_winner"],
+                             f"must be -1 or a rule index below {n}")

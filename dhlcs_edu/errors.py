@@ -1,0 +1,43 @@
+"""Errors that name the parameter, the bad value and what is allowed."""
+
+from __future__ import annotations
+
+import difflib
+
+
+class ParameterError(ValueError):
+    """A parameter has a value outside what is allowed.
+
+    The message always reads ``<name> = <value!r>: <what is allowed>``.
+    """
+
+    def __init__(self, name: str, value: object, allowed: str):
+        self.name, self.value, self.allowed = name, value, allowed
+        super().__init__(f"{name} = {value!r}: {allowed}")
+
+
+class RuleSyntaxError(ValueError):
+    """A rule text has a bad symbol or length; names the line and column (1-based)."""
+
+    def __init__(self, message: str, line: int, column: int, text: str = ""):
+        self.line, self.column, self.text = line, column, text
+        super().__init__(f"rule line {line}, column {column}: {message}")
+
+
+def check_probability(name: str, value: float) -> None:
+    """Raise unless ``0 <= value <= 1``."""
+    if not isinstance(value, int | float) or isinstance(value, bool) or not 0 <= value <= 1:
+        raise ParameterError(name, value, "a probability must lie in [0, 1]")
+
+
+def check_choice(name: str, value: object, allowed: tuple[str, ...] | list[str]) -> None:
+    """Raise unless ``value`` is one of ``allowed``; suggest the nearest."""
+    if value not in allowed:
+        raise ParameterError(name, value, f"allowed: {', '.join(map(str, allowed))}"
+                             + suggestion(str(value), allowed))
+
+
+def suggestion(word: str, candidates) -> str:
+    """``" (did you mean 'x'?)"`` for the nearest candidate, or ``""``."""
+    near = difflib.get_close_matches(word, [str(c) for c in candidates], n=1, cutoff=0.5)
+    return f" (did you mean {near[0]!r}?)" if near else ""

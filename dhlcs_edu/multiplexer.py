@@ -1,0 +1,57 @@
+"""Goldberg's 6-multiplexer, the classic check for a classifier system.
+
+The signal is s0..s5 (s0 leftmost). The address is s4s5 read as a binary
+number, and the correct output is ``s[3 - address]`` (Goldberg 1989, ch. 6).
+In general, with k address bits the signal has ``2**k + k`` bits, the last k
+are the address and the output is ``s[2**k - 1 - address]``.
+
+Signals are drawn uniformly from the environment's own seeded stream.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import ParameterError
+from .randomness import BlockStream
+
+
+def correct_output(signal, address_bits: int = 2):
+    """The multiplexer's answer for integer signal(s) (leftmost bit = s0).
+
+    Works on Python ints and on numpy arrays.
+    """
+    address = signal & ((1 << address_bits) - 1)
+    return (signal >> (address_bits + address)) & 1
+
+
+class Multiplexer:
+    """The 2**k + k multiplexer environment (k = 2: the 6-multiplexer)."""
+
+    def __init__(self, rng: np.random.Generator, address_bits: int = 2):
+        if not isinstance(address_bits, int) or not 1 <= address_bits <= 4:
+            raise ParameterError("address_bits", address_bits, "must be an integer in 1..4")
+        self.address_bits = address_bits
+        self.length = 2 ** address_bits + address_bits
+        self.stream = BlockStream(rng, "integers", high=2 ** self.length)
+        self.signal = 0
+
+    def message(self) -> int:
+        """Step 1's detector message: a new random signal."""
+        self.signal = int(self.stream.next())
+        return self.signal
+
+    def correct_action(self) -> int:
+        return int(correct_output(self.signal, self.address_bits))
+
+    def judge(self, action: int | None) -> bool:
+        """A move is correct when the output bit equals the multiplexer's answer."""
+        return action is not None and action == self.correct_action()
+
+    def state(self) -> dict:
+        return {"stream": self.stream.state(), "signal": self.signal,
+                "address_bits": self.address_bits}
+
+    def set_state(self, state: dict) -> None:
+        self.stream.set_state(state["stream"])
+        self.signal = state["signal"]

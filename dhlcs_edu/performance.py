@@ -1,0 +1,58 @@
+"""The performance measure, the paper's eq. (1).
+
+    Performance = number of correct moves / total number of moves  (≤ 1)
+
+counted "from the beginning of the simulation", i.e. a running all-time
+proportion (Goldberg's ``proportionreward``). Because a running proportion
+reacts ever more slowly, we also report the proportion over a moving window
+of the last ``window`` moves (Goldberg prints the last 50).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+WINDOW = 50
+"""Default moving-window length; Goldberg's SCS reports the last 50 moves."""
+
+
+def proportion_correct(correct: np.ndarray) -> np.ndarray:
+    """Eq. (1) after every move: cumulative correct / moves so far."""
+    correct = np.asarray(correct, dtype=np.float64)
+    return np.cumsum(correct) / np.arange(1, len(correct) + 1)
+
+
+def moving_window(correct: np.ndarray, window: int = WINDOW) -> np.ndarray:
+    """Proportion correct over the last ``window`` moves (fewer at the start)."""
+    if not isinstance(window, int) or window < 1:
+        raise ValueError(f"window = {window!r}: must be an integer >= 1")
+    c = np.concatenate([[0.0], np.cumsum(np.asarray(correct, dtype=np.float64))])
+    t = np.arange(1, len(c))
+    lo = np.maximum(0, t - window)
+    return (c[t] - c[lo]) / (t - lo)
+
+
+class Performance:
+    """Running counters of eq. (1) plus the moving window, updated per move."""
+
+    def __init__(self, window: int = WINDOW):
+        self.window = window
+        self.moves = 0
+        self.correct = 0
+        self._recent = np.zeros(window, dtype=bool)
+
+    def record(self, correct: bool) -> None:
+        self._recent[self.moves % self.window] = correct
+        self.moves += 1
+        self.correct += bool(correct)
+
+    @property
+    def proportion(self) -> float:
+        """Eq. (1): correct moves / total moves since the start (0 before any move)."""
+        return self.correct / self.moves if self.moves else 0.0
+
+    @property
+    def recent(self) -> float:
+        """Proportion correct over the last ``window`` moves."""
+        n = min(self.moves, self.window)
+        return float(self._recent[:n].sum()) / n if n else 0.0

@@ -1,0 +1,74 @@
+"""One seed drives all randomness.
+
+A seed becomes a :class:`numpy.random.SeedSequence`, which spawns one
+independent generator per purpose (the initial rules, the environment, the
+bid noise, the tie-breaks, the GA). Per-cycle draws come in fixed blocks of
+``BLOCK`` cycles at fixed cycle boundaries; that makes a batched run of many
+seeds draw exactly the numbers a single run draws, and makes the state easy
+to save: the generator state at the start of the block plus the position.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+BLOCK = 256
+PURPOSES = ("init", "environment", "noise", "tie", "ga")
+
+
+def generators(seed: int) -> dict[str, np.random.Generator]:
+    """One PCG64 generator per purpose, all derived from ``seed``."""
+    children = np.random.SeedSequence(seed).spawn(len(PURPOSES))
+    return {name: np.random.Generator(np.random.PCG64(s)) for name, s in zip(PURPOSES, children)}
+
+
+class BlockStream:
+    """Per-cycle random draws taken ``BLOCK`` cycles at a time.
+
+    ``kind`` is "normal" (standard normal), "uniform" ([0, 1)) or "integers"
+    (in [0, ``high``)); each cycle gets ``width`` values (or a scalar when
+    width is 0).
+    """
+
+    def __init__(self, rng: np.random.Generator, kind: str, width: int = 0, high: int = 2):
+        self.rng, self.kind, self.width, self.high = rng, kind, width, high
+        self.position = BLOCK
+        self.block_state = rng.bit_generator.state
+        self.block: np.ndarray | None = None
+
+    def _draw(self) -> np.ndarray:
+        shape = (BLOCK, self.width) if self.width else (BLOCK,)
+        if self.kind == "normal":
+            return self.rng.standard_normal(shape)
+        if self.kind == "uniform":
+            return self.rng.random(shape)
+        return self.rng.integers(0, self.high, size=shape, dtype=np.int64)
+
+    def refill(self) -> np.ndarray:
+        """Draw the next block (called at a block boundary)."""
+        self.block_state = self.rng.bit_generator.state
+        self.block = self._draw()
+        self.position = 0
+        return self.block
+
+    def next(self):
+        """This cycle's draw."""
+        if self.position == BLOCK:
+            self.refill()
+        value = self.block[self.position]
+        self.position += 1
+        return value
+
+    def state(self) -> dict:
+        """JSON-able state: the generator state at the block start and the position."""
+        return {"block_state": self.block_state, "position": self.position,
+                "drawn": self.block is not None}
+
+    def set_state(self, state: dict) -> None:
+        """Restore :meth:`state`: redraw the current block and seek to the position."""
+        self.rng.bit_generator.state = state["block_state"]
+        self.block_state = state["block_state"]
+        self.block, self.position = None, BLOCK
+        if state["drawn"]:
+            self.refill()
+            self.position = state["position"]

@@ -1,0 +1,117 @@
+"""The classifier store: a fixed-size population of rules with strengths.
+
+Paper, section V: "The set of rules for all LCSs ... has the fixed size that
+consists of 164 rules", each with "initial strength equal to 50".
+
+The canonical data are two small integer arrays, ``symbols`` (N, L) with codes
+0, 1, 2 (= '#') and ``actions`` (N, A) of bits, plus ``strength`` (N,). Every
+other array (the match masks, σ, the '#'-flags) is derived by :meth:`refresh`,
+which the GA calls after it changes rules.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ParameterError, check_probability
+from .rules import (
+    HASH,
+    Rule,
+    bits_to_str,
+    encode_bits,
+    encode_conditions,
+    parse_rules,
+    specificity,
+    symbols_to_str,
+)
+
+
+@dataclass
+class ClassifierStore:
+    """N classifiers. ``split`` gives the lengths of the conditions (e.g. (2, 2))."""
+
+    symbols: np.ndarray
+    actions: np.ndarray
+    strength: np.ndarray
+    split: tuple[int, ...]
+    care: np.ndarray = field(init=False, repr=False)
+    value: np.ndarray = field(init=False, repr=False)
+    action_code: np.ndarray = field(init=False, repr=False)
+    specificity: np.ndarray = field(init=False, repr=False)
+    has_hash: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.symbols = np.ascontiguousarray(self.symbols, dtype=np.int8)
+        self.actions = np.ascontiguousarray(self.actions, dtype=np.int8)
+        self.strength = np.ascontiguousarray(self.strength, dtype=np.float64)
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute the derived arrays after the rules changed."""
+        self.care, self.value = encode_conditions(self.symbols)
+        self.action_code = encode_bits(self.actions)
+        self.specificity = specificity(self.symbols)
+        self.has_hash = (self.symbols == HASH).any(axis=1)
+
+    @property
+    def n(self) -> int:
+        """nclassifier, the number of classifiers."""
+        return len(self.strength)
+
+    @property
+    def condition_length(self) -> int:
+        return self.symbols.shape[1]
+
+    @property
+    def action_length(self) -> int:
+        return self.actions.shape[1]
+
+    def rule(self, i: int) -> Rule:
+        """Classifier i as a :class:`Rule`."""
+        text = symbols_to_str(self.symbols[i])
+        conds, start = [], 0
+        for n in self.split:
+            conds.append(text[start:start + n])
+            start += n
+        return Rule(tuple(conds), bits_to_str(int(self.action_code[i]), self.action_length))
+
+    def rule_text(self, i: int) -> str:
+        return str(self.rule(i))
+
+    def texts(self) -> list[str]:
+        return [self.rule_text(i) for i in range(self.n)]
+
+    def copy(self) -> ClassifierStore:
+        return ClassifierStore(self.symbols.copy(), self.actions.copy(), self.strength.copy(),
+                               self.split)
+
+
+def store_from_rules(rules: str | list[str] | list[Rule], initial_strength: float
+                     ) -> ClassifierStore:
+    """A store holding exactly the given rules, each at ``initial_strength``."""
+    parsed = rules if rules and isinstance(rules[0], Rule) else parse_rules(rules)
+    symbols = np.array([["01#".index(c) for c in r.condition] for r in parsed], dtype=np.int8)
+    actions = np.array([[int(c) for c in r.action] for r in parsed], dtype=np.int8)
+    strength = np.full(len(parsed), float(initial_strength))
+    return ClassifierStore(symbols, actions, strength, tuple(map(len, parsed[0].conditions)))
+
+
+def random_store(n_rules: int, split: tuple[int, ...], action_length: int, p_hash: float,
+                 initial_strength: float, rng: np.random.Generator) -> ClassifierStore:
+    """``n_rules`` random classifiers.
+
+    Each condition position is '#' with probability ``p_hash`` and otherwise
+    0 or 1 with equal probability (Goldberg's ``pgeneral``); action bits are
+    fair coin flips.
+    """
+    if n_rules < 1:
+        raise ParameterError("n_rules", n_rules, "must be at least 1")
+    check_probability("p_hash", p_hash)
+    length = sum(split)
+    bits = rng.integers(0, 2, size=(n_rules, length), dtype=np.int8)
+    hashes = rng.random((n_rules, length)) < p_hash
+    symbols = np.where(hashes, np.int8(HASH), bits).astype(np.int8)
+    actions = rng.integers(0, 2, size=(n_rules, action_length), dtype=np.int8)
+    return ClassifierStore(symbols, actions, np.full(n_rules, float(initial_strength)), split)
