@@ -1,0 +1,310 @@
+"""The simulated system of the paper (section V): a robot, a moving object,
+a goal, obstacles, a lair and an emergency.
+
+"The simulated environment consists of simulated autonomous robot that
+perceives the following objects: a moving object, which moves toward the goal
+and its initial position will be random. The goal, obstacles and the lair will
+have a fixed position. In addition there is an emergency which could only be
+heard when the distance between a moving object and the goal becomes less than
+or equal to the known fixed distance."
+
+One call of :meth:`World.step` is one control tick (one classifier-system
+cycle). An episode ends when the robot catches the object or the object reaches
+the goal; the next one starts at once with a new random object start.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .geometry import HEADING_VECTORS, OCTANT_COUNT, Point, distance, octant
+from .layout import Layout, load_layout
+from .physics import BLOCKERS, build_space
+from .records import EVENT_CAUGHT, EVENT_GOAL, EVENT_NONE, Percept, Snapshot
+
+DEFAULT_SUBSTEPS = 2
+"""Physics substeps per control tick. The paper gives no value; we use 2
+because at the default speed (1 unit/tick, radius 2) the robot then moves a
+quarter of its radius per substep, far from tunnelling, at half the cost of 4."""
+
+MAX_START_TRIES = 10_000
+"""Random object starts tried before giving up (a layout with no room left)."""
+
+
+def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
+    """The paper's emergency rule: heard exactly when the distance is <= the threshold."""
+    return object_goal_distance <= emergency_distance
+
+
+def check_heading(heading: object) -> int | None:
+    """``heading`` as an int octant, or ``None``; anything else is a ``ValueError``."""
+    if heading is None:
+        return None
+    valid = isinstance(heading, int | np.integer) and not isinstance(heading, bool)
+    if not valid or not 0 <= heading < OCTANT_COUNT:
+        raise ValueError(
+            f"heading must be None or an int octant in 0..{OCTANT_COUNT - 1} "
+            f"(0 = east, counter-clockwise), got {heading!r}"
+        )
+    return int(heading)
+
+
+class World:
+    """The robot's world, stepped one control tick at a time.
+
+    ``seed`` is an int (or ``None`` for fresh entropy) fed to
+    ``numpy.random.default_rng``, or a ready ``numpy.random.Generator``; it only
+    drives the object's random starts, so the same seed gives a bit-identical
+    run within one process. ``reset_robot``: if True the robot is put back at
+    the layout's start at every new episode; by default (False) it stays where
+    it is, as a real robot would. ``substeps``: physics steps per tick.
+    """
+
+    def __init__(
+        self,
+        layout: Layout | None = None,
+        seed: int | np.random.Generator | None = 0,
+        *,
+        reset_robot: bool = False,
+        substeps: int = DEFAULT_SUBSTEPS,
+    ) -> None:
+        if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+            raise ValueError(f"substeps must be an int >= 1, got {substeps!r}")
+        self.layout = load_layout() if layout is None else layout
+        self.rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+        self.reset_robot = bool(reset_robot)
+        self.substeps = substeps
+        self._dt = 1.0 / substeps  # speeds are per tick, so a tick lasts 1 time unit
+        self._bodies = build_space(self.layout)
+        self._query_range = math.hypot(self.layout.arena_width, self.layout.arena_height)
+        speed = self.layout.robot_speed
+        self._velocities = tuple((speed * ux, speed * uy) for ux, uy in HEADING_VECTORS)
+        self._command: Point = (0.0, 0.0)
+        self._robot_xy: Point = self.layout.robot_start
+        self._heading = 0
+        self.cycle = 0
+        self.catches = 0
+        self.goals_reached = 0
+        self.last_event = EVENT_NONE
+        self._version = 0  # bumped on every change; keys the percept cache
+        self._percept: tuple[int, Percept] | None = None
+        self._start_episode()
+
+    # ----- reading the state -------------------------------------------------
+
+    @property
+    def episode(self) -> int:
+        """Episodes finished so far, which is also the index of the current one."""
+        return self.catches + self.goals_reached
+
+    @property
+    def robot_position(self) -> Point:
+        """The robot's centre."""
+        return self._robot_xy
+
+    @property
+    def object_position(self) -> Point:
+        """The moving object's centre."""
+        return self._object_xy
+
+    @property
+    def heading(self) -> int:
+        """The octant the robot faces: the last heading it was given (0 at first)."""
+        return self._heading
+
+    @property
+    def emergency(self) -> bool:
+        """Is the emergency heard now? (distance(object, goal) <= emergency_distance)."""
+        gap = distance(self._object_xy, self.layout.goal.centre)
+        return hears_emergency(gap, self.layout.emergency_distance)
+
+    # ----- acting ------------------------------------------------------------
+
+    def step(self, heading: int | None, move: bool) -> None:
+        """Advance one control tick: drive the robot, move the object, end episodes.
+
+        ``heading`` is a compass octant 0..7 (0 = east, counter-clockwise, 45
+        degrees each) or ``None``. The robot moves at ``robot_speed`` toward
+        ``heading`` if ``move`` is true; with ``move`` false it turns to face
+        ``heading`` but stands still; with ``heading`` None it stands still.
+        """
+        heading = check_heading(heading)
+        if heading is not None:
+            self._heading = heading
+        velocity = self._velocities[heading] if move and heading is not None else (0.0, 0.0)
+        bodies = self._bodies
+        if velocity != self._command:
+            # pymunk moves bodies before it solves joints, so without this the
+            # robot would lag one substep behind each new command.
+            bodies.control.velocity = velocity
+            bodies.robot.velocity = velocity
+            self._command = velocity
+        for _ in range(self.substeps):
+            bodies.space.step(self._dt)
+        position = bodies.robot.position
+        self._robot_xy = (position.x, position.y)
+        self._advance_object()
+        self.cycle += 1
+        self._version += 1
+        self.last_event = self._episode_outcome()
+        if self.last_event != EVENT_NONE:
+            self._start_episode()
+
+    def place_robot(self, x: float, y: float) -> None:
+        """Put the robot, at rest, with its centre at ``(x, y)`` (for exercises and tests)."""
+        radius = self.layout.robot_radius
+        hit = self._bodies.space.point_query_nearest((x, y), radius, BLOCKERS)
+        if hit is not None and hit.distance < radius:
+            raise ValueError(f"robot at ({x!r}, {y!r}) would overlap an obstacle or wall")
+        self._teleport_robot((float(x), float(y)))
+
+    def place_object(self, x: float, y: float) -> None:
+        """Put the moving object at ``(x, y)``; it carries on toward the goal from there."""
+        if not (0 <= x <= self.layout.arena_width and 0 <= y <= self.layout.arena_height):
+            raise ValueError(f"object position ({x!r}, {y!r}) is outside the arena")
+        self._set_object((float(x), float(y)))
+
+    # ----- sensing -----------------------------------------------------------
+
+    def percept(self) -> Percept:
+        """What the robot senses now (computed once per state, then cached)."""
+        if self._percept is not None and self._percept[0] == self._version:
+            return self._percept[1]
+        layout = self.layout
+        robot = self._robot_xy
+        rx, ry = robot
+        ox, oy = self._object_xy
+        gx, gy = layout.goal.centre
+        lx, ly = layout.lair.centre
+        obstacle_octant, obstacle_gap = self._nearest_obstacle()
+        object_distance = math.hypot(ox - rx, oy - ry)
+        result = Percept(
+            object_octant=octant(ox - rx, oy - ry),
+            object_distance=object_distance,
+            object_visible=self._can_see(object_distance),
+            goal_octant=octant(gx - rx, gy - ry),
+            goal_distance=math.hypot(gx - rx, gy - ry),
+            nearest_obstacle_octant=obstacle_octant,
+            obstacle_distance=obstacle_gap,
+            too_close=obstacle_gap <= layout.too_close_distance,
+            lair_octant=octant(lx - rx, ly - ry),
+            lair_distance=math.hypot(lx - rx, ly - ry),
+            emergency=self.emergency,
+        )
+        self._percept = (self._version, result)
+        return result
+
+    def snapshot(self) -> Snapshot:
+        """A plain-value picture of the world for renderers and logs."""
+        layout = self.layout
+        goal, lair = layout.goal, layout.lair
+        return Snapshot(
+            arena=(layout.arena_width, layout.arena_height),
+            robot=(*self._robot_xy, self._heading * math.pi / 4, layout.robot_radius),
+            object=(*self._object_xy, layout.object_radius),
+            goal=(goal.x, goal.y, goal.radius),
+            lair=(lair.x, lair.y, lair.radius),
+            obstacles=layout.obstacles,
+            emergency=self.emergency,
+            emergency_distance=layout.emergency_distance,
+            object_visible=self.percept().object_visible,
+            episode=self.episode,
+            cycle=self.cycle,
+            catches=self.catches,
+            goals_reached=self.goals_reached,
+            last_event=self.last_event,
+        )
+
+    def _can_see(self, object_distance: float) -> bool:
+        """Object within sight range and no obstacle on the straight line to it."""
+        if object_distance > self.layout.sight_range:
+            return False
+        space = self._bodies.space
+        return space.segment_query_first(self._robot_xy, self._object_xy, 0, BLOCKERS) is None
+
+    def _nearest_obstacle(self) -> tuple[int, float]:
+        """Octant of, and rim gap to, the nearest obstacle or wall point."""
+        robot = self._robot_xy
+        hit = self._bodies.space.point_query_nearest(robot, self._query_range, BLOCKERS)
+        if hit is None:  # cannot happen inside the walls; kept for safety
+            return 0, math.inf
+        point = hit.point
+        gap = max(0.0, hit.distance - self.layout.robot_radius)
+        return octant(point.x - robot[0], point.y - robot[1]), gap
+
+    # ----- episodes ----------------------------------------------------------
+
+    def _episode_outcome(self) -> str:
+        """Which event, if any, ends the episode now (a catch wins a tie)."""
+        layout = self.layout
+        if distance(self._robot_xy, self._object_xy) <= layout.robot_radius + layout.object_radius:
+            self.catches += 1
+            return EVENT_CAUGHT
+        if distance(self._object_xy, layout.goal.centre) <= layout.goal.radius:
+            self.goals_reached += 1
+            return EVENT_GOAL
+        return EVENT_NONE
+
+    def _start_episode(self) -> None:
+        """New random object start; the robot goes home only if ``reset_robot``."""
+        if self.reset_robot:
+            self._teleport_robot(self.layout.robot_start)
+        self._set_object(self._random_object_start())
+
+    def _advance_object(self) -> None:
+        """Move the object ``object_speed`` along its straight line to the goal."""
+        gx, gy = self.layout.goal.centre
+        x, y = self._object_xy
+        remaining = math.hypot(gx - x, gy - y)
+        step = min(self.layout.object_speed, remaining)
+        if step > 0:
+            self._set_object((x + (gx - x) * step / remaining, y + (gy - y) * step / remaining))
+
+    def _set_object(self, xy: Point) -> None:
+        self._object_xy = xy
+        self._bodies.object.position = xy
+        self._version += 1
+
+    def _teleport_robot(self, xy: Point) -> None:
+        bodies = self._bodies
+        for body in (bodies.robot, bodies.control):
+            body.position = xy
+            body.velocity = (0.0, 0.0)
+        self._command = (0.0, 0.0)
+        self._robot_xy = xy
+        self._version += 1
+
+    def _random_object_start(self) -> Point:
+        """A random start with a clear straight path to the goal, away from robot and goal."""
+        layout = self.layout
+        margin = layout.object_radius
+        width = layout.arena_width - 2 * margin
+        height = layout.arena_height - 2 * margin
+        for _ in range(MAX_START_TRIES):
+            u, v = self.rng.random(2)
+            candidate = (margin + width * float(u), margin + height * float(v))
+            if self._good_start(candidate):
+                return candidate
+        raise RuntimeError(
+            f"no valid object start found in {MAX_START_TRIES} tries; lower "
+            "min_start_distance or emergency_distance, or move the obstacles"
+        )
+
+    def _good_start(self, candidate: Point) -> bool:
+        """Far enough from robot and goal, off the obstacles, straight path clear."""
+        layout = self.layout
+        to_goal = distance(candidate, layout.goal.centre)
+        to_robot = distance(candidate, self._robot_xy)
+        if to_goal < layout.min_start_distance or not to_goal > layout.emergency_distance:
+            return False
+        if to_robot < max(layout.min_start_distance, layout.robot_radius + layout.object_radius):
+            return False
+        space = self._bodies.space
+        if space.point_query_nearest(candidate, layout.object_radius, BLOCKERS) is not None:
+            return False
+        path = space.segment_query_first(
+            candidate, layout.goal.centre, layout.object_radius, BLOCKERS
+        )
+        return path is None
