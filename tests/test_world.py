@@ -321,3 +321,30 @@ def test_the_world_never_imports_a_user_interface():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     )
     assert result.stdout.strip() == "[]"
+
+
+def test_placing_the_robot_outside_the_arena_is_refused():
+    world = World(small_layout())
+    with pytest.raises(ValueError, match="overlap"):
+        world.place_robot(-10.0, 10.0)
+
+
+def test_a_layout_with_no_room_for_an_object_start_fails_clearly():
+    with pytest.raises(RuntimeError, match="no valid object start"):
+        World(small_layout(emergency_distance=100.0))
+
+
+def test_the_benchmark_reports_positive_timings():
+    from dhlcs_edu.world.bench import measure
+
+    timings = measure(ticks=50)
+    assert set(timings) == {"step_us", "step_and_percept_us", "snapshot_us", "render_120x40_us"}
+    assert all(value > 0 for value in timings.values())
+
+
+def test_the_package_docstring_example_runs():
+    import doctest
+
+    import dhlcs_edu.world
+
+    assert doctest.testmod(dhlcs_edu.world).failed == 0

@@ -3,6 +3,14 @@
 State flows one way: :class:`World` is stepped with an action, reports a
 :class:`Percept` for the classifier systems and a :class:`Snapshot` for any
 viewer; :func:`render_ascii` turns a snapshot into text.
+
+>>> from dhlcs_edu.world import World, render_ascii
+>>> world = World(seed=1)              # the default layout, layouts/default.toml
+>>> world.step(heading=0, move=True)   # one control tick, driving east
+>>> world.percept().goal_octant        # the goal lies east of the robot
+0
+>>> len(render_ascii(world.snapshot(), 120, 40))
+40
 """
 
 from .geometry import octant

@@ -13,6 +13,7 @@ for example ``obstacles[2] overlaps the goal``.
 from __future__ import annotations
 
 import difflib
+import functools
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -142,9 +143,17 @@ def default_layout_path() -> Path:
 
 
 def load_layout(path: str | Path | None = None) -> Layout:
-    """Read a layout TOML file; ``None`` reads the default layout."""
-    source = default_layout_path() if path is None else Path(path)
-    with source.open("rb") as handle:
+    """Read a layout TOML file; ``None`` gives the default layout (read once, then reused)."""
+    if path is None:
+        return _default_layout()
+    with Path(path).open("rb") as handle:
+        return Layout.from_dict(tomllib.load(handle))
+
+
+@functools.cache
+def _default_layout() -> Layout:
+    """The shipped layout; layouts are immutable, so one copy serves every world."""
+    with default_layout_path().open("rb") as handle:
         return Layout.from_dict(tomllib.load(handle))
 
 

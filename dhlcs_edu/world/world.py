@@ -154,10 +154,16 @@ class World:
 
     def place_robot(self, x: float, y: float) -> None:
         """Put the robot, at rest, with its centre at ``(x, y)`` (for exercises and tests)."""
-        radius = self.layout.robot_radius
+        layout = self.layout
+        radius = layout.robot_radius
+        inside = radius <= x <= layout.arena_width - radius
+        inside = inside and radius <= y <= layout.arena_height - radius
         hit = self._bodies.space.point_query_nearest((x, y), radius, BLOCKERS)
-        if hit is not None and hit.distance < radius:
-            raise ValueError(f"robot at ({x!r}, {y!r}) would overlap an obstacle or wall")
+        if not inside or (hit is not None and hit.distance < radius):
+            raise ValueError(
+                f"robot at ({x!r}, {y!r}) with radius {radius!r} would overlap an obstacle "
+                "or wall, or lie outside the arena"
+            )
         self._teleport_robot((float(x), float(y)))
 
     def place_object(self, x: float, y: float) -> None:
