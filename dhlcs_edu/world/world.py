@@ -115,6 +115,11 @@ class World:
         return self._heading
 
     @property
+    def space(self):  # -> pymunk.Space, untyped here to keep pymunk out of the signature
+        """The pymunk space, for inspection and ``debug_draw``; changing it voids determinism."""
+        return self._bodies.space
+
+    @property
     def emergency(self) -> bool:
         """Is the emergency heard now? (distance(object, goal) <= emergency_distance)."""
         gap = distance(self._object_xy, self.layout.goal.centre)
