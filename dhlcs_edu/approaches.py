@@ -19,6 +19,7 @@ cycle; the result is identical to recomputing it in every cycle.
 from __future__ import annotations
 
 import math
+import statistics
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -28,9 +29,14 @@ X = 1.25
 """X, the parameter of approaches C and D; paper: "in the experiment its value is 1.25"."""
 
 
-def mean_over(spec: np.ndarray, mask: np.ndarray) -> float:
-    """Mean(σ) over the classifiers in ``mask``; NaN if there are none."""
-    return float(spec[mask].mean()) if mask.any() else math.nan
+def mean_over(spec: np.ndarray, mask: np.ndarray | None = None) -> float:
+    """Mean(σ) over the classifiers in ``mask`` (default: all); NaN if there are none.
+
+    Computed with a correctly rounded sum (:func:`statistics.fmean`), so a store
+    whose rules all have the same σ has exactly that σ as its mean.
+    """
+    values = spec if mask is None else spec[mask]
+    return statistics.fmean(values.tolist()) if len(values) else math.nan
 
 
 def stdev(spec: np.ndarray) -> float:
@@ -38,9 +44,10 @@ def stdev(spec: np.ndarray) -> float:
 
     The paper writes VAR and STDEV in capitals, as spreadsheet functions; the
     spreadsheet STDEV is the *sample* standard deviation (n - 1), so we use
-    ``ddof=1``. For a single classifier it is 0.
+    the sample formula (:func:`statistics.stdev`, computed exactly and rounded
+    once). For a single classifier it is 0.
     """
-    return float(spec.std(ddof=1)) if len(spec) > 1 else 0.0
+    return statistics.stdev(spec.tolist()) if len(spec) > 1 else 0.0
 
 
 @dataclass(frozen=True)
@@ -82,11 +89,11 @@ def _a_intended(spec, has_hash, x):
 
 
 def _b_literal(spec, has_hash, x):
-    return float(spec.mean()) / len(spec)
+    return mean_over(spec) / len(spec)
 
 
 def _b_intended(spec, has_hash, x):
-    return float(spec.mean())
+    return mean_over(spec)
 
 
 def _c(spec, has_hash, x):
@@ -94,16 +101,16 @@ def _c(spec, has_hash, x):
 
 
 def _d(spec, has_hash, x):
-    return float(spec.mean()) * x
+    return mean_over(spec) * x
 
 
 def _e_literal(spec, has_hash, x):
-    m, s = float(spec.mean()), stdev(spec)
+    m, s = mean_over(spec), stdev(spec)
     return (m + s) / (m + s) if m + s != 0 else math.nan
 
 
 def _e_intended(spec, has_hash, x):
-    return float(spec.mean()) + stdev(spec)
+    return mean_over(spec) + stdev(spec)
 
 
 BASELINE = Approach(

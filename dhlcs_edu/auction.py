@@ -37,7 +37,7 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float) -> int:
     Ties are broken by the seeded uniform ``u`` in [0, 1): of the k tied
     classifiers (in store order) the ``floor(u·k)``-th wins.
     """
-    pool = np.flatnonzero(admitted)
+    pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
     pool_bids = ebid[pool]

@@ -118,8 +118,8 @@ def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
 
 def _write_back(systems, envs, correct, previous, steps) -> None:
     """Leave each run's objects as a single run of ``steps`` cycles would."""
-    pos = steps % BLOCK or (BLOCK if steps else BLOCK)
-    for k, (cs, env) in enumerate(zip(systems, envs)):
+    pos = steps % BLOCK or BLOCK
+    for k, (cs, env) in enumerate(zip(systems, envs, strict=True)):
         cs.cycle, cs.previous_winner = steps, int(previous[k])
         for stream in (cs.tie, cs.noise, env.stream):
             if stream.block is not None:

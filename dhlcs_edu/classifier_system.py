@@ -25,7 +25,9 @@ from __future__ import annotations
 import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -36,15 +38,14 @@ from .params import PARAM_NAMES, Params
 from .performance import Performance
 from .randomness import BlockStream, generators
 from .rules import bits_to_str, match, parse_rules
-from .store import ClassifierStore, random_store, store_from_rules
+from .store import random_store, store_from_rules
 
 STATE_FORMAT = "dhlcs-edu/classifier-system"
 STATE_VERSION = 1
 _CACHE_LIMIT = 4096
 
 
-@dataclass(frozen=True)
-class Payment:
+class Payment(NamedTuple):
     """Strength moved by the clearinghouse or the reinforcement program."""
 
     payer: int  # -1: the environment
@@ -53,19 +54,22 @@ class Payment:
     kind: str  # "bid", "reward" or "punishment"
 
 
-@dataclass(frozen=True)
+@dataclass
 class Trace:
     """Everything one cycle did; plain data for notebooks and the TUI.
 
     ``matched`` and ``admitted`` are rule indices; ``bids`` are the bids of the
-    admitted rules in the same order; ``taxes`` has one entry per rule.
+    admitted rules in the same order; ``taxes`` has one entry per rule. The
+    record keeps the cycle's masks and derives the index lists on first use,
+    so recording every cycle stays cheap.
     """
 
     cycle: int
-    messages: tuple[str, ...]
-    matched: np.ndarray
-    admitted: np.ndarray
-    bids: np.ndarray
+    message: int
+    condition_lengths: tuple[int, ...]
+    matched_mask: np.ndarray
+    admitted_mask: np.ndarray
+    all_bids: np.ndarray
     winner: int
     winner_rule: str | None
     action: str | None
@@ -75,6 +79,23 @@ class Trace:
     correct: bool | None
     ga: tuple[ga.Birth, ...] = field(default=())
 
+    @cached_property
+    def messages(self) -> tuple[str, ...]:
+        """The message list, one bit string per condition."""
+        return split_message(self.message, self.condition_lengths)
+
+    @cached_property
+    def matched(self) -> np.ndarray:
+        return np.flatnonzero(self.matched_mask)
+
+    @cached_property
+    def admitted(self) -> np.ndarray:
+        return np.flatnonzero(self.admitted_mask)
+
+    @cached_property
+    def bids(self) -> np.ndarray:
+        return self.all_bids[self.admitted]
+
     def to_dict(self) -> dict:
         """A JSON-able dict."""
         return {
@@ -82,9 +103,19 @@ class Trace:
             "matched": self.matched.tolist(), "admitted": self.admitted.tolist(),
             "bids": self.bids.tolist(), "winner": self.winner, "winner_rule": self.winner_rule,
             "action": self.action, "taxes": self.taxes.tolist(),
-            "payments": [vars(p) for p in self.payments], "reward": self.reward,
+            "payments": [p._asdict() for p in self.payments], "reward": self.reward,
             "correct": self.correct, "ga": [vars(b) for b in self.ga],
         }
+
+
+def split_message(message: int, lengths: Sequence[int]) -> tuple[str, ...]:
+    """An integer message as bit strings, one per condition."""
+    text = bits_to_str(message, sum(lengths))
+    out, start = [], 0
+    for n in lengths:
+        out.append(text[start:start + n])
+        start += n
+    return tuple(out)
 
 
 class ClassifierSystem:
@@ -126,6 +157,7 @@ class ClassifierSystem:
         self.eligible: np.ndarray | None = None
         self._coef: np.ndarray | None = None
         self._cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._texts: list[str] | None = None
 
     def _reset_cycle(self) -> None:
         self.message = 0
@@ -156,12 +188,7 @@ class ClassifierSystem:
 
     def messages_text(self) -> tuple[str, ...]:
         """The current message list as bit strings, one per condition."""
-        text = bits_to_str(self.message, self.message_length)
-        out, start = [], 0
-        for n in self.store.split:
-            out.append(text[start:start + n])
-            start += n
-        return tuple(out)
+        return split_message(self.message, self.store.split)
 
     # -- the execution cycle ----------------------------------------------------
     def read_detectors(self, messages: int | str | Sequence[str]) -> None:
@@ -298,6 +325,12 @@ class ClassifierSystem:
             self.record = record
         return correct
 
+    def rule_text(self, i: int) -> str:
+        """Rule i as text (cached until the GA changes the rules)."""
+        if self._texts is None:
+            self._texts = self.store.texts()
+        return self._texts[i]
+
     def trace(self) -> Trace:
         """The record of the cycle just finished."""
         payments = []
@@ -306,15 +339,14 @@ class ClassifierSystem:
             if self.reward:
                 kind = "reward" if self.reward > 0 else "punishment"
                 payments.append(Payment(-1, self.winner, self.reward, kind))
-        admitted = np.flatnonzero(self.admitted)
         return Trace(
-            cycle=self.cycle, messages=self.messages_text(),
-            matched=np.flatnonzero(self.matched), admitted=admitted,
-            bids=self.bids[admitted], winner=self.winner,
-            winner_rule=self.store.rule_text(self.winner) if self.winner >= 0 else None,
+            cycle=self.cycle, message=self.message, condition_lengths=self.store.split,
+            matched_mask=self.matched, admitted_mask=self.admitted, all_bids=self.bids,
+            winner=self.winner,
+            winner_rule=self.rule_text(self.winner) if self.winner >= 0 else None,
             action=(bits_to_str(self.action, self.store.action_length)
                     if self.action is not None else None),
-            taxes=self.taxes, payments=tuple(payments), reward=self.reward,
+            taxes=self.taxes, payments=tuple(payments), reward=float(self.reward),
             correct=self.correct, ga=tuple(self.births))
 
     # -- save and load ----------------------------------------------------------

@@ -131,9 +131,13 @@ def validate(p: Params) -> None:
     for name in ("tax_bid", "tax_life"):
         _check_number(name, getattr(p, name), 0, 1, allowed="a tax rate must lie in [0, 1]")
     check_choice("tax_scheme", p.tax_scheme, SCHEMES)
-    if p.tax_scheme == "goldberg" and p.tax_bid + p.tax_life > 1:
-        raise ParameterError("tax_bid + tax_life", p.tax_bid + p.tax_life,
-                             "must be <= 1 under the goldberg scheme")
+    if p.tax_scheme == "goldberg":
+        # the winner pays both taxes and then its (pre-tax) bid
+        total = p.c_bid * (p.bid_b1 + p.bid_b2) + p.tax_bid + p.tax_life
+        if total > 1:
+            raise ParameterError("c_bid·(b1 + b2) + tax_bid + tax_life", round(total, 6),
+                                 "must be <= 1 under the goldberg scheme, or a winner's "
+                                 "strength could go negative")
     if not isinstance(p.bucket_brigade, bool):
         raise ParameterError("bucket_brigade", p.bucket_brigade, "must be true or false")
     _check_int("ga_period", p.ga_period, 0)

@@ -19,7 +19,7 @@ PURPOSES = ("init", "environment", "noise", "tie", "ga")
 def generators(seed: int) -> dict[str, np.random.Generator]:
     """One PCG64 generator per purpose, all derived from ``seed``."""
     children = np.random.SeedSequence(seed).spawn(len(PURPOSES))
-    return {name: np.random.Generator(np.random.PCG64(s)) for name, s in zip(PURPOSES, children)}
+    return {name: np.random.Generator(np.random.PCG64(s)) for name, s in zip(PURPOSES, children, strict=True)}
 
 
 class BlockStream:

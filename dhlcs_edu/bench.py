@@ -1,0 +1,92 @@
+"""Benchmarks: ``uv run python -m dhlcs_edu.bench`` prints a table.
+
+Workload (Goldberg's Fig. 6.22 setting, ``experiments/goldberg_random_ga.toml``):
+the 6-multiplexer, 100 random rules, GA every 5,000 cycles, 45,000 cycles.
+Speeds are wall-clock figures of this machine; tests never depend on them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import numpy as np
+
+from .batch import make_run, run_batch
+from .naive import NaiveClassifierSystem
+from .params import Params
+
+WORKLOAD = Params(
+    n_rules=100, p_hash=0.5, c_bid=0.1, bid_b1=0.25, bid_b2=0.75, bid_noise=0.075,
+    tax_scheme="goldberg", tax_bid=0.01, tax_life=0.0, initial_strength=10.0, reward=1.0,
+    bucket_brigade=False, ga_period=5000, p_select=0.2, p_crossover=1.0, p_mutation=0.02)
+"""Goldberg's SCS settings on the 6-multiplexer (class100.dta, ga.dta)."""
+
+
+def _timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
+
+
+def bench_single(steps: int, trace: bool) -> float:
+    """Cycles/s of one run; with ``trace`` every cycle builds its Trace record."""
+    cs, env = make_run(WORKLOAD, seed=0)
+    if not trace:
+        return steps / _timed(lambda: cs.run(env, steps))
+
+    def loop():
+        for _ in range(steps):
+            cs.step(env.message(), env.judge)
+    return steps / _timed(loop)
+
+
+def bench_batch(steps: int, runs: int) -> float:
+    """Run-cycles/s of ``runs`` seeds advanced together."""
+    return runs * steps / _timed(lambda: run_batch(WORKLOAD, range(runs), steps))
+
+
+def bench_naive(steps: int) -> float:
+    cs = NaiveClassifierSystem(seed=0)
+    return steps / _timed(lambda: [cs.step() for _ in range(steps)])
+
+
+def engine_rows(steps: int, batch_steps: int) -> list[tuple[str, float, str, str]]:
+    naive = bench_naive(steps)
+    rows = [("naive pure-Python reference (strings, loops)", naive, "cycles/s", "")]
+    for label, value, target in (
+        ("single run, no trace", bench_single(steps, False), ">= 50,000"),
+        ("single run, trace record every cycle", bench_single(steps, True), ">= 50,000"),
+        ("batched, 32 seeds", bench_batch(batch_steps, 32), ">= 300,000"),
+        ("batched, 64 seeds", bench_batch(batch_steps, 64), ">= 300,000"),
+        ("batched, 128 seeds", bench_batch(batch_steps, 128), ">= 300,000"),
+    ):
+        unit = "run-cycles/s" if "batched" in label else "cycles/s"
+        rows.append((label, value, unit, target))
+    return [(label, v, unit, target, v / naive) for label, v, unit, target in rows]
+
+
+def print_table(rows) -> None:
+    print(f"{'benchmark':<46} {'speed':>12} {'unit':<13} {'x naive':>8}  target")
+    for label, value, unit, target, ratio in rows:
+        print(f"{label:<46} {value:12,.0f} {unit:<13} {ratio:8.1f}  {target}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m dhlcs_edu.bench")
+    parser.add_argument("--steps", type=int, default=45000,
+                        help="cycles per run (default 45,000, Goldberg's Fig. 6.22)")
+    parser.add_argument("--batch-steps", type=int, default=None,
+                        help="cycles per run in batched mode (default: --steps)")
+    args = parser.parse_args(argv)
+    print(f"dhlcs-edu benchmark on {platform.machine()}, Python {platform.python_version()}, "
+          f"numpy {np.__version__}")
+    print("workload: 6-multiplexer, 100 random rules, GA every 5,000 cycles, "
+          f"{args.steps:,} cycles")
+    print_table(engine_rows(args.steps, args.batch_steps or args.steps))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

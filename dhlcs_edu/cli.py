@@ -1,0 +1,98 @@
+"""The ``dhlcs`` command line.
+
+    dhlcs run FILE [--seed N] [--steps N] [--set key=value ...] [--json] [--out DIR]
+
+Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tomllib
+
+from .errors import ParameterError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, status 2, no usage dump
+        raise SystemExit(_fail(message))
+
+
+def _fail(message: str) -> int:
+    print(f"dhlcs: error: {message}", file=sys.stderr)
+    return 2
+
+
+def parse_assignment(text: str) -> tuple[str, object]:
+    """``key=value`` with the value read as TOML (``0.5``, ``true``, ``"C"``) or, failing
+    that, as a plain string (``approach=C``)."""
+    if "=" not in text:
+        raise ParameterError("--set", text, "expected key=value")
+    key, raw = (s.strip() for s in text.split("=", 1))
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="dhlcs", description="Run dhlcs-edu experiments.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = sub.add_parser("run", help="run an experiment TOML file")
+    run.add_argument("file", metavar="FILE")
+    run.add_argument("--seed", type=int)
+    run.add_argument("--steps", type=int)
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="override any key of the file (repeatable)")
+    run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.add_argument("--out", metavar="DIR", help="write performance.csv to DIR")
+    return parser
+
+
+def _summary_text(s: dict, out: str | None) -> str:
+    lines = [
+        f"environment {s['environment']}, approach {s['approach']}, seed {s['seed']}, "
+        f"{s['steps']} steps",
+        f"performance (eq. 1, since the start): {s['proportion_correct']:.4f}",
+        f"performance (last {s['window']} moves):  {s['moving_window']:.4f}",
+        "strongest rules:",
+    ]
+    lines += [f"  {r['rule']:<16} {r['strength']:10.4f}" for r in s["strongest_rules"][:5]]
+    if out:
+        lines.append(f"wrote {out}")
+    return "\n".join(lines)
+
+
+def cmd_run(args) -> int:
+    from .experiment import load_experiment, run_experiment
+
+    overrides = dict(parse_assignment(a) for a in args.set)
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    if args.steps is not None:
+        overrides["steps"] = args.steps
+    result = run_experiment(load_experiment(args.file, overrides))
+    summary = result.summary()
+    out = str(result.write_csv(args.out)) if args.out else None
+    if args.json:
+        if out:
+            summary["csv"] = out
+        print(json.dumps(summary))
+    else:
+        print(_summary_text(summary, out))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return {"run": cmd_run}[args.command](args)
+    except (ValueError, OSError) as err:
+        return _fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,172 @@
+"""Experiments as data: a TOML file of flat keys named after the paper's symbols.
+
+Schema (every key optional; defaults are :class:`~dhlcs_edu.params.Params`'s):
+
+=================  ==========================================================
+key                meaning
+=================  ==========================================================
+c_bid ...          every field of :class:`~dhlcs_edu.params.Params`
+                   (c_bid, tax_bid, tax_life, tax_scheme, initial_strength,
+                   n_rules, p_hash, p_select, p_crossover, p_mutation,
+                   ga_period, approach, bid_b1, bid_b2, bid_noise,
+                   bucket_brigade, reward, punishment, replacement,
+                   crowding_factor, crowding_subpop, x, empty_pool)
+seed               the one seed of all randomness (default 0)
+steps              cycles to run (default 10000)
+environment        "multiplexer6" (default) or "multiplexer11"
+rules              a list of rule strings, or one string of whitespace-separated
+                   rules; absent: ``n_rules`` random rules
+window             moving-window length of the performance report (default 50)
+=================  ==========================================================
+
+An unknown key is an error that suggests the nearest known key.
+"""
+
+from __future__ import annotations
+
+import csv
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .classifier_system import ClassifierSystem
+from .errors import ParameterError, check_choice, suggestion
+from .multiplexer import Multiplexer
+from .params import PARAM_NAMES, Params
+from .performance import WINDOW, moving_window, proportion_correct
+
+ENVIRONMENTS = {"multiplexer6": 2, "multiplexer11": 3}
+RUN_KEYS = ("seed", "steps", "environment", "rules", "window")
+KEYS = PARAM_NAMES + RUN_KEYS
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A validated experiment: the classifier-system parameters plus the run keys."""
+
+    params: Params = Params()
+    seed: int = 0
+    steps: int = 10000
+    environment: str = "multiplexer6"
+    rules: tuple[str, ...] | None = None
+    window: int = WINDOW
+
+    def to_dict(self) -> dict:
+        d = self.params.to_dict()
+        d.update({k: getattr(self, k) for k in RUN_KEYS})
+        d["rules"] = list(self.rules) if self.rules is not None else None
+        return d
+
+
+def _int_key(name: str, value, lo: int) -> int:
+    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
+        raise ParameterError(name, value, f"must be an integer >= {lo}")
+    return value
+
+
+def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
+    """Validate a flat dict of keys (see the module docstring) into an Experiment."""
+    for key in data:
+        if key not in KEYS:
+            raise ParameterError(f"{source}: key {key!r}", data[key],
+                                 "unknown key" + (suggestion(key, KEYS) or
+                                                  f"; known keys: {', '.join(KEYS)}"))
+    params = Params(**{k: v for k, v in data.items() if k in PARAM_NAMES})
+    env = data.get("environment", "multiplexer6")
+    check_choice("environment", env, list(ENVIRONMENTS))
+    rules = data.get("rules")
+    if isinstance(rules, str):
+        rules = tuple(rules.split())
+    elif rules is not None:
+        if not isinstance(rules, list) or not all(isinstance(r, str) for r in rules):
+            raise ParameterError("rules", rules, "must be a list of rule strings or one string")
+        rules = tuple(rules)
+    return Experiment(params, _int_key("seed", data.get("seed", 0), 0),
+                      _int_key("steps", data.get("steps", 10000), 1), env, rules,
+                      _int_key("window", data.get("window", WINDOW), 1))
+
+
+def load_experiment(path: str | Path, overrides: dict | None = None) -> Experiment:
+    """Read a TOML experiment; ``overrides`` (e.g. from ``--set``) win."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError("FILE", str(path), f"is not valid TOML ({err})") from None
+    data.update(overrides or {})
+    return experiment_from_dict(data, source=path.name)
+
+
+def build(exp: Experiment) -> tuple[ClassifierSystem, Multiplexer]:
+    """The classifier system and its environment, both seeded from ``exp.seed``."""
+    bits = ENVIRONMENTS[exp.environment]
+    length = 2 ** bits + bits
+    cs = ClassifierSystem(exp.params, rules=exp.rules, seed=exp.seed,
+                          condition_lengths=[length], action_length=1)
+    if cs.message_length != length:
+        raise ParameterError("rules", f"conditions of length {cs.message_length}",
+                             f"{exp.environment} needs conditions of length {length}")
+    return cs, Multiplexer(cs.rngs["environment"], bits)
+
+
+@dataclass(frozen=True)
+class Result:
+    """What a run produced: the move flags and the two performance curves."""
+
+    experiment: Experiment
+    correct: np.ndarray
+    proportion: np.ndarray
+    window: np.ndarray
+    system: ClassifierSystem
+
+    def summary(self) -> dict:
+        """JSON-able summary; ``proportion_correct`` is eq. (1) at the end."""
+        strongest = np.argsort(-self.system.store.strength, kind="stable")[:10]
+        return {
+            "proportion_correct": float(self.proportion[-1]),
+            "moving_window": float(self.window[-1]),
+            "window": self.experiment.window,
+            "steps": int(len(self.correct)),
+            "seed": self.experiment.seed,
+            "approach": self.experiment.params.approach,
+            "environment": self.experiment.environment,
+            "strongest_rules": [
+                {"rule": self.system.store.rule_text(int(i)),
+                 "strength": float(self.system.store.strength[i])} for i in strongest],
+        }
+
+    def write_csv(self, directory: str | Path) -> Path:
+        """Write ``performance.csv`` (cycle, correct, eq. (1), moving window)."""
+        directory = Path(directory)
+        directory.mkdir(parents=True, exist_ok=True)
+        path = directory / "performance.csv"
+        with path.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["cycle", "correct", "proportion_correct", "moving_window"])
+            for t, (c, p, m) in enumerate(zip(self.correct, self.proportion, self.window,
+                                              strict=True), start=1):
+                w.writerow([t, int(c), f"{p:.6f}", f"{m:.6f}"])
+        return path
+
+
+def run_experiment(exp: Experiment) -> Result:
+    """Run ``exp.steps`` cycles and compute eq. (1) and the moving window."""
+    cs, env = build(exp)
+    correct = cs.run(env, exp.steps)
+    return Result(exp, correct, proportion_correct(correct),
+                  moving_window(correct, exp.window), cs)
+
+
+def replace(exp: Experiment, **changes) -> Experiment:
+    """A copy with run keys and/or parameters changed (validated again)."""
+    return experiment_from_dict({**exp.to_dict(), **changes})
+
+
+__all__ = ["Experiment", "KEYS", "Result", "build", "experiment_from_dict",
+           "load_experiment", "replace", "run_experiment"]

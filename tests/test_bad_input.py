@@ -1,0 +1,89 @@
+import subprocess
+import sys
+
+import pytest
+
+from dhlcs_edu.cli import main
+from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.experiment import experiment_from_dict
+from dhlcs_edu.params import Params
+
+
+@pytest.mark.parametrize("changes, name, allowed", [
+    ({"p_mutation": 1.5}, "p_mutation", "[0, 1]"),
+    ({"p_select": -0.1}, "p_select", "[0, 1]"),
+    ({"p_hash": 2}, "p_hash", "[0, 1]"),
+    ({"tax_bid": -0.01}, "tax_bid", "[0, 1]"),
+    ({"tax_life": -1}, "tax_life", "[0, 1]"),
+    ({"c_bid": 0}, "c_bid", "(0, 1]"),
+    ({"c_bid": 1.5}, "c_bid", "(0, 1]"),
+    ({"n_rules": 0}, "n_rules", ">= 1"),
+    ({"approach": "F"}, "approach", "baseline"),
+    ({"tax_scheme": "golberg"}, "tax_scheme", "did you mean 'goldberg'"),
+    ({"ga_period": -5}, "ga_period", ">= 0"),
+])
+def test_bad_parameters_name_parameter_value_and_range(changes, name, allowed):
+    with pytest.raises(ParameterError) as err:
+        Params(**changes)
+    message = str(err.value)
+    assert message.startswith(f"{name} = {next(iter(changes.values()))!r}")
+    assert allowed in message
+
+
+def test_unknown_config_key_suggests_nearest():
+    with pytest.raises(ValueError, match="did you mean 'tax_life'"):
+        experiment_from_dict({"tax_lfe": 0.1})
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", *args], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+PERFECT = "experiments/goldberg_perfect.toml"
+
+
+@pytest.mark.parametrize("args, fragment", [
+    ([PERFECT, "--set", "c_bud=0.3"], "did you mean 'c_bid'"),
+    ([PERFECT, "--set", "p_crossover=7"], "p_crossover = 7"),
+    ([PERFECT, "--set", 'rules=["###00x:0"]'], "column 6"),
+    ([PERFECT, "--steps", "0"], "steps = 0"),
+    ([PERFECT, "--seed", "x"], "--seed"),
+    (["missing.toml"], "cannot be read"),
+])
+def test_cli_bad_input_is_one_line_and_status_2(args, fragment):
+    out = run_cli("run", *args)
+    assert out.returncode == 2
+    assert out.stdout == ""
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("dhlcs: error:")
+    assert fragment in lines[0]
+    assert "Traceback" not in out.stderr
+
+
+def test_cli_json_and_csv(tmp_path, capsys):
+    import json
+    assert main(["run", PERFECT, "--steps", "300", "--seed", "4", "--json",
+                 "--out", str(tmp_path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] == 300 and data["seed"] == 4
+    assert 0.9 < data["proportion_correct"] <= 1
+    rows = (tmp_path / "performance.csv").read_text().splitlines()
+    assert rows[0] == "cycle,correct,proportion_correct,moving_window"
+    assert len(rows) == 301
+    assert float(rows[-1].split(",")[2]) == pytest.approx(data["proportion_correct"], abs=1e-6)
+
+
+def test_cli_summary_is_reproducible(capsys):
+    main(["run", PERFECT, "--steps", "500", "--set", "approach=C"])
+    first = capsys.readouterr().out
+    main(["run", PERFECT, "--steps", "500", "--set", "approach=C"])
+    assert capsys.readouterr().out == first
+    assert "approach C" in first and "eq. 1" in first
+
+
+def test_bad_toml_file(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("c_bid = = 3")
+    out = run_cli("run", str(bad))
+    assert out.returncode == 2 and "not valid TOML" in out.stderr
