@@ -1,0 +1,131 @@
+"""The robot experiment as data: the paper's section VII in one TOML file.
+
+Schema (flat keys; every key optional):
+
+=================  ==========================================================
+key                meaning
+=================  ==========================================================
+environment        must be "robot" (this is how ``dhlcs run`` tells the kinds)
+wiring             "hierarchical" (default, the paper's), "flat" or "monolithic"
+layout             "default" or a path to a layout TOML (relative to the file)
+variants           approaches to compare (default: baseline, A–E, and the
+                   "-intended" readings)
+seeds              number of seeds (seeds 0..n-1) or a list of seeds (default 10)
+steps              controller steps per run (default 10,000)
+window             moving-window length (default 50)
+workers            worker processes for the local executor (default: all cores)
+c_bid ...          every field of :class:`~dhlcs_edu.params.Params`, applied to
+                   all five LCSs (``approach`` is set per variant)
+=================  ==========================================================
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .approaches import APPROACHES, INTENDED, PRINTED
+from .errors import ParameterError, check_choice, suggestion
+from .hierarchy import WIRINGS, Controller
+from .params import PARAM_NAMES, Params
+from .performance import WINDOW
+from .world import Layout, load_layout
+
+ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
+              "workers")
+KEYS = ROBOT_KEYS + PARAM_NAMES
+DEFAULT_VARIANTS = PRINTED + INTENDED
+
+
+@dataclass(frozen=True)
+class RobotExperiment:
+    """A validated robot experiment."""
+
+    params: Params = Params()
+    wiring: str = "hierarchical"
+    layout: str = "default"
+    variants: tuple[str, ...] = DEFAULT_VARIANTS
+    seeds: tuple[int, ...] = tuple(range(10))
+    steps: int = 10000
+    window: int = WINDOW
+    workers: int | None = None
+    base_dir: str = "."
+
+    def load_layout(self) -> Layout:
+        if self.layout == "default":
+            return load_layout()
+        path = Path(self.layout)
+        return load_layout(path if path.is_absolute() else Path(self.base_dir) / path)
+
+    def controller(self, approach: str | None = None, seed: int | None = None) -> Controller:
+        """The controller of one run (``approach`` defaults to the first variant)."""
+        params = self.params.replace(approach=approach or self.variants[0])
+        return Controller(params, self.wiring, self.seeds[0] if seed is None else seed,
+                          self.load_layout())
+
+
+def _positive_int(name, value, lo=1):
+    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
+        raise ParameterError(name, value, f"must be an integer >= {lo}")
+    return value
+
+
+def robot_experiment_from_dict(data: dict, source: str = "experiment",
+                               base_dir: str = ".") -> RobotExperiment:
+    """Validate flat keys into a :class:`RobotExperiment`."""
+    for key in data:
+        if key not in KEYS:
+            raise ParameterError(f"{source}: key {key!r}", data[key],
+                                 "unknown key" + (suggestion(key, KEYS) or
+                                                  f"; known keys: {', '.join(KEYS)}"))
+    if data.get("environment", "robot") != "robot":
+        raise ParameterError("environment", data["environment"], "must be 'robot' here")
+    wiring = data.get("wiring", "hierarchical")
+    check_choice("wiring", wiring, list(WIRINGS))
+    variants = data.get("variants", list(DEFAULT_VARIANTS))
+    if isinstance(variants, str):
+        variants = [variants]
+    if not variants:
+        raise ParameterError("variants", variants, "name at least one approach")
+    for v in variants:
+        check_choice("variants", v, list(APPROACHES))
+    seeds = data.get("seeds", 10)
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        seeds = list(range(_positive_int("seeds", seeds)))
+    if not isinstance(seeds, list) or not seeds or not all(
+            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds):
+        raise ParameterError("seeds", seeds, "a count >= 1 or a list of integers >= 0")
+    workers = data.get("workers")
+    if workers is not None:
+        _positive_int("workers", workers)
+    params = Params(**{k: v for k, v in data.items() if k in PARAM_NAMES})
+    layout = data.get("layout", "default")
+    if not isinstance(layout, str):
+        raise ParameterError("layout", layout, "'default' or a path to a layout TOML")
+    exp = RobotExperiment(params, wiring, layout, tuple(variants), tuple(seeds),
+                          _positive_int("steps", data.get("steps", 10000)),
+                          _positive_int("window", data.get("window", WINDOW)), workers,
+                          base_dir)
+    exp.load_layout()  # a bad layout is reported now, not inside a worker
+    return exp
+
+
+def read_toml(path: str | Path) -> dict:
+    """A TOML file as a dict; unreadable or invalid files raise ParameterError."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError("FILE", str(path), f"is not valid TOML ({err})") from None
+
+
+def load_robot_experiment(path: str | Path, overrides: dict | None = None) -> RobotExperiment:
+    """Read a robot experiment TOML; ``overrides`` win."""
+    data = read_toml(path)
+    data.update(overrides or {})
+    return robot_experiment_from_dict(data, Path(path).name, str(Path(path).parent))

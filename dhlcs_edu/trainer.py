@@ -1,0 +1,82 @@
+"""The trainer: Dorigo & Colombetti's "reinforcement program".
+
+The paper says performance is the proportion of "correct moves" but never
+defines one. **This module is our reconstruction** (labelled as such in the
+course notes), after Dorigo & Colombetti's robot shaping, where a separate
+program watches the robot and rewards each classifier system:
+
+* The correct final move is the move of the highest-priority active
+  behaviour: **escaping** (the emergency is heard: head for the lair), then
+  **avoiding** (an obstacle is too close: head directly away from it), then
+  **chasing/approaching** (always active: toward the object if visible, else
+  toward the goal).
+* Each LCS is rewarded when its own output is right for its own role. A basic
+  behaviour's output is (heading, active): when its behaviour applies, both
+  must be right; when it does not, only ``active = 0`` is checked. A
+  coordinator is right when it passes through, unchanged, the input of the
+  behaviour that should be in control.
+
+Outputs are 4 bits: a 3-bit heading octant then an ``active``/``move`` bit.
+A target is a pair ``(value, care)``: an output is right when
+``(output ^ value) & care == 0``.
+"""
+
+from __future__ import annotations
+
+from .sensors import target_octant
+from .world import Percept
+
+PRIORITY = ("escape", "avoid", "chase")
+"""Behaviours from the highest priority down; "chase" covers chasing and approaching."""
+ALL = 0b1111
+ACTIVE_ONLY = 0b0001
+
+
+def is_active(behaviour: str, p: Percept) -> bool:
+    """Does the behaviour apply in this situation?"""
+    if behaviour == "escape":
+        return p.emergency
+    if behaviour == "avoid":
+        return p.too_close
+    return True
+
+
+def heading(behaviour: str, p: Percept) -> int:
+    """The heading the behaviour asks for."""
+    if behaviour == "escape":
+        return p.lair_octant
+    if behaviour == "avoid":
+        return (p.nearest_obstacle_octant + 4) % 8
+    return target_octant(p)
+
+
+def in_control(behaviours, p: Percept) -> str:
+    """The highest-priority active behaviour among ``behaviours``."""
+    for b in PRIORITY:
+        if b in behaviours and is_active(b, p):
+            return b
+    return "chase"
+
+
+def move_code(octant: int, active: bool = True) -> int:
+    """A 4-bit output: heading octant then the active bit."""
+    return (octant << 1) | int(active)
+
+
+def correct_move(p: Percept) -> tuple[int, str]:
+    """The correct final move as a 4-bit code (heading, move = 1), and its behaviour."""
+    b = in_control(PRIORITY, p)
+    return move_code(heading(b, p)), b
+
+
+def behaviour_target(behaviour: str, p: Percept) -> tuple[int, int]:
+    """Target of a basic-behaviour LCS: (heading, 1) when active, else only active = 0."""
+    if is_active(behaviour, p):
+        return move_code(heading(behaviour, p)), ALL
+    return 0, ACTIVE_ONLY
+
+
+def is_right(output: int | None, target: tuple[int, int]) -> bool:
+    """``output`` (None = no winner) matches ``target`` on its cared-for bits."""
+    value, care = target
+    return output is not None and (output ^ value) & care == 0
