@@ -31,13 +31,16 @@ def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float) -> n
     return bid if noise is None or sigma == 0 else bid + sigma * noise
 
 
-def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float) -> int:
+def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
+                  pool: np.ndarray | None = None) -> int:
     """Index of the highest effective bid in the pool, or -1 for an empty pool.
 
     Ties are broken by the seeded uniform ``u`` in [0, 1): of the k tied
-    classifiers (in store order) the ``floor(u·k)``-th wins.
+    classifiers (in store order) the ``floor(u·k)``-th wins. ``pool`` may give
+    the indices of ``admitted`` when they are already known.
     """
-    pool = admitted.nonzero()[0]
+    if pool is None:
+        pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
     pool_bids = ebid[pool]

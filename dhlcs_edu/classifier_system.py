@@ -174,6 +174,8 @@ class ClassifierSystem:
     def encode(self, messages: int | str | Sequence[str]) -> int:
         """Detector message(s) -> one integer; checks the length."""
         length = self.message_length
+        if type(messages) is int and messages >= 0 and messages >> length == 0:
+            return messages  # the fast path: an integer of the right size
         if isinstance(messages, int | np.integer) and not isinstance(messages, bool):
             if not 0 <= messages < 2 ** length:
                 raise ParameterError("message", int(messages),
@@ -207,18 +209,32 @@ class ClassifierSystem:
         return self.eligible
 
     def match(self) -> np.ndarray:
-        """Step 3: compare the message list with all conditions."""
+        """Step 3: compare the message list with all conditions.
+
+        Everything that depends only on the message and the rules (the match
+        mask, the admitted pool, the tax rates before the winner is known) is
+        cached per message until the GA changes the rules.
+        """
         hit = self._cache.get(self.message)
         if hit is None:
-            matched = match(self.store.care, self.store.value, self.message)
-            admitted = matched & self.eligible
-            if self.params.empty_pool == "all_matched" and not admitted.any():
-                admitted = matched
-            hit = (matched, admitted)
+            hit = self._analyse(self.message)
             if len(self._cache) < _CACHE_LIMIT:
                 self._cache[self.message] = hit
-        self.matched, self._admitted_for_message = hit
+        self.matched, self._admitted_for_message, self._pool, self._rates = hit
         return self.matched
+
+    def _analyse(self, message: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        p = self.params
+        matched = match(self.store.care, self.store.value, message)
+        admitted = matched & self.eligible
+        if p.empty_pool == "all_matched" and not admitted.any():
+            admitted = matched
+        if p.tax_scheme == "paper":
+            no_winner = np.zeros_like(matched)
+            rates = taxes.paper_rates(matched, admitted, no_winner, p.tax_bid, p.tax_life)
+        else:
+            rates = taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
+        return matched, admitted, admitted.nonzero()[0], rates
 
     def admit(self) -> np.ndarray:
         """Step 4: only matching classifiers passing the approach enter the matching
@@ -232,20 +248,19 @@ class ClassifierSystem:
         self.bids = auction.bids(self._coef, self.store.strength)
         noise = self.noise.next() if p.bid_noise > 0 else None
         self.ebids = auction.effective_bids(self.bids, noise, p.bid_noise)
-        self.winner = auction.select_winner(self.ebids, self.admitted, float(self.tie.next()))
+        self.winner = auction.select_winner(self.ebids, self.admitted, float(self.tie.next()),
+                                            pool=self._pool)
         return self.winner
 
     def collect_taxes(self) -> np.ndarray:
-        """Step 6: Tax_bid and Tax_life under ``tax_scheme``; returns the tax per rule."""
-        p = self.params
-        if p.tax_scheme == "paper":
-            winner_mask = np.zeros(self.store.n, dtype=bool)
-            if self.winner >= 0:
-                winner_mask[self.winner] = True
-            rates = taxes.paper_rates(self.matched, self.admitted, winner_mask,
-                                      p.tax_bid, p.tax_life)
-        else:
-            rates = taxes.goldberg_rates(self.matched, p.tax_bid, p.tax_life)
+        """Step 6: Tax_bid and Tax_life under ``tax_scheme``; returns the tax per rule.
+
+        Under the paper's scheme the winner is exempt from Tax_bid.
+        """
+        rates = self._rates
+        if self.params.tax_scheme == "paper" and self.winner >= 0:
+            rates = rates.copy()
+            rates[self.winner] = 0.0
         self.taxes = taxes.collect(self.store.strength, rates)
         return self.taxes
 

@@ -48,7 +48,15 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="override any key of the file (repeatable)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
-    run.add_argument("--out", metavar="DIR", help="write performance.csv to DIR")
+    run.add_argument("--out", metavar="DIR",
+                     help="write performance.csv to DIR (robot experiments: also the PNG "
+                          "and the summary; default out/<file name>)")
+    run.add_argument("--executor", choices=("process", "dask"), default="process",
+                     help="robot experiments: local processes (default) or dask.distributed")
+    run.add_argument("--dask-address", metavar="ADDR",
+                     help="scheduler address for --executor dask (default: a LocalCluster)")
+    run.add_argument("--workers", type=int, help="robot experiments: worker processes")
+    run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     return parser
 
 
@@ -68,8 +76,11 @@ def _summary_text(s: dict, out: str | None) -> str:
 
 def cmd_run(args) -> int:
     from .experiment import load_experiment, run_experiment
+    from .robot import read_toml
 
     overrides = dict(parse_assignment(a) for a in args.set)
+    if read_toml(args.file).get("environment") == "robot":
+        return cmd_robot(args, overrides)
     if args.seed is not None:
         overrides["seed"] = args.seed
     if args.steps is not None:
@@ -83,6 +94,54 @@ def cmd_run(args) -> int:
         print(json.dumps(summary))
     else:
         print(_summary_text(summary, out))
+    return 0
+
+
+def _dask_executor(address: str | None):
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise ParameterError("--executor", "dask", "needs the optional extra: "
+                             "uv sync --extra dask (or pip install 'dhlcs-edu[dask]')") from None
+    client = Client(address) if address else Client(LocalCluster(processes=True))
+    return client, client.get_executor()
+
+
+def cmd_robot(args, overrides: dict) -> int:
+    """``dhlcs run`` on a robot experiment: every variant and seed, then the outputs."""
+    from pathlib import Path
+
+    from .compare import compare, summary_markdown, write_outputs
+    from .robot import load_robot_experiment
+
+    if args.seed is not None:
+        overrides["seeds"] = [args.seed]
+    if args.steps is not None:
+        overrides["steps"] = args.steps
+    if args.workers is not None:
+        overrides["workers"] = args.workers
+    exp = load_robot_experiment(args.file, overrides)
+    out = Path(args.out or Path("out") / Path(args.file).stem)
+    client = None
+    executor = None
+    if args.executor == "dask":
+        client, executor = _dask_executor(args.dask_address)
+    try:
+        comparison = compare(exp, executor, progress=not args.no_progress and not args.json)
+    finally:
+        if client is not None:
+            client.close()
+    paths = write_outputs(comparison, out)
+    rows = comparison.summary()
+    if args.json:
+        print(json.dumps({"steps": exp.steps, "seeds": list(exp.seeds), "wiring": exp.wiring,
+                          "variants": rows, "files": {k: str(v) for k, v in paths.items()},
+                          "proportion_correct": {r["variant"]: r["mean"] for r in rows}}))
+    else:
+        print(f"{exp.wiring} controller, {len(exp.seeds)} seeds x {exp.steps} steps, "
+              f"{len(exp.variants)} variants")
+        print(summary_markdown(rows))
+        print(f"wrote {', '.join(str(p) for p in paths.values())}")
     return 0
 
 

@@ -164,17 +164,22 @@ class Controller:
         self.systems: dict[str, ClassifierSystem] = {}
         self._plans = []
         for node, node_seed in zip(wiring.nodes, seeds[1:], strict=True):
-            plan = [(spec, *_env_slice(spec, self.message_bits)) if spec.startswith("env:")
-                    else (spec, None, None) for spec in node.inputs]
-            lengths = [end - start if start is not None else OUTPUT_BITS
-                       for _, start, end in plan]
-            self.systems[node.name] = ClassifierSystem(
-                self.params, seed=int(node_seed), condition_lengths=lengths,
-                action_length=OUTPUT_BITS)
-            self._plans.append((node, plan, lengths))
+            plan = [self._input_plan(spec) for spec in node.inputs]
+            lengths = [width for _, _, width in plan]
+            cs = ClassifierSystem(self.params, seed=int(node_seed), condition_lengths=lengths,
+                                  action_length=OUTPUT_BITS)
+            self.systems[node.name] = cs
+            self._plans.append((node, cs, plan, lengths))
         self._behaviours = self._subtree_behaviours()
         self.performance = Performance()
         self.cycle = 0
+
+    def _input_plan(self, spec: str) -> tuple[str | None, int, int]:
+        """(source node or None for the message, shift, width) of one input."""
+        if spec.startswith("env:"):
+            start, end = _env_slice(spec, self.message_bits)
+            return None, self.message_bits - end, end - start
+        return spec, 0, OUTPUT_BITS
 
     def _subtree_behaviours(self) -> dict[str, frozenset[str]]:
         out: dict[str, frozenset[str]] = {}
@@ -206,38 +211,41 @@ class Controller:
         message = encode(percept, self.encoding)
         outputs: dict[str, int | None] = {}
         inputs: dict[str, list[int]] = {}
-        for node, plan, lengths in self._plans:
-            values = [outputs[spec] or 0 if start is None else
-                      (message >> (self.message_bits - end)) & ((1 << (end - start)) - 1)
-                      for spec, start, end in plan]
-            joined = 0
-            for value, n in zip(values, lengths, strict=True):
-                joined = (joined << n) | value
+        for node, cs, plan, _ in self._plans:
+            values, joined = [], 0
+            for source, shift, width in plan:
+                value = ((message >> shift) & ((1 << width) - 1) if source is None
+                         else outputs[source] or 0)
+                values.append(value)
+                joined = (joined << width) | value
             inputs[node.name] = values
-            cs = self.systems[node.name]
             cs.record = record
             outputs[node.name] = cs.decide(joined)
         final = outputs[self.wiring.top.name]
         action = None if final is None else (final >> 1, bool(final & 1))
-        self.world.step(*action) if action else self.world.step(None, False)
+        if action is None:
+            self.world.step(None, False)
+        else:
+            self.world.step(*action)
         move, behaviour = trainer.correct_move(percept)
         correct = trainer.is_right(final, (move, trainer.ALL))
         self.performance.record(correct)
+        self.last_correct = correct
         node_correct, traces = {}, {}
-        for node, _, _ in self._plans:
+        for node, cs, _, _ in self._plans:
             ok = trainer.is_right(outputs[node.name],
                                   self.target(node, percept, inputs[node.name]))
             node_correct[node.name] = ok
-            traces[node.name] = self.systems[node.name].finish(ok)
+            traces[node.name] = cs.finish(ok)
         self.cycle += 1
         if not record:
             return None
         return StepRecord(
             cycle=self.cycle, percept=percept,
             message=bits_to_str(message, self.message_bits),
-            inputs={name: tuple(bits_to_str(v, n) for v, n in zip(
-                inputs[name], lengths, strict=True)) for (node, _, lengths), name in
-                zip(self._plans, inputs, strict=True)},
+            inputs={node.name: tuple(bits_to_str(v, n) for v, n in zip(
+                inputs[node.name], lengths, strict=True))
+                for node, _, _, lengths in self._plans},
             outputs={k: None if v is None else bits_to_str(v, OUTPUT_BITS)
                      for k, v in outputs.items()},
             action=action, correct_move=move, behaviour=behaviour, correct=correct,
@@ -250,10 +258,11 @@ class Controller:
         ``"final"`` for the robot's moves and one array per LCS."""
         flags = {"final": np.zeros(steps, dtype=bool)}
         flags.update({name: np.zeros(steps, dtype=bool) for name in self.systems})
+        final = flags["final"]
+        per_node = [(flags[name], cs) for name, cs in self.systems.items()]
         for t in range(steps):
-            before = self.performance.correct
             self.step(record=False)
-            flags["final"][t] = self.performance.correct > before
-            for name, cs in self.systems.items():
-                flags[name][t] = cs.correct
+            final[t] = self.last_correct
+            for array, cs in per_node:
+                array[t] = cs.correct
         return flags

@@ -37,12 +37,27 @@ ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "
 KEYS = ROBOT_KEYS + PARAM_NAMES
 DEFAULT_VARIANTS = PRINTED + INTENDED
 
+ROBOT_PARAMS = Params(bucket_brigade=False, punishment=5.0, ga_period=5000)
+"""Defaults for the robot's five LCSs: the paper's values (164 rules, strength 50,
+C_bid 0.45, GA 0.5 / 0.5 / 0.008) plus three choices of ours, none given by the paper:
+
+* ``bucket_brigade = False``: an LCS's output is not its own next input, so there is
+  no chain of messages to pass credit along; and with it on, a rule that wins
+  consecutive cycles pays its bid to itself. Under the paper's taxes (the winner is
+  exempt from Tax_bid) such a rule then loses nothing when it is wrong and can never
+  be displaced (see course_notes). Set it to true to see this happen.
+* ``punishment = 5.0``: the paper mentions "penalties"; a small one (a fifth of the
+  reward) speeds up the removal of wrong winners without driving every rule to 0.
+* ``ga_period = 5000``: each GA event replaces half of the store (p_select 0.5), so it
+  runs twice in a 10,000-cycle run; more often, the store collapses into clones.
+"""
+
 
 @dataclass(frozen=True)
 class RobotExperiment:
     """A validated robot experiment."""
 
-    params: Params = Params()
+    params: Params = ROBOT_PARAMS
     wiring: str = "hierarchical"
     layout: str = "default"
     variants: tuple[str, ...] = DEFAULT_VARIANTS
@@ -99,7 +114,7 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     workers = data.get("workers")
     if workers is not None:
         _positive_int("workers", workers)
-    params = Params(**{k: v for k, v in data.items() if k in PARAM_NAMES})
+    params = ROBOT_PARAMS.replace(**{k: v for k, v in data.items() if k in PARAM_NAMES})
     layout = data.get("layout", "default")
     if not isinstance(layout, str):
         raise ParameterError("layout", layout, "'default' or a path to a layout TOML")
