@@ -67,10 +67,48 @@ def engine_rows(steps: int, batch_steps: int) -> list[tuple[str, float, str, str
     return [(label, v, unit, target, v / naive) for label, v, unit, target in rows]
 
 
+def bench_controller(steps: int, record: bool) -> float:
+    """Full steps/s (world + five LCSs + trainer) in one process."""
+    from .robot import RobotExperiment
+
+    controller = RobotExperiment().controller("baseline", 0)
+    if not record:
+        return steps / _timed(lambda: controller.run(steps))
+    return steps / _timed(lambda: [controller.step() for _ in range(steps)])
+
+
+def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float, float, int]:
+    """Wall time of the default paper experiment on this machine's cores, its
+    peak memory (the largest of this process and its worker processes), and runs."""
+    import resource
+
+    from .compare import compare
+    from .robot import load_robot_experiment
+
+    exp = load_robot_experiment(path)
+    seconds = _timed(lambda: compare(exp, progress=False))
+    peak_kib = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+                   resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+    return seconds, peak_kib / 1024, len(exp.variants) * len(exp.seeds)
+
+
+def robot_rows(steps: int) -> list[tuple]:
+    rows = [("full step (world + 5 LCSs), no records", bench_controller(steps, False),
+             "steps/s", ">= 10,000"),
+            ("full step (world + 5 LCSs), StepRecord each", bench_controller(steps // 2, True),
+             "steps/s", "")]
+    seconds, peak_mib, runs = bench_paper_experiment()
+    rows += [(f"paper experiment ({runs} runs x 10,000 steps)", seconds, "s wall", "<= 60"),
+             ("paper experiment peak memory (largest process)", peak_mib, "MiB", "<= 1,024")]
+    return rows
+
+
 def print_table(rows) -> None:
-    print(f"{'benchmark':<46} {'speed':>12} {'unit':<13} {'x naive':>8}  target")
-    for label, value, unit, target, ratio in rows:
-        print(f"{label:<46} {value:12,.0f} {unit:<13} {ratio:8.1f}  {target}")
+    print(f"{'benchmark':<48} {'value':>12} {'unit':<13} {'x naive':>8}  target")
+    for label, value, unit, target, *ratio in rows:
+        r = f"{ratio[0]:8.1f}" if ratio else " " * 8
+        number = f"{value:12,.1f}" if unit.startswith("s ") else f"{value:12,.0f}"
+        print(f"{label:<48} {number} {unit:<13} {r}  {target}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -79,12 +117,19 @@ def main(argv: list[str] | None = None) -> int:
                         help="cycles per run (default 45,000, Goldberg's Fig. 6.22)")
     parser.add_argument("--batch-steps", type=int, default=None,
                         help="cycles per run in batched mode (default: --steps)")
+    parser.add_argument("--skip-robot", action="store_true",
+                        help="only the classifier-system benchmarks")
     args = parser.parse_args(argv)
     print(f"dhlcs-edu benchmark on {platform.machine()}, Python {platform.python_version()}, "
           f"numpy {np.__version__}")
     print("workload: 6-multiplexer, 100 random rules, GA every 5,000 cycles, "
           f"{args.steps:,} cycles")
     print_table(engine_rows(args.steps, args.batch_steps or args.steps))
+    if not args.skip_robot:
+        print()
+        print("robot: the paper's hierarchical controller on the default layout "
+              "(experiments/paper.toml)")
+        print_table(robot_rows(10000))
     return 0
 
 

@@ -136,29 +136,50 @@ def write_csv(comparison: Comparison, path: Path) -> None:
                                 strict=True))
 
 
+def identical_to(comparison: Comparison) -> dict[str, str]:
+    """Variants whose every run equals an earlier variant's (e.g. E as printed and the
+    baseline), so the plot can say so instead of hiding one curve under another."""
+    same: dict[str, str] = {}
+    variants = comparison.experiment.variants
+    for k, v in enumerate(variants):
+        for u in variants[:k]:
+            if u not in same and np.array_equal(comparison.correct[v], comparison.correct[u]):
+                same[v] = u
+                break
+    return same
+
+
 def write_png(comparison: Comparison, path: Path) -> None:
-    """One curve per variant: mean eq. (1) over seeds and its 95% band."""
+    """Top: mean eq. (1) over seeds with its 95% band, one curve per variant.
+    Bottom: the mean moving-window performance, which shows learning sooner."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     exp = comparison.experiment
-    fig, ax = plt.subplots(figsize=(9, 5.5), dpi=110)
+    same = identical_to(comparison)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 8), dpi=110, sharex=True,
+                                  height_ratios=(3, 2))
     x = np.arange(1, exp.steps + 1)
     for v in exp.variants:
         curves = comparison.curves(v)
         lo, hi = band(curves)
-        style = "--" if v.endswith("-intended") else "-"
-        (line,) = ax.plot(x, curves.mean(axis=0), style, lw=1.5, label=v)
-        ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.15, lw=0)
-    ax.set_xlabel("cycle")
-    ax.set_ylabel("performance = correct moves / total moves  (eq. 1)")
-    ax.set_title(f"{exp.wiring} controller, {len(exp.seeds)} seeds, "
-                 f"mean and {CONFIDENCE:.0%} band")
-    ax.set_ylim(0, 1)
-    ax.grid(alpha=0.3)
-    ax.legend(ncol=3, fontsize=8, loc="upper left")
+        style = (0, (2, 3)) if v in same else ("--" if v.endswith("-intended") else "-")
+        label = f"{v} (identical to {same[v]})" if v in same else v
+        (line,) = ax.plot(x, curves.mean(axis=0), linestyle=style, lw=1.6, label=label)
+        ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.12, lw=0)
+        windows = np.stack([moving_window(c, exp.window) for c in comparison.correct[v]])
+        ax2.plot(x, windows.mean(axis=0), linestyle=style, lw=0.8, color=line.get_color())
+    ax.set_ylabel("eq. (1): correct moves / total moves")
+    ax.set_title(f"{exp.wiring} controller: mean of {len(exp.seeds)} seeds "
+                 f"and {CONFIDENCE:.0%} band")
+    ax2.set_ylabel(f"last {exp.window} moves (mean)")
+    ax2.set_xlabel("cycle")
+    for a in (ax, ax2):
+        a.set_ylim(0, 1)
+        a.grid(alpha=0.3)
+    ax.legend(ncol=2, fontsize=8, loc="upper right")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

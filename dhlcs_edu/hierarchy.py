@@ -150,13 +150,16 @@ class Controller:
 
     def __init__(self, params: Params | None = None, wiring: Wiring | str = "hierarchical",
                  seed: int = 0, layout: Layout | None = None,
-                 encoding=DEFAULT_ENCODING):
+                 encoding=DEFAULT_ENCODING, tolerance: int = trainer.HEADING_TOLERANCE):
         if isinstance(wiring, str):
             check_choice("wiring", wiring, list(WIRINGS))
             wiring = WIRINGS[wiring]
         check_encoding(encoding)
         self.params = params or Params()
+        if not isinstance(tolerance, int) or not 0 <= tolerance <= 4:
+            raise ParameterError("tolerance", tolerance, "octants: an integer in 0..4")
         self.wiring, self.encoding, self.seed = wiring, encoding, seed
+        self.tolerance = tolerance
         self.message_bits = sum(slice_lengths(encoding))
         check_wiring(wiring, self.message_bits)
         seeds = np.random.SeedSequence(seed).generate_state(len(wiring.nodes) + 1)
@@ -228,13 +231,13 @@ class Controller:
         else:
             self.world.step(*action)
         move, behaviour = trainer.correct_move(percept)
-        correct = trainer.is_right(final, (move, trainer.ALL))
+        correct = trainer.is_right(final, (move, trainer.ALL), self.tolerance)
         self.performance.record(correct)
         self.last_correct = correct
         node_correct, traces = {}, {}
         for node, cs, _, _ in self._plans:
             ok = trainer.is_right(outputs[node.name],
-                                  self.target(node, percept, inputs[node.name]))
+                                  self.target(node, percept, inputs[node.name]), self.tolerance)
             node_correct[node.name] = ok
             traces[node.name] = cs.finish(ok)
         self.cycle += 1

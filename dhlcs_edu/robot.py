@@ -14,6 +14,8 @@ seeds              number of seeds (seeds 0..n-1) or a list of seeds (default 10
 steps              controller steps per run (default 10,000)
 window             moving-window length (default 50)
 workers            worker processes for the local executor (default: all cores)
+heading_tolerance  octants a heading may be off and still be "toward" (default 1;
+                   see :mod:`dhlcs_edu.trainer`)
 c_bid ...          every field of :class:`~dhlcs_edu.params.Params`, applied to
                    all five LCSs (``approach`` is set per variant)
 =================  ==========================================================
@@ -30,10 +32,11 @@ from .errors import ParameterError, check_choice, suggestion
 from .hierarchy import WIRINGS, Controller
 from .params import PARAM_NAMES, Params
 from .performance import WINDOW
+from .trainer import HEADING_TOLERANCE
 from .world import Layout, load_layout
 
 ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
-              "workers")
+              "workers", "heading_tolerance")
 KEYS = ROBOT_KEYS + PARAM_NAMES
 DEFAULT_VARIANTS = PRINTED + INTENDED
 
@@ -66,6 +69,7 @@ class RobotExperiment:
     window: int = WINDOW
     workers: int | None = None
     base_dir: str = "."
+    heading_tolerance: int = HEADING_TOLERANCE
 
     def load_layout(self) -> Layout:
         if self.layout == "default":
@@ -77,7 +81,7 @@ class RobotExperiment:
         """The controller of one run (``approach`` defaults to the first variant)."""
         params = self.params.replace(approach=approach or self.variants[0])
         return Controller(params, self.wiring, self.seeds[0] if seed is None else seed,
-                          self.load_layout())
+                          self.load_layout(), tolerance=self.heading_tolerance)
 
 
 def _positive_int(name, value, lo=1):
@@ -121,8 +125,8 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     exp = RobotExperiment(params, wiring, layout, tuple(variants), tuple(seeds),
                           _positive_int("steps", data.get("steps", 10000)),
                           _positive_int("window", data.get("window", WINDOW)), workers,
-                          base_dir)
-    exp.load_layout()  # a bad layout is reported now, not inside a worker
+                          base_dir, data.get("heading_tolerance", HEADING_TOLERANCE))
+    exp.controller()  # bad values (e.g. heading_tolerance) are reported now
     return exp
 
 

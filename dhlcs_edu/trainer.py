@@ -17,8 +17,15 @@ program watches the robot and rewards each classifier system:
   behaviour that should be in control.
 
 Outputs are 4 bits: a 3-bit heading octant then an ``active``/``move`` bit.
-A target is a pair ``(value, care)``: an output is right when
-``(output ^ value) & care == 0``.
+A target is a pair ``(value, care)``: with ``care = ACTIVE_ONLY`` only the
+active bit must agree; with ``care = ALL`` the active bit must agree and the
+heading must lie within ``tolerance`` octants of the target's heading.
+
+``tolerance`` (default :data:`HEADING_TOLERANCE` = 1) is ours: the paper says
+"chasing"/"approaching"/"escaping", i.e. moving *toward* something, and a
+heading within one octant (45°) of the ideal direction brings the robot
+closer, while two octants (90°) off does not. ``tolerance = 0`` demands the
+exact octant.
 """
 
 from __future__ import annotations
@@ -30,6 +37,8 @@ PRIORITY = ("escape", "avoid", "chase")
 """Behaviours from the highest priority down; "chase" covers chasing and approaching."""
 ALL = 0b1111
 ACTIVE_ONLY = 0b0001
+HEADING_TOLERANCE = 1
+"""Octants a heading may be off and still count as "toward" (ours; see above)."""
 
 
 def is_active(behaviour: str, p: Percept) -> bool:
@@ -76,7 +85,17 @@ def behaviour_target(behaviour: str, p: Percept) -> tuple[int, int]:
     return 0, ACTIVE_ONLY
 
 
-def is_right(output: int | None, target: tuple[int, int]) -> bool:
-    """``output`` (None = no winner) matches ``target`` on its cared-for bits."""
+def octant_difference(a: int, b: int) -> int:
+    """Circular distance between two octants, 0..4."""
+    d = (a - b) % 8
+    return min(d, 8 - d)
+
+
+def is_right(output: int | None, target: tuple[int, int],
+             tolerance: int = HEADING_TOLERANCE) -> bool:
+    """``output`` (None = no winner) meets ``target``: the active bit always, and the
+    heading within ``tolerance`` octants when ``care`` covers it."""
     value, care = target
-    return output is not None and (output ^ value) & care == 0
+    if output is None or (output ^ value) & 1:
+        return False
+    return care == ACTIVE_ONLY or octant_difference(output >> 1, value >> 1) <= tolerance

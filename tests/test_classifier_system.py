@@ -198,3 +198,20 @@ def test_batched_run_k_equals_single_run_k(changes):
         assert cs.store.strength.tolist() == batch.systems[k].store.strength.tolist()
         assert cs.store.texts() == batch.systems[k].store.texts()
         assert cs.state_dict() == batch.systems[k].state_dict()
+
+
+def test_bucket_brigade_self_payment_makes_a_wrong_winner_immortal():
+    """Documented finding: with the paper's taxes (the winner is exempt from Tax_bid)
+    and the bucket brigade on, a rule that keeps winning pays its bid to itself and
+    loses nothing even though it is always wrong. Goldberg's taxes wear it down."""
+    paper = ClassifierSystem(Params(ga_period=0), rules=["#:1", "0:0"], seed=0)
+    paper.store.strength[:] = [50.0, 10.0]
+    for _ in range(500):
+        paper.step("0", judge=False)
+    assert paper.store.strength[0] == pytest.approx(50.0 - 22.5)  # only the first bid
+    goldberg = ClassifierSystem(Params(ga_period=0, tax_scheme="goldberg"),
+                                rules=["#:1", "0:0"], seed=0)
+    goldberg.store.strength[:] = [50.0, 10.0]
+    for _ in range(500):
+        goldberg.step("0", judge=False)
+    assert goldberg.store.strength[0] < 5.0

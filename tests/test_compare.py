@@ -1,0 +1,92 @@
+"""The paper's experiment runner: executors, outputs, and the CLI."""
+
+import json
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from dhlcs_edu.cli import main
+from dhlcs_edu.compare import compare, identical_to, mean_ci, write_outputs
+from dhlcs_edu.robot import load_robot_experiment
+
+SMALL = {"seeds": 3, "steps": 400, "variants": ["baseline", "A", "C", "E"]}
+
+
+@pytest.fixture(scope="module")
+def small():
+    exp = load_robot_experiment("experiments/paper.toml", SMALL)
+    return compare(exp, ThreadPoolExecutor(2), progress=False)
+
+
+def test_small_comparison_shapes_and_findings(small):
+    assert set(small.correct) == {"baseline", "A", "C", "E"}
+    assert small.correct["C"].shape == (3, 400)
+    assert identical_to(small) == {"E": "baseline"}  # E as printed is the baseline
+    rows = {r["variant"]: r for r in small.summary()}
+    assert rows["E"]["diff"] == 0.0
+    assert rows["A"]["mean"] < rows["baseline"]["mean"]
+    for r in rows.values():
+        assert r["ci_low"] <= r["mean"] <= r["ci_high"]
+
+
+def test_process_pool_gives_the_same_results(small):
+    exp = load_robot_experiment("experiments/paper.toml", {**SMALL, "workers": 2})
+    again = compare(exp, progress=False)  # the default local process pool
+    for v in small.correct:
+        assert np.array_equal(again.correct[v], small.correct[v])
+
+
+def test_dask_local_cluster_gives_the_same_results(small):
+    distributed = pytest.importorskip("dask.distributed")
+    exp = load_robot_experiment("experiments/paper.toml", {**SMALL, "variants": ["C"]})
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        result = compare(exp, client.get_executor(), progress=False)
+    assert np.array_equal(result.correct["C"], small.correct["C"])
+
+
+def test_outputs(small, tmp_path):
+    paths = write_outputs(small, tmp_path)
+    rows = paths["performance.csv"].read_text().splitlines()
+    assert rows[0] == "variant,seed,cycle,correct,performance,moving_window"
+    assert len(rows) == 1 + 4 * 3 * 400
+    assert paths["performance.png"].read_bytes()[:4] == b"\x89PNG"
+    md = paths["summary.md"].read_text()
+    assert "| baseline |" in md and "| E |" in md
+    assert "variant,seeds,mean" in paths["summary.csv"].read_text()
+
+
+def test_mean_ci():
+    lo, hi = mean_ci(np.array([1.0, 2.0, 3.0]))
+    assert lo == pytest.approx(2 - 4.302653 * (1 / 3 ** 0.5), rel=1e-5)
+    assert hi == pytest.approx(2 + 4.302653 * (1 / 3 ** 0.5), rel=1e-5)
+    assert mean_ci(np.array([0.5])) == (0.5, 0.5)
+
+
+def test_cli_robot_run_json(tmp_path, capsys):
+    assert main(["run", "experiments/paper.toml", "--steps", "200", "--seed", "2",
+                 "--set", 'variants=["baseline","D"]', "--workers", "1", "--json",
+                 "--out", str(tmp_path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] == 200 and data["seeds"] == [2]
+    assert set(data["proportion_correct"]) == {"baseline", "D"}
+    assert (tmp_path / "performance.png").exists()
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--set", "variants=['F']"], "variants"),
+    (["--set", "wiring=round"], "wiring"),
+    (["--set", "layot=x"], "did you mean 'layout'"),
+    (["--executor", "spark"], "--executor"),
+])
+def test_cli_robot_bad_input(args, fragment):
+    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", "run",
+                          "experiments/paper.toml", "--steps", "10", *args],
+                         capture_output=True, text=True)
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and fragment in lines[0] and "Traceback" not in out.stderr

@@ -1,0 +1,172 @@
+"""Sensors, trainer, the five-LCS hierarchy and the robot experiment."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from dhlcs_edu import trainer
+from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.hierarchy import FLAT, MONOLITHIC, Controller, Node, Wiring
+from dhlcs_edu.robot import ROBOT_PARAMS, RobotExperiment, robot_experiment_from_dict
+from dhlcs_edu.sensors import encode, slice_lengths
+from dhlcs_edu.world import Percept
+
+BASE = Percept(object_octant=2, object_distance=30.0, object_visible=True, goal_octant=0,
+               goal_distance=50.0, nearest_obstacle_octant=5, obstacle_distance=10.0,
+               too_close=False, lair_octant=3, lair_distance=40.0, emergency=False)
+
+
+def situation(**changes):
+    return dataclasses.replace(BASE, **changes)
+
+
+def test_default_message_layout():
+    assert slice_lengths() == (4, 4, 4)
+    p = situation(emergency=True, too_close=True)
+    # chase slice: octant 2 + visible; avoid: octant 5 + too close; escape: 3 + emergency
+    assert format(encode(p), "012b") == "0101" + "1011" + "0111"
+    hidden = situation(object_visible=False)
+    assert format(encode(hidden), "012b")[:4] == "0000"  # toward the goal (octant 0)
+
+
+@pytest.mark.parametrize("changes, behaviour, heading", [
+    ({}, "chase", 2),                                          # chasing the visible object
+    ({"object_visible": False}, "chase", 0),                   # approaching the goal
+    ({"too_close": True}, "avoid", 1),                         # away from obstacle octant 5
+    ({"too_close": True, "emergency": True}, "escape", 3),     # escaping beats avoiding
+    ({"emergency": True, "object_visible": False}, "escape", 3),
+])
+def test_trainer_priority(changes, behaviour, heading):
+    move, b = trainer.correct_move(situation(**changes))
+    assert b == behaviour
+    assert move == trainer.move_code(heading)
+
+
+def test_basic_behaviour_targets():
+    p = situation()
+    assert trainer.behaviour_target("avoid", p) == (0, trainer.ACTIVE_ONLY)
+    assert trainer.is_right(0b1110, trainer.behaviour_target("avoid", p))   # inactive: OK
+    assert not trainer.is_right(0b1111, trainer.behaviour_target("avoid", p))
+    escape = trainer.behaviour_target("escape", situation(emergency=True))
+    assert trainer.is_right(trainer.move_code(3), escape, tolerance=0)
+    assert not trainer.is_right(trainer.move_code(4), escape, tolerance=0)
+    assert trainer.is_right(trainer.move_code(4), escape, tolerance=1)
+    assert not trainer.is_right(trainer.move_code(5), escape, tolerance=1)
+    assert not trainer.is_right(None, escape)
+
+
+def test_octant_difference_wraps():
+    assert trainer.octant_difference(0, 7) == 1
+    assert trainer.octant_difference(1, 5) == 4
+    assert trainer.octant_difference(6, 2) == 4
+
+
+def test_coordinator_targets_pass_the_right_input_through():
+    c = Controller(ROBOT_PARAMS, seed=0)
+    c2, c3 = c.wiring.nodes[3], c.wiring.nodes[4]
+    chase_out, avoid_out, escape_out = 0b0101, 0b0011, 0b1110
+    assert c.target(c2, situation(), [chase_out, avoid_out]) == (chase_out, trainer.ALL)
+    assert c.target(c2, situation(too_close=True), [chase_out, avoid_out])[0] == avoid_out
+    assert c.target(c3, situation(too_close=True), [avoid_out, escape_out])[0] == avoid_out
+    assert c.target(c3, situation(emergency=True), [avoid_out, escape_out])[0] == escape_out
+
+
+def test_level_inputs_are_the_concatenated_lower_outputs():
+    c = Controller(ROBOT_PARAMS, seed=4)
+    for _ in range(200):
+        r = c.step()
+        silent = {k: v or "0000" for k, v in r.outputs.items()}
+        assert r.inputs["chase"] == (r.message[0:4],)
+        assert r.inputs["avoid"] == (r.message[4:8],)
+        assert r.inputs["escape"] == (r.message[8:12],)
+        assert r.inputs["coordinator2"] == (silent["chase"], silent["avoid"])
+        assert r.inputs["coordinator3"] == (silent["coordinator2"], silent["escape"])
+        t3 = r.traces["coordinator3"]
+        assert t3.messages == r.inputs["coordinator3"]
+        if r.outputs["coordinator3"] is not None:
+            heading, move = r.action
+            assert format(heading, "03b") + str(int(move)) == r.outputs["coordinator3"]
+
+
+def test_five_lcs_use_the_paper_parameters():
+    c = Controller(ROBOT_PARAMS, seed=0)
+    assert list(c.systems) == ["chase", "avoid", "escape", "coordinator2", "coordinator3"]
+    for name, cs in c.systems.items():
+        assert cs.store.n == 164 and (cs.store.strength == 50).all()
+        assert cs.params.c_bid == 0.45 and cs.params.p_mutation == 0.008
+        assert cs.message_length == (4 if name in ("chase", "avoid", "escape") else 8)
+        assert cs.store.action_length == 4
+
+
+def trajectory(seed, steps=300, record=True, approach="baseline"):
+    c = RobotExperiment().controller(approach, seed)
+    out = []
+    for _ in range(steps):
+        r = c.step(record=record)
+        snap = c.world.snapshot()
+        out.append((snap.robot, snap.object, snap.episode,
+                    r.traces["coordinator3"].to_dict() if r else None))
+    return out
+
+
+def test_same_seed_same_trajectory_and_traces():
+    assert trajectory(5) == trajectory(5)
+    assert [t[:3] for t in trajectory(5)] != [t[:3] for t in trajectory(6)]
+
+
+def test_recording_does_not_change_the_trajectory():
+    assert [t[:3] for t in trajectory(3, record=True)] == \
+        [t[:3] for t in trajectory(3, record=False)]
+
+
+def test_controller_learns_above_chance():
+    """Chance: 3 of 8 headings (tolerance 1) and the move bit -> about 0.19."""
+    c = RobotExperiment().controller("baseline", 1)
+    flags = c.run(6000)
+    assert flags["final"][-2000:].mean() > 0.3
+    assert flags["chase"][-2000:].mean() > 0.9
+
+
+@pytest.mark.parametrize("wiring, names", [(FLAT, 4), (MONOLITHIC, 1)])
+def test_flat_and_monolithic_wirings_run(wiring, names):
+    c = Controller(ROBOT_PARAMS, wiring=wiring, seed=0)
+    assert len(c.systems) == names
+    r = c.step()
+    assert len(r.traces) == names
+    top = c.systems[wiring.top.name]
+    assert top.message_length == 12 and top.store.split == (4, 4, 4)
+
+
+def test_bad_wiring_and_settings_are_rejected():
+    bad = Wiring("bad", (Node("x", "coordinator", ("nope",)),))
+    with pytest.raises(ParameterError, match="nope"):
+        Controller(wiring=bad)
+    with pytest.raises(ParameterError, match="env:0:99"):
+        Controller(wiring=Wiring("bad", (Node("x", "chase", ("env:0:99",)),)))
+    with pytest.raises(ParameterError, match="wiring"):
+        Controller(wiring="pyramid")
+    with pytest.raises(ParameterError, match="tolerance"):
+        Controller(tolerance=7)
+
+
+@pytest.mark.parametrize("data, fragment", [
+    ({"variants": ["baseline", "Z"]}, "variants"),
+    ({"seeds": 0}, "seeds"),
+    ({"wirng": "flat"}, "did you mean 'wiring'"),
+    ({"layout": "missing.toml"}, "missing.toml"),
+    ({"heading_tolerance": -1}, "tolerance"),
+    ({"c_bid": 3}, "c_bid"),
+])
+def test_bad_robot_configs(data, fragment):
+    with pytest.raises((ValueError, OSError), match=fragment):
+        robot_experiment_from_dict({"environment": "robot", **data})
+
+
+def test_robot_defaults_are_documented_choices():
+    exp = robot_experiment_from_dict({"environment": "robot"})
+    assert exp.params == ROBOT_PARAMS
+    assert not exp.params.bucket_brigade and exp.params.punishment == 5.0
+    assert exp.variants[:6] == ("baseline", "A", "B", "C", "D", "E")
+    assert exp.seeds == tuple(range(10)) and exp.steps == 10000
+    assert np.isclose(exp.params.c_bid, 0.45)
