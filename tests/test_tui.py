@@ -1,0 +1,327 @@
+"""dhlcs-tui: keys on a paused app, the world widget, layout at many sizes, the CLI.
+
+Every app test starts paused and drives the app with key presses; nothing waits
+on the clock. The wheel test lives in test_tui_wheel.py.
+"""
+
+from __future__ import annotations
+
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from dhlcs_tui.app import MIN_HEIGHT, MIN_WIDTH, DhlcsApp, main
+from dhlcs_tui.cli import FRAME_HEIGHT, FRAME_WIDTH
+from dhlcs_tui.help_screen import HelpScreen
+from dhlcs_tui.session import SPEEDS, Session
+from dhlcs_tui.widgets import HierarchyPanel, RuleTable, WorldView
+from dhlcs_tui.widgets.rule_table import rule_rows
+from textual.widgets import Input, Static, TextArea
+
+from dhlcs_edu.robot import RobotExperiment
+from dhlcs_edu.world import render_ascii
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(autouse=True)
+def no_cursor_blink(monkeypatch):
+    """Blinking cursors make screenshots depend on timing."""
+    monkeypatch.setattr(Input, "cursor_blink", False)
+    monkeypatch.setattr(TextArea, "cursor_blink", False)
+
+
+def paused_app(approach: str = "baseline", seed: int = 0, **kwargs) -> DhlcsApp:
+    return DhlcsApp(Session(approach=approach, seed=seed), paused=True, **kwargs)
+
+
+# -- layers -----------------------------------------------------------------------
+def test_library_does_not_import_textual():
+    code = ("import sys, dhlcs_edu.hierarchy, dhlcs_edu.robot, dhlcs_edu.world;"
+            "print('textual' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+
+
+# -- keys on a paused app ---------------------------------------------------------
+async def test_step_keys_advance_one_cycle_each():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        assert app.session.cycle == 0
+        await pilot.press("n")
+        assert app.session.cycle == 1
+        await pilot.press("right", "n")
+        assert app.session.cycle == 3
+        assert not app.playing
+
+
+async def test_space_toggles_play_and_the_timer():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("space")
+        assert app.playing and app.timer._active.is_set()
+        await pilot.press("space")
+        assert not app.playing and not app.timer._active.is_set()
+
+
+async def test_speed_keys_walk_the_speed_table_and_stop_at_the_ends():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        assert app.speed == SPEEDS[0]
+        await pilot.press("plus")
+        assert app.speed == SPEEDS[1]
+        await pilot.press(*["plus"] * 10)
+        assert app.speed == SPEEDS[-1]
+        await pilot.press(*["minus"] * 10)
+        assert app.speed == SPEEDS[0]
+
+
+async def test_tick_does_speed_steps():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("plus", "plus")  # 5 steps per tick
+        app.on_tick()
+        await pilot.pause()
+        assert app.session.cycle == SPEEDS[2]
+
+
+async def test_number_keys_select_an_lcs():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("n")
+        for key, name in zip("12345", app.session.node_names, strict=True):
+            await pilot.press(key)
+            assert app.session.node_names[app.selected] == name
+            title = str(app.query_one("#rules-box").border_title)
+            assert name in title
+        assert app.selected == 4
+        assert app.session.cycle == 1  # selecting does not step
+
+
+async def test_a_cycles_the_approach_and_restarts_with_the_same_seed():
+    app = paused_app(seed=7)
+    async with app.run_test() as pilot:
+        await pilot.press("n", "n")
+        await pilot.press("a")
+        assert app.session.approach == "A"
+        assert app.session.cycle == 0 and app.session.seed == 7
+        systems = app.session.controller.systems.values()
+        assert {cs.params.approach for cs in systems} == {"A"}
+
+
+async def test_r_resets_to_cycle_zero_and_the_same_world():
+    app = paused_app(seed=3)
+    async with app.run_test() as pilot:
+        first = app.session.snapshot
+        await pilot.press("n", "n", "n", "r")
+        assert app.session.cycle == 0
+        assert app.session.snapshot == first
+
+
+async def test_q_quits():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("q")
+        assert not app.is_running
+    assert app.return_code == 0
+
+
+async def test_question_mark_opens_help_and_escape_closes_it():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("question_mark")
+        assert isinstance(app.screen, HelpScreen)
+        text = str(app.screen.query_one("#help-text", Static).content)
+        for panel in ("World", "Hierarchy", "Rules", "Performance", "Status"):
+            assert panel in text
+        await pilot.press("n")  # app keys still work under the help? they must not crash
+        await pilot.press("escape")
+        assert not isinstance(app.screen, HelpScreen)
+
+
+async def test_s_saves_an_svg_screenshot(tmp_path):
+    app = paused_app(screenshot_dir=tmp_path)
+    async with app.run_test() as pilot:
+        await pilot.press("n", "s")
+    svgs = list(tmp_path.glob("*.svg"))
+    assert len(svgs) == 1 and "<svg" in svgs[0].read_text()
+
+
+# -- same trajectory as the library ---------------------------------------------
+@pytest.mark.parametrize("approach, seed", [("baseline", 0), ("C", 5), ("E-intended", 2)])
+async def test_app_run_equals_library_run(approach, seed):
+    app = paused_app(approach, seed)
+    async with app.run_test() as pilot:
+        await pilot.press(*["n"] * 7)
+        await pilot.press("plus", "plus")
+        for _ in range(4):
+            app.on_tick()  # 4 ticks of 5 steps
+        await pilot.pause()
+        shown = app.query_one(WorldView).snapshot
+    controller = RobotExperiment().controller(approach, seed)
+    for _ in range(27):
+        record = controller.step()
+    assert app.session.cycle == 27
+    assert shown == record.snapshot
+    assert shown.robot == record.snapshot.robot and shown.object == record.snapshot.object
+    assert app.session.controller.performance.proportion == record.performance
+
+
+# -- the world widget -------------------------------------------------------------
+async def test_world_widget_lines_are_the_library_picture_and_only_changes_repaint():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        world = app.query_one(WorldView)
+        width, height = world.size
+        before = render_ascii(app.session.snapshot, width, height)
+        assert [world.render_line(y).text for y in range(height)] == before
+        await pilot.press("n")
+        after = render_ascii(app.session.snapshot, width, height)
+        assert [world.render_line(y).text for y in range(height)] == after
+        changed = [y for y in range(height) if before[y] != after[y]]
+        assert world.dirty_rows == changed and 0 < len(changed) < height
+        assert world.render_line(height + 3).text == " " * width
+
+
+async def test_emergency_is_unmistakable():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        gx, gy, _ = app.session.snapshot.goal
+        app.session.controller.world.place_object(gx - 6, gy)
+        app.show_state()
+        await pilot.pause()
+        assert app.session.snapshot.emergency
+        assert app.query_one("#main").has_class("-emergency")
+        assert app.query_one("#emergency").display
+        world = app.query_one(WorldView)
+        assert "EMERGENCY" in world.render_line(0).text
+        assert "." in "".join(world.lines)  # the hearing circle
+
+
+async def test_rule_table_is_sorted_and_flags_pool_membership():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n", "n")
+        name = app.session.node_names[0]
+        cs = app.session.controller.systems[name]
+        rows = rule_rows(app.session, name)
+        assert len(rows) == cs.store.n
+        strengths = [float(text.split()[-2]) for text, _ in rows]
+        assert strengths == sorted(strengths, reverse=True)
+        kinds = [kind for _, kind in rows]
+        assert kinds.count("fired") == 1
+        assert kinds.count("admitted") + 1 == int(cs.admitted.sum())
+        table = app.query_one(RuleTable)
+        assert "▶" in table.render_line(kinds.index("fired")).text or kinds.index("fired") > 8
+
+
+async def test_hierarchy_shows_levels_and_the_fired_rules():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n")
+        text = app.query_one(HierarchyPanel).render().plain
+        lines = text.splitlines()
+        order = [next(i for i, ln in enumerate(lines) if f"] {name}" in ln)
+                 for name in ("coordinator3", "coordinator2", "chase", "avoid", "escape")]
+        assert order == sorted(order)  # top level first
+        for name, trace in app.session.record.traces.items():
+            if trace.winner >= 0:
+                assert trace.winner_rule.replace(":", " → ") in text, name
+        assert "ACTION" in lines[0] and "sensors: message" in lines[-1]
+
+
+# -- sizes ------------------------------------------------------------------------
+@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
+async def test_screenshot_holds_every_panel(size):
+    app = paused_app()
+    async with app.run_test(size=size) as pilot:
+        await pilot.press("n", "n")
+        svg = app.export_screenshot()
+    for word in ("World", "Hierarchy", "coordinator3", "Rules", "Performance", "eq.(1)",
+                 "PAUSED", "approach", "baseline", "Quit"):
+        assert word in svg, word
+
+
+async def test_resize_tiny_and_huge_then_back():
+    app = paused_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n")
+        for size in [(1, 1), (20, 5), (MIN_WIDTH - 1, 30), (100, MIN_HEIGHT - 1)]:
+            await pilot.resize_terminal(*size)
+            await pilot.press("n")
+            assert app.query_one("#too-small").display
+            assert not app.query_one("#main").display
+        for size in [(400, 150), (MIN_WIDTH, MIN_HEIGHT), (80, 24), (120, 40)]:
+            await pilot.resize_terminal(*size)
+            await pilot.press("n")
+            assert not app.query_one("#too-small").display
+            world = app.query_one(WorldView)
+            assert len(world.lines) == world.size.height
+        assert app.session.cycle == 9
+
+
+async def test_a_burst_of_random_keys_does_not_crash():
+    keys = ["n", "right", "plus", "minus", "1", "2", "3", "4", "5", "a", "r", "x", "left",
+            "up", "down", "tab", "enter", "question_mark", "escape", "pageup", "home"]
+    rng = random.Random(1)
+    app = paused_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press(*[rng.choice(keys) for _ in range(150)])
+        await pilot.resize_terminal(30, 10)
+        await pilot.press(*[rng.choice(keys) for _ in range(30)])
+        assert app.is_running
+
+
+# -- command line -----------------------------------------------------------------
+def script() -> str:
+    return str(Path(sys.executable).with_name("dhlcs-tui"))
+
+
+def test_frames_prints_ascii_frames():
+    out = subprocess.run([script(), "--frames", "3", "--seed", "4", "--approach", "C"],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    frames = out.stdout.split("\n\n")
+    assert len(frames) == 3
+    controller = RobotExperiment().controller("C", 4)
+    for n, frame in enumerate(frames, start=1):
+        record = controller.step()
+        head, *picture = frame.strip("\n").split("\n")
+        assert head.startswith(f"cycle {n} ") and "approach C" in head and "seed 4" in head
+        assert picture == render_ascii(record.snapshot, FRAME_WIDTH, FRAME_HEIGHT)
+
+
+def test_no_terminal_says_use_frames_and_exits_2():
+    out = subprocess.run([script()], stdin=subprocess.DEVNULL, capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 2
+    assert "--frames" in out.stderr and len(out.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("args, name", [
+    (["--approach", "Z"], "approach"),
+    (["--seed", "-1"], "seed"),
+    (["--seed", "x"], "--seed"),
+    (["--config", "no/such/file.toml"], "file.toml"),
+    (["--fps", "0"], "--fps"),
+    (["--speed", "3"], "--speed"),
+    (["--frames", "0"], "--frames"),
+    (["--bogus"], "--bogus"),
+])
+def test_bad_arguments_give_one_line_and_exit_2(args, name, capsys):
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and name in err
+    assert "Traceback" not in err and "usage" not in err
+
+
+def test_config_file_is_used(tmp_path):
+    config = tmp_path / "exp.toml"
+    config.write_text('environment = "robot"\nvariants = ["D"]\nseeds = [11]\n')
+    out = subprocess.run([script(), "--config", str(config), "--frames", "1"],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "approach D" in out.stdout and "seed 11" in out.stdout

@@ -1,0 +1,109 @@
+"""The ``dhlcs-tui`` command line.
+
+    dhlcs-tui [--seed N] [--approach NAME] [--config FILE] [--fps N] [--speed N]
+              [--paused] [--frames N]
+
+Bad input prints one line (``dhlcs-tui: error: ...``) and exits with status 2.
+``--frames N`` prints N ASCII frames and exits, for pipes and machines with no
+terminal; without a terminal and without ``--frames`` we say so and exit 2
+rather than hang.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.robot import load_robot_experiment
+from dhlcs_edu.world import render_ascii
+
+from .session import SPEEDS, Session
+
+FRAME_WIDTH, FRAME_HEIGHT = 80, 22
+"""Size of a ``--frames`` picture: with its status line it fits an 80 x 24 screen."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, status 2, no usage dump
+        raise SystemExit(fail(message))
+
+
+def fail(message: str) -> int:
+    """Print a one-line error; the exit status for bad input."""
+    print(f"dhlcs-tui: error: {message}", file=sys.stderr)
+    return 2
+
+
+def parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="dhlcs-tui", description="Watch five LCSs drive the robot.")
+    p.add_argument("--seed", type=int, help="seed of the run (default: the config's first)")
+    p.add_argument("--approach", help="baseline, A..E, A-intended, B-intended, E-intended")
+    p.add_argument("--config", metavar="FILE", help="a robot experiment TOML")
+    p.add_argument("--fps", type=int, default=20, help="timer ticks per second (1..60)")
+    p.add_argument("--speed", type=int, default=1, help=f"steps per tick, one of {SPEEDS}")
+    p.add_argument("--paused", action="store_true", help="start paused (space plays)")
+    p.add_argument("--frames", type=int, metavar="N", help="print N ASCII frames and exit")
+    return p
+
+
+def check_args(args: argparse.Namespace) -> None:
+    """Range checks argparse does not do; raises ParameterError."""
+    if not 1 <= args.fps <= 60:
+        raise ParameterError("--fps", args.fps, "must lie in 1..60")
+    if args.speed not in SPEEDS:
+        raise ParameterError("--speed", args.speed, f"allowed: {', '.join(map(str, SPEEDS))}")
+    if args.frames is not None and args.frames < 1:
+        raise ParameterError("--frames", args.frames, "must be an integer >= 1")
+
+
+def make_session(args: argparse.Namespace) -> Session:
+    """The run the arguments describe (validates approach, seed and config)."""
+    experiment = load_robot_experiment(args.config) if args.config else None
+    return Session(experiment, args.approach, args.seed)
+
+
+def frame_text(session: Session) -> str:
+    """The status line plus the world, as plain text."""
+    snap, perf = session.snapshot, session.controller.performance
+    head = (f"cycle {session.cycle}  episode {snap.episode}  approach {session.approach}  "
+            f"seed {session.seed}  eq.(1) {perf.proportion:.3f}  last {perf.window} "
+            f"{perf.recent:.3f}" + ("  EMERGENCY" if snap.emergency else ""))
+    return "\n".join([head, *render_ascii(snap, FRAME_WIDTH, FRAME_HEIGHT)])
+
+
+def print_frames(session: Session, frames: int, speed: int = 1) -> None:
+    """``frames`` frames, each after ``speed`` more steps, separated by a blank line."""
+    for i in range(frames):
+        session.step(speed)
+        print(("\n" if i else "") + frame_text(session), flush=False)
+    sys.stdout.flush()
+
+
+def has_terminal() -> bool:
+    return sys.stdin.isatty() and sys.stdout.isatty()
+
+
+def run(argv: list[str] | None, app_class) -> int:
+    """Parse, validate, then print frames or run the app; returns the exit status."""
+    try:
+        args = parser().parse_args(argv)
+    except SystemExit as done:  # --help, or a usage error already printed
+        return int(done.code or 0)
+    try:
+        check_args(args)
+        session = make_session(args)
+    except (ParameterError, ValueError) as err:
+        return fail(str(err))
+    if args.frames is not None:
+        try:
+            print_frames(session, args.frames, args.speed)
+        except BrokenPipeError:  # e.g. `dhlcs-tui --frames 100 | head`
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    if not has_terminal():
+        return fail("no terminal here (stdin/stdout is not a TTY); "
+                    "use --frames N to print N ASCII frames instead")
+    app_class(session, fps=args.fps, paused=args.paused, speed=args.speed).run()
+    return 0

@@ -1,0 +1,134 @@
+"""The five classifier systems as their three levels, top (the action) down.
+
+Each LCS shows its input message, its output, the size of its matching pool
+and the rule that just fired (condition -> action, strength, bid). Between
+the levels a flow line names the lower outputs the level above reads, so the
+path from the sensors to the robot's action can be followed upwards.
+"""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.widget import Widget
+
+from dhlcs_edu.hierarchy import StepRecord
+
+from ..session import Session
+
+COMPASS = ("E", "NE", "N", "NW", "W", "SW", "S", "SE")
+"""Heading octants 0..7 as compass points (0 = east, counter-clockwise)."""
+FIRED = "bold reverse yellow"
+SELECTED = "bold reverse"
+
+
+def describe_output(bits: str | None) -> str:
+    """A 4-bit output as words: heading octant and the active/move bit."""
+    if bits is None:
+        return "none (empty pool)"
+    heading, active = COMPASS[int(bits[:3], 2)], bits[3] == "1"
+    return f"{heading} {'move' if active else 'idle'}"
+
+
+def verdict(ok: bool | None) -> Text:
+    """A tick or a cross that also reads without colour."""
+    if ok is None:
+        return Text("")
+    return Text(" ✓", style="bold green") if ok else Text(" ✗", style="bold red")
+
+
+def node_lines(session: Session, index: int, selected: bool) -> list[Text]:
+    """Two lines for LCS ``index``: what it read and wrote, and its pool and winner."""
+    node = session.controller.wiring.nodes[index]
+    record = session.record
+    head = Text(f"L{node.level} ")
+    head.append(f"[{index + 1}] {node.name}", style=SELECTED if selected else "bold")
+    if record is None:
+        return [head, Text("     (not stepped yet)", style="dim")]
+    out = record.outputs[node.name]
+    head.append_text(verdict(record.node_correct[node.name]))
+    head.append(f" in {'·'.join(record.inputs[node.name])} → {out or '----'} ")
+    head.append(describe_output(out), style="italic")
+    return [head, pool_line(session, node.name, record)]
+
+
+def pool_line(session: Session, name: str, record: StepRecord) -> Text:
+    """Matching pool size (admitted/matched) and the winning rule with its strength and bid."""
+    trace = record.traces[name]
+    line = Text(f"   pool {len(trace.admitted):>3}/{len(trace.matched):<3} ")
+    if trace.winner < 0:
+        line.append("no winner", style="dim")
+        return line
+    strength = session.controller.systems[name].store.strength[trace.winner]
+    line.append(f"▶ {trace.winner_rule.replace(':', ' → ')}", style=FIRED)
+    line.append(f" S {strength:.1f} bid {trace.all_bids[trace.winner]:.2f}")
+    return line
+
+
+def flow_line(session: Session, level: int) -> Text | None:
+    """What the nodes of ``level`` read from the level below (None: only sensors)."""
+    record = session.record
+    feeds = [spec for node in session.controller.wiring.nodes if node.level == level
+             for spec in node.inputs if not spec.startswith("env:")]
+    if not feeds:
+        return None
+    line = Text()
+    line.append("   ▲ ", style="bold cyan")
+    for spec in feeds:
+        bits = record.outputs[spec] if record else None
+        line.append(f"{spec} ⇒ {bits or '----'}   ")
+    return line
+
+
+def action_line(session: Session) -> Text:
+    """The top: what the robot does, and whether it was the correct move."""
+    record = session.record
+    line = Text()
+    line.append("ACTION ", style="bold")
+    if record is None:
+        return line.append("(press n to step)", style="dim")
+    if record.action is None:
+        line.append("none: the top LCS had an empty pool")
+    else:
+        heading, move = record.action
+        line.append(f"→ {COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
+    line.append_text(verdict(record.correct))
+    wanted = COMPASS[record.correct_move >> 1]
+    line.append(f"  (trainer: {record.behaviour} → {wanted})", style="dim")
+    return line
+
+
+def hierarchy_lines(session: Session, selected: int) -> list[Text]:
+    """The whole panel, top level first, with a flow line under each level."""
+    nodes = session.controller.wiring.nodes
+    lines = [action_line(session)]
+    top = nodes[-1].name
+    top_bits = (session.record.outputs[top] if session.record else None) or "----"
+    lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"{top} ⇒ {top_bits}"))
+    for level in sorted({node.level for node in nodes}, reverse=True):
+        for index, node in enumerate(nodes):
+            if node.level == level:
+                lines.extend(node_lines(session, index, index == selected))
+        flow = flow_line(session, level)
+        if flow is not None:
+            lines.append(flow)
+    message = session.record.message if session.record else "-" * session.controller.message_bits
+    chunks = "·".join(message[i:i + 4] for i in range(0, len(message), 4))
+    lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"sensors: message {chunks}"))
+    return lines
+
+
+class HierarchyPanel(Widget):
+    """The controller's LCSs by level; set :attr:`selected` and call :meth:`show`."""
+
+    def __init__(self, session: Session, *, id: str | None = None) -> None:
+        super().__init__(id=id)
+        self.session = session
+        self.selected = 0
+
+    def show(self, session: Session, selected: int) -> None:
+        """Redraw for the session's latest step."""
+        self.session, self.selected = session, selected
+        self.refresh()  # same number of lines every step: no new layout needed
+
+    def render(self) -> Text:
+        return Text("\n").join(hierarchy_lines(self.session, self.selected))
