@@ -90,3 +90,23 @@ def test_cli_robot_bad_input(args, fragment):
     assert out.returncode == 2
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and fragment in lines[0] and "Traceback" not in out.stderr
+
+
+def test_cli_rejects_a_bad_layout_in_one_line(tmp_path):
+    import re
+    from pathlib import Path
+
+    text = Path("dhlcs_edu/world/layouts/default.toml").read_text()
+    # move the lair onto the goal
+    bad = re.sub(r"(\[lair\][^\[]*?)x = [0-9.]+", r"\1x = 92.0", text, count=1)
+    bad = re.sub(r"(\[lair\][^\[]*?)y = [0-9.]+", r"\1y = 30.0", bad, count=1)
+    assert bad != text
+    layout = tmp_path / "bad_layout.toml"
+    layout.write_text(bad)
+    config = tmp_path / "exp.toml"
+    config.write_text(f'environment = "robot"\nlayout = "{layout.name}"\nsteps = 10\n')
+    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", "run", str(config),
+                          "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert out.returncode == 2, out.stdout
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "lair" in lines[0]

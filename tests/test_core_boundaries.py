@@ -1,0 +1,30 @@
+"""The core never imports a UI library; results are identical across processes."""
+
+import json
+import subprocess
+import sys
+
+CORE = ["dhlcs_edu", "dhlcs_edu.classifier_system", "dhlcs_edu.batch", "dhlcs_edu.hierarchy",
+        "dhlcs_edu.robot", "dhlcs_edu.compare", "dhlcs_edu.experiment", "dhlcs_edu.world",
+        "dhlcs_edu.cli"]
+
+
+def test_core_imports_no_ui_library():
+    code = ("import sys\n" + "".join(f"import {m}\n" for m in CORE) +
+            "print(sorted(m for m in ('textual', 'ipywidgets', 'matplotlib', 'rich', "
+            "'IPython') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_same_seed_same_output_across_processes():
+    def once():
+        out = subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", "run",
+                              "experiments/goldberg_random_ga.toml", "--steps", "6000",
+                              "--set", "ga_period=1000", "--seed", "7", "--json"],
+                             capture_output=True, text=True, check=True)
+        return json.loads(out.stdout)
+    first, second = once(), once()
+    assert first == second
+    assert first["steps"] == 6000 and first["seed"] == 7
