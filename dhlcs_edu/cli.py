@@ -75,8 +75,7 @@ def _summary_text(s: dict, out: str | None) -> str:
 
 
 def cmd_run(args) -> int:
-    from .experiment import load_experiment, run_experiment
-    from .robot import read_toml
+    from .experiment import load_experiment, read_toml, run_experiment
 
     overrides = dict(parse_assignment(a) for a in args.set)
     if read_toml(args.file).get("environment") == "robot":

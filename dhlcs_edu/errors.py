@@ -41,3 +41,12 @@ def suggestion(word: str, candidates) -> str:
     """``" (did you mean 'x'?)"`` for the nearest candidate, or ``""``."""
     near = difflib.get_close_matches(word, [str(c) for c in candidates], n=1, cutoff=0.5)
     return f" (did you mean {near[0]!r}?)" if near else ""
+
+
+def check_keys(data: dict, known, source: str) -> None:
+    """Raise for the first key of ``data`` not in ``known``, suggesting the nearest."""
+    for key in data:
+        if key not in known:
+            raise ParameterError(f"{source}: key {key!r}", data[key],
+                                 "unknown key" + (suggestion(key, known) or
+                                                  f"; known keys: {', '.join(known)}"))

@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from .classifier_system import ClassifierSystem
-from .errors import ParameterError, check_choice, suggestion
+from .errors import ParameterError, check_choice, check_keys
 from .multiplexer import Multiplexer
 from .params import PARAM_NAMES, Params
 from .performance import WINDOW, moving_window, proportion_correct
@@ -68,11 +68,7 @@ def _int_key(name: str, value, lo: int) -> int:
 
 def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
     """Validate a flat dict of keys (see the module docstring) into an Experiment."""
-    for key in data:
-        if key not in KEYS:
-            raise ParameterError(f"{source}: key {key!r}", data[key],
-                                 "unknown key" + (suggestion(key, KEYS) or
-                                                  f"; known keys: {', '.join(KEYS)}"))
+    check_keys(data, KEYS, source)
     params = Params(**{k: v for k, v in data.items() if k in PARAM_NAMES})
     env = data.get("environment", "multiplexer6")
     check_choice("environment", env, list(ENVIRONMENTS))
@@ -90,17 +86,22 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
 
 def load_experiment(path: str | Path, overrides: dict | None = None) -> Experiment:
     """Read a TOML experiment; ``overrides`` (e.g. from ``--set``) win."""
+    data = read_toml(path)
+    data.update(overrides or {})
+    return experiment_from_dict(data, source=Path(path).name)
+
+
+def read_toml(path: str | Path) -> dict:
+    """A TOML file as a dict; unreadable or invalid files raise ParameterError."""
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as err:
         raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ParameterError("FILE", str(path), f"is not valid TOML ({err})") from None
-    data.update(overrides or {})
-    return experiment_from_dict(data, source=path.name)
 
 
 def build(exp: Experiment) -> tuple[ClassifierSystem, Multiplexer]:

@@ -23,12 +23,12 @@ c_bid ...          every field of :class:`~dhlcs_edu.params.Params`, applied to
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from .approaches import APPROACHES, INTENDED, PRINTED
-from .errors import ParameterError, check_choice, suggestion
+from .errors import ParameterError, check_choice, check_keys
+from .experiment import read_toml
 from .hierarchy import WIRINGS, Controller
 from .params import PARAM_NAMES, Params
 from .performance import WINDOW
@@ -93,11 +93,7 @@ def _positive_int(name, value, lo=1):
 def robot_experiment_from_dict(data: dict, source: str = "experiment",
                                base_dir: str = ".") -> RobotExperiment:
     """Validate flat keys into a :class:`RobotExperiment`."""
-    for key in data:
-        if key not in KEYS:
-            raise ParameterError(f"{source}: key {key!r}", data[key],
-                                 "unknown key" + (suggestion(key, KEYS) or
-                                                  f"; known keys: {', '.join(KEYS)}"))
+    check_keys(data, KEYS, source)
     if data.get("environment", "robot") != "robot":
         raise ParameterError("environment", data["environment"], "must be 'robot' here")
     wiring = data.get("wiring", "hierarchical")
@@ -128,19 +124,6 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
                           base_dir, data.get("heading_tolerance", HEADING_TOLERANCE))
     exp.controller()  # bad values (e.g. heading_tolerance) are reported now
     return exp
-
-
-def read_toml(path: str | Path) -> dict:
-    """A TOML file as a dict; unreadable or invalid files raise ParameterError."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise ParameterError("FILE", str(path), f"is not valid TOML ({err})") from None
 
 
 def load_robot_experiment(path: str | Path, overrides: dict | None = None) -> RobotExperiment:
