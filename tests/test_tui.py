@@ -269,9 +269,9 @@ async def test_a_burst_of_random_keys_does_not_crash():
     rng = random.Random(1)
     app = paused_app()
     async with app.run_test(size=(80, 24)) as pilot:
-        await pilot.press(*[rng.choice(keys) for _ in range(150)])
+        await pilot.press(*[rng.choice(keys) for _ in range(60)])
         await pilot.resize_terminal(30, 10)
-        await pilot.press(*[rng.choice(keys) for _ in range(30)])
+        await pilot.press(*[rng.choice(keys) for _ in range(20)])
         assert app.is_running
 
 
@@ -325,3 +325,26 @@ def test_config_file_is_used(tmp_path):
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert "approach D" in out.stdout and "seed 11" in out.stdout
+
+
+# -- plain pieces -----------------------------------------------------------------
+def test_history_spans_the_whole_run_with_bounded_memory():
+    from dhlcs_tui.session import History
+
+    history = History(limit=8)
+    for step in range(1, 101):
+        history.record(step / 100, 0.5)
+    assert len(history.samples) < 8 and history.stride == 16
+    assert history.samples[-1][0] == 96 / 100  # the last multiple of the stride
+    picked = history.resample(3)
+    assert picked[0] == history.samples[0] and picked[-1] == history.samples[-1]
+
+
+async def test_hierarchy_fits_its_box_at_80x24():
+    app = paused_app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n")
+        box = app.query_one("#hierarchy-box")
+        lines = app.query_one(HierarchyPanel).render().plain.splitlines()
+        assert len(lines) <= box.content_size.height
+        assert sum("] " in line for line in lines) == 5

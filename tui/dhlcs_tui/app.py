@@ -23,8 +23,7 @@ from .widgets.world_view import LEGEND_TEXT
 
 MIN_WIDTH, MIN_HEIGHT = 60, 20
 """Below this the panels cannot be drawn; the app says so instead."""
-EMERGENCY_TEXT = ("!! EMERGENCY — the object is near the goal: "
-                  "the robot should ESCAPE to the lair (L) !!")
+EMERGENCY_TEXT = "!! EMERGENCY: the object is near the goal; the robot should ESCAPE to L !!"
 
 
 class DhlcsApp(App[None]):
@@ -94,6 +93,10 @@ class DhlcsApp(App[None]):
             self.query_one(selector).border_title = title
         self.timer = self.set_interval(1 / self.fps, self.on_tick, pause=not self.playing)
         self.show_state()
+
+    def on_resize(self) -> None:
+        """Panels that adapt to the terminal's height redraw at the new size."""
+        self.query_one(HierarchyPanel).refresh(layout=True)
 
     # -- the simulation ---------------------------------------------------------
     def on_tick(self) -> None:

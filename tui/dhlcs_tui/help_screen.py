@@ -9,23 +9,28 @@ from textual.screen import ModalScreen
 from textual.widgets import Static
 
 HELP_TEXT = """\
-[b]dhlcs-tui[/b] — five learning classifier systems drive a robot (Baneamoon & Abdul Salam).
+[b]dhlcs-tui[/b]: five learning classifier systems in three levels drive a robot \
+(Baneamoon & Abdul Salam).
 
-[b]World[/b]  the arena seen from above: # wall, % obstacle, @ robot with its heading
-(> ^ < v / \\), o the moving object to chase, G the goal, L the lair; while the
-emergency is heard the top wall says EMERGENCY and dots ring the hearing circle.
-[b]Hierarchy[/b]  the five LCSs by level, top first: each shows its input bits, its output,
-the matching pool as admitted/matched rule counts, and the rule that fired
-(condition → action, strength S, bid); ▲ lines show which outputs feed the level above.
-[b]Rules[/b]  every rule of the selected LCS, strongest first, with σ (specificity) and
+[b]World[/b]: the arena seen from above: # wall, % obstacle, @ the robot with its heading \
+(> ^ < v / \\), o the moving object to chase, G the goal, L the lair; while the emergency \
+is heard a red banner says EMERGENCY and dots ring the hearing circle around the goal.
+
+[b]Hierarchy[/b]: the LCSs by level, top first; each shows its input bits, its output, its \
+matching pool (admitted/matched rules) and the rule that fired (condition → action, \
+strength S, bid), and the ▲ lines show which outputs feed the level above.
+
+[b]Rules[/b]: every rule of the selected LCS, strongest first, with σ (specificity) and \
 flags: # a default rule, m matched, a admitted to the pool by the approach, ▶ fired.
-[b]Performance[/b]  eq. (1), correct moves / all moves since the start, and the share of
-correct moves in the last 50, both on a 0..1 scale, newest at the right.
-[b]Status[/b]  playing or paused, cycle, episode, approach, speed (steps per tick), seed.
 
-[b]Keys[/b]  space play/pause · n or → one step · + / - speed · 1-5 select an LCS ·
-a next approach (restarts, same seed) · r reset · s save an SVG screenshot ·
-? this help · q quit
+[b]Performance[/b]: eq. (1), correct moves / all moves since the start, and the share of \
+correct moves among the last 50, on a 0..1 scale over the whole run (cycle 0 at the left).
+
+[b]Status[/b]: playing or paused, cycle, episode, approach, speed (steps per tick), seed.
+
+[b]Keys[/b]: space play/pause · n or → one step · + / - speed · 1-5 select an LCS · \
+a next approach (restarts, same seed) · r reset · s save an SVG screenshot · \
+? this help · q quit.
 
 Press escape or ? to close."""
 

@@ -8,8 +8,6 @@ session, so a pipe and the screen show the same run.
 
 from __future__ import annotations
 
-from collections import deque
-
 from dhlcs_edu.approaches import APPROACHES
 from dhlcs_edu.errors import ParameterError, check_choice
 from dhlcs_edu.hierarchy import Controller, StepRecord
@@ -17,8 +15,40 @@ from dhlcs_edu.robot import RobotExperiment
 
 SPEEDS = (1, 2, 5, 10, 20, 50)
 """Controller steps per timer tick, from slow to fast."""
-HISTORY = 2000
-"""Performance samples kept for the plot (one per step)."""
+HISTORY = 4096
+"""At most this many performance samples are kept for the plot."""
+
+
+class History:
+    """Eq. (1) and the moving window over the whole run, at a coarsening stride.
+
+    Every ``stride``-th step is kept; when the buffer is full every other sample
+    is dropped and the stride doubles, so memory stays bounded and the plot
+    always spans cycle 0 to now. Deterministic: it depends only on the steps.
+    """
+
+    def __init__(self, limit: int = HISTORY):
+        self.limit = limit
+        self.stride = 1
+        self.samples: list[tuple[float, float]] = []
+        self.steps = 0
+
+    def record(self, proportion: float, recent: float) -> None:
+        """One step's numbers."""
+        self.steps += 1
+        if self.steps % self.stride == 0:
+            self.samples.append((proportion, recent))
+            if len(self.samples) >= self.limit:
+                self.samples = self.samples[1::2]
+                self.stride *= 2
+
+    def resample(self, n: int) -> list[tuple[float, float]]:
+        """``n`` evenly spaced samples from the start to now (fewer if there are fewer)."""
+        m = len(self.samples)
+        if m <= n:
+            return list(self.samples)
+        return [self.samples[round(i * (m - 1) / (n - 1))] if n > 1 else self.samples[-1]
+                for i in range(n)]
 
 
 class Session:
@@ -38,7 +68,7 @@ class Session:
         """Start again from cycle 0 with the same approach and seed."""
         self.controller: Controller = self.experiment.controller(self.approach, self.seed)
         self.record: StepRecord | None = None
-        self.history: deque[tuple[float, float]] = deque(maxlen=HISTORY)
+        self.history = History()
 
     def next_approach(self) -> str:
         """Switch to the next approach in :data:`APPROACHES` and restart (same seed)."""
@@ -52,7 +82,7 @@ class Session:
         controller, perf = self.controller, self.controller.performance
         for i in range(n):
             record = controller.step(record=i == n - 1)
-            self.history.append((perf.proportion, perf.recent))
+            self.history.record(perf.proportion, perf.recent)
         self.record = record
         return record
 

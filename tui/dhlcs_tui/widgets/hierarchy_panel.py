@@ -97,13 +97,18 @@ def action_line(session: Session) -> Text:
     return line
 
 
-def hierarchy_lines(session: Session, selected: int) -> list[Text]:
-    """The whole panel, top level first, with a flow line under each level."""
+def hierarchy_lines(session: Session, selected: int, compact: bool = False) -> list[Text]:
+    """The whole panel, top level first, with a flow line under each level.
+
+    ``compact`` leaves out the two lines that repeat what the LCS lines say
+    (the top output and the sensor message), for short terminals.
+    """
     nodes = session.controller.wiring.nodes
     lines = [action_line(session)]
     top = nodes[-1].name
     top_bits = (session.record.outputs[top] if session.record else None) or "----"
-    lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"{top} ⇒ {top_bits}"))
+    if not compact:
+        lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"{top} ⇒ {top_bits}"))
     for level in sorted({node.level for node in nodes}, reverse=True):
         for index, node in enumerate(nodes):
             if node.level == level:
@@ -113,12 +118,16 @@ def hierarchy_lines(session: Session, selected: int) -> list[Text]:
             lines.append(flow)
     message = session.record.message if session.record else "-" * session.controller.message_bits
     chunks = "·".join(message[i:i + 4] for i in range(0, len(message), 4))
-    lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"sensors: message {chunks}"))
+    if not compact:
+        lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"sensors: message {chunks}"))
     return lines
 
 
 class HierarchyPanel(Widget):
     """The controller's LCSs by level; set :attr:`selected` and call :meth:`show`."""
+
+    COMPACT_BELOW = 32
+    """Terminal heights below this get the compact panel."""
 
     def __init__(self, session: Session, *, id: str | None = None) -> None:
         super().__init__(id=id)
@@ -131,4 +140,5 @@ class HierarchyPanel(Widget):
         self.refresh()  # same number of lines every step: no new layout needed
 
     def render(self) -> Text:
-        return Text("\n").join(hierarchy_lines(self.session, self.selected))
+        compact = self.app.size.height < self.COMPACT_BELOW
+        return Text("\n").join(hierarchy_lines(self.session, self.selected, compact))

@@ -2,7 +2,7 @@
 
 The library's own ``Sparkline`` rescales to the data's maximum; a proportion
 needs a fixed scale, or 0.02 and 0.9 would look the same. One sample per
-controller step; the newest sample is at the right.
+column; the plot spans the whole run, cycle 0 at the left, now at the right.
 """
 
 from __future__ import annotations
@@ -13,6 +13,8 @@ from rich.segment import Segment
 from rich.style import Style
 from textual.strip import Strip
 from textual.widget import Widget
+
+from ..session import History
 
 BARS = " ▁▂▃▄▅▆▇█"
 """Eighths of a cell, for bar heights."""
@@ -40,12 +42,13 @@ class PerformancePlot(Widget):
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
         self.samples: list[tuple[float, float]] = []
+        self.cycles = 0
         self.window = 50
 
-    def show(self, samples: Sequence[tuple[float, float]], window: int) -> None:
-        """Plot the most recent samples that fit the width."""
-        width = max(1, self.size.width - LABEL_WIDTH)
-        self.samples = list(samples)[-width:]
+    def show(self, history: History, window: int) -> None:
+        """Plot the run so far, resampled to the width."""
+        self.samples = history.resample(max(1, self.size.width - LABEL_WIDTH))
+        self.cycles = history.steps
         self.window = window
         self.refresh()
 
@@ -65,7 +68,10 @@ class PerformancePlot(Widget):
         if row == 0:
             now = f"{values[-1]:.3f}" if values else "-"
             title = name if series == 0 else f"last {self.window}"
-            label = f"{title:<8}{now:>5} "[:LABEL_WIDTH].ljust(LABEL_WIDTH)
+            label = f"{title:<8}{now:>5} "
+        elif row == rows - 1 and series == 1:
+            label = f"0..{self.cycles}"
+        label = label[:LABEL_WIDTH].ljust(LABEL_WIDTH)
         bars = bar_row(column_heights(values, rows), row, rows)
         segments = [Segment(label, Style(bold=True)), Segment(bars, style)]
         return Strip(segments).extend_cell_length(width).crop(0, width)

@@ -60,9 +60,8 @@ def summary(session: Session, name: str) -> Text:
     cs = session.controller.systems[name]
     matched = 0 if cs.matched is None else int(cs.matched.sum())
     admitted = 0 if cs.admitted is None else int(cs.admitted.sum())
-    return Text.assemble((name, "bold"), f": {cs.store.n} rules · "
-                         f"{int(cs.store.has_hash.sum())} defaults (#) · matched {matched} · "
-                         f"admitted {admitted} by {cs.params.approach}")
+    return Text.assemble((name, "bold"), f": {cs.store.n} rules ({int(cs.store.has_hash.sum())}"
+                         f" with #) · matched {matched} · pool {admitted}")
 
 
 class RuleTable(ScrollView):

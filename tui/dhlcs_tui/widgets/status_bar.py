@@ -17,8 +17,6 @@ def status_text(session: Session, playing: bool, speed: int, fps: int) -> Text:
                 f"(caught {snap.catches}, goal {snap.goals_reached}) │ ")
     text.append(f"approach {session.approach}", style="bold")
     text.append(f" │ speed {speed}/tick @{fps}fps │ seed {session.seed}")
-    if session.record is not None:
-        text.append(f" │ control: {session.record.behaviour}")
     return text
 
 

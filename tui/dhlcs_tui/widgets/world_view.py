@@ -34,7 +34,7 @@ GLYPH_STYLES: dict[str, Style] = {
 """Glyph -> colour; anything else (blank floor) is unstyled."""
 BANNER_STYLE = Style(color="bright_white", bgcolor="red", bold=True)
 """Letters and '!' written into the top wall: the emergency banner."""
-LEGEND_TEXT = "# wall  % obstacle  @> robot+heading  o object  G goal  L lair  . hearing"
+LEGEND_TEXT = "#:wall %:obstacle @>:robot o:object G:goal L:lair .:hearing"
 """A one-line key for the glyphs, shown under the world (the full one is ``LEGEND``)."""
 
 
