@@ -9,6 +9,7 @@ from __future__ import annotations
 import random
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -235,14 +236,20 @@ async def test_hierarchy_shows_levels_and_the_fired_rules():
 
 # -- sizes ------------------------------------------------------------------------
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])
-async def test_screenshot_holds_every_panel(size):
-    app = paused_app()
+async def test_svg_screenshot_holds_every_panel(size, tmp_path):
+    app = paused_app(screenshot_dir=tmp_path)
     async with app.run_test(size=size) as pilot:
-        await pilot.press("n", "n")
-        svg = app.export_screenshot()
-    for word in ("World", "Hierarchy", "coordinator3", "Rules", "Performance", "eq.(1)",
-                 "PAUSED", "approach", "baseline", "Quit"):
-        assert word in svg, word
+        await pilot.press("n", "n", "s")
+    (path,) = tmp_path.glob("*.svg")
+    root = ET.parse(path).getroot()  # a well-formed SVG document
+    assert root.tag.endswith("svg")
+    text = "".join(root.itertext()).replace("\xa0", " ")
+    for words in ("World", "Hierarchy", "[5] coordinator3", "[1] chase", "Rules of [1] chase",
+                  "Performance", "eq.(1)", "PAUSED", "cycle 2", "approach baseline", "seed 0",
+                  "Play", "Help", "Quit"):
+        assert words in text, words
+    if size == (120, 40):  # room for the legend and the world's bottom frame
+        assert "#:wall" in text and "caught 0" in text
 
 
 async def test_resize_tiny_and_huge_then_back():

@@ -32,8 +32,10 @@ class DhlcsApp(App[None]):
     CSS_PATH = "app.tcss"
     TITLE = "dhlcs-tui"
     ENABLE_COMMAND_PALETTE = False  # every key must fit the footer at 80 columns
-    HORIZONTAL_BREAKPOINTS = [(0, "-too-narrow"), (MIN_WIDTH, "-narrow"), (110, "-wide")]
-    VERTICAL_BREAKPOINTS = [(0, "-too-short"), (MIN_HEIGHT, "-short"), (32, "-tall")]
+    HORIZONTAL_BREAKPOINTS = [(0, "-too-narrow"), (MIN_WIDTH, "-narrow"), (110, "-wide"),
+                              (160, "-huge")]
+    VERTICAL_BREAKPOINTS = [(0, "-too-short"), (MIN_HEIGHT, "-short"), (32, "-tall"),
+                            (50, "-very-tall")]
     BINDINGS = [
         Binding("space", "toggle_play", "Play"),
         Binding("n,right", "single_step", "Step"),
@@ -115,6 +117,9 @@ class DhlcsApp(App[None]):
         name = session.node_names[self.selected]
         with self.batch_update():
             self.query_one(WorldView).show(session.snapshot)
+            snap = session.snapshot
+            self.query_one("#world-box").border_subtitle = (
+                f"episode {snap.episode}: caught {snap.catches}, goal {snap.goals_reached}")
             self.query_one(HierarchyPanel).show(session, self.selected)
             self.query_one("#rules-box").border_title = f"Rules of [{self.selected + 1}] {name}"
             self.query_one("#rules-title", Static).update(summary(session, name), layout=False)

@@ -1,4 +1,7 @@
-"""One line of state: playing or paused, cycle, episode, approach, speed, seed."""
+"""One line of state: playing or paused, cycle, episode, approach, speed, seed.
+
+Most important first, so an 80-column terminal cuts only the frame rate.
+"""
 
 from __future__ import annotations
 
@@ -13,10 +16,9 @@ def status_text(session: Session, playing: bool, speed: int, fps: int) -> Text:
     snap = session.snapshot
     text = Text()
     text.append("▶ PLAYING" if playing else "⏸ PAUSED", style="bold reverse")
-    text.append(f" cycle {session.cycle} │ episode {snap.episode} "
-                f"(caught {snap.catches}, goal {snap.goals_reached}) │ ")
+    text.append(f"  cycle {session.cycle}  episode {snap.episode}  ")
     text.append(f"approach {session.approach}", style="bold")
-    text.append(f" │ speed {speed}/tick @{fps}fps │ seed {session.seed}")
+    text.append(f"  speed {speed}/tick  seed {session.seed}  {fps} fps")
     return text
 
 
