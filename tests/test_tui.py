@@ -63,6 +63,7 @@ async def test_space_toggles_play_and_the_timer():
     app = paused_app()
     async with app.run_test() as pilot:
         await pilot.press("space")
+        # Timer has no public "is paused"; its _active event is what pause() clears.
         assert app.playing and app.timer._active.is_set()
         await pilot.press("space")
         assert not app.playing and not app.timer._active.is_set()
@@ -175,6 +176,7 @@ async def test_app_run_equals_library_run(approach, seed):
 async def test_world_widget_lines_are_the_library_picture_and_only_changes_repaint():
     app = paused_app()
     async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.pause()  # let the start-up resize redraw settle
         world = app.query_one(WorldView)
         width, height = world.size
         before = render_ascii(app.session.snapshot, width, height)

@@ -97,8 +97,9 @@ class DhlcsApp(App[None]):
         self.show_state()
 
     def on_resize(self) -> None:
-        """Panels that adapt to the terminal's height redraw at the new size."""
+        """Redraw every panel once the new layout is in place (sizes feed the plot)."""
         self.query_one(HierarchyPanel).refresh(layout=True)
+        self.call_after_refresh(self.show_state)
 
     # -- the simulation ---------------------------------------------------------
     def on_tick(self) -> None:
