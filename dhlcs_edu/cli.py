@@ -15,13 +15,17 @@ import tomllib
 from .errors import ParameterError
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, status 2, no usage dump
-        raise SystemExit(_fail(message))
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr and exit status 2
+    (no usage dump); the ``dhlcs-tui`` command line uses it too."""
+
+    def error(self, message: str):
+        raise SystemExit(fail(message, self.prog.split()[0]))
 
 
-def _fail(message: str) -> int:
-    print(f"dhlcs: error: {message}", file=sys.stderr)
+def fail(message: str, prog: str = "dhlcs") -> int:
+    """Print ``prog: error: message``; returns the exit status for bad input, 2."""
+    print(f"{prog}: error: {message}", file=sys.stderr)
     return 2
 
 
@@ -39,8 +43,8 @@ def parse_assignment(text: str) -> tuple[str, object]:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="dhlcs", description="Run dhlcs-edu experiments.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = OneLineParser(prog="dhlcs", description="Run dhlcs-edu experiments.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     run = sub.add_parser("run", help="run an experiment TOML file")
     run.add_argument("file", metavar="FILE")
     run.add_argument("--seed", type=int)
@@ -149,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return {"run": cmd_run}[args.command](args)
     except (ValueError, OSError) as err:
-        return _fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
+        return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
 
 
 if __name__ == "__main__":

@@ -15,6 +15,8 @@ import argparse
 import os
 import sys
 
+from dhlcs_edu.cli import OneLineParser
+from dhlcs_edu.cli import fail as one_line_error
 from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.robot import load_robot_experiment
 from dhlcs_edu.world import render_ascii
@@ -25,19 +27,13 @@ FRAME_WIDTH, FRAME_HEIGHT = 80, 22
 """Size of a ``--frames`` picture: with its status line it fits an 80 x 24 screen."""
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, status 2, no usage dump
-        raise SystemExit(fail(message))
-
-
 def fail(message: str) -> int:
     """Print a one-line error; the exit status for bad input."""
-    print(f"dhlcs-tui: error: {message}", file=sys.stderr)
-    return 2
+    return one_line_error(message, "dhlcs-tui")
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="dhlcs-tui", description="Watch five LCSs drive the robot.")
+    p = OneLineParser(prog="dhlcs-tui", description="Watch five LCSs drive the robot.")
     p.add_argument("--seed", type=int, help="seed of the run (default: the config's first)")
     p.add_argument("--approach", help="baseline, A..E, A-intended, B-intended, E-intended")
     p.add_argument("--config", metavar="FILE", help="a robot experiment TOML")
