@@ -52,11 +52,13 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty."""
     masked = np.where(admitted, ebid, -np.inf)
     winner = masked.argmax(axis=1)
-    best = masked[np.arange(len(winner)), winner]
-    empty = best == -np.inf
+    last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # the last maximum
+    rows = np.arange(len(winner))
+    empty = masked[rows, winner] == -np.inf
     winner[empty] = -1
-    tied = masked == best[:, None]
-    for r in np.flatnonzero((tied.sum(axis=1) > 1) & ~empty):  # rare: exact ties
-        candidates = np.flatnonzero(tied[r])
-        winner[r] = candidates[int(u[r] * len(candidates))]
+    for r in np.flatnonzero((last != winner) & ~empty):  # rare: exact ties
+        pool = np.flatnonzero(admitted[r])
+        pool_bids = ebid[r, pool]
+        tied = pool[pool_bids == pool_bids.max()]
+        winner[r] = tied[int(u[r] * len(tied))]
     return winner

@@ -20,6 +20,7 @@ from .classifier_system import ClassifierSystem
 from .multiplexer import Multiplexer, correct_output
 from .params import Params
 from .randomness import BLOCK
+from .rules import match
 from .store import ClassifierStore
 
 
@@ -62,6 +63,12 @@ def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
     action_code = _stack(systems, "action_code")
     eligible = np.stack([cs.eligible for cs in systems])
     coef = np.stack([cs._coef for cs in systems])
+    n_messages = 2 ** systems[0].message_length
+    every_run = np.arange(b)
+    # matched[k, m, i]: does rule i of run k match message m (recomputed after each GA)
+    table = np.empty((b, n_messages, care.shape[1]), dtype=bool)
+    for m in range(n_messages):
+        table[:, m] = match(care, value, m)
     previous = np.full(b, -1)
     correct = np.zeros((b, steps), dtype=bool)
     p = params
@@ -69,12 +76,12 @@ def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
     for t in range(steps):
         i = t % BLOCK
         if i == 0:
-            signals = np.stack([env.stream.refill() for env in envs]).astype(np.uint64)
+            signals = np.stack([env.stream.refill() for env in envs])
             ties = np.stack([cs.tie.refill() for cs in systems])
             if noisy:
                 noise = np.stack([cs.noise.refill() for cs in systems])
         msg = signals[:, i]
-        matched = ((value ^ msg[:, None]) & care) == 0
+        matched = table[every_run, msg]
         admitted = matched & eligible
         if p.empty_pool == "all_matched":
             empty = ~admitted.any(axis=1)
@@ -110,6 +117,8 @@ def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
                 cs._invalidate()
                 cs.compute_statistics()
                 care[k], value[k] = cs.store.care, cs.store.value
+                for m in range(n_messages):
+                    table[k, m] = match(care[k], value[k], m)
                 action_code[k], eligible[k], coef[k] = (cs.store.action_code, cs.eligible,
                                                         cs._coef)
     _write_back(systems, envs, correct, previous, steps)
