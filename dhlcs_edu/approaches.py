@@ -54,8 +54,9 @@ def stdev(spec: np.ndarray) -> float:
 class Approach:
     """One matching-pool rule: ``σ < threshold`` (or ``σ ≤`` when ``inclusive``).
 
-    ``threshold(specificity, has_hash, x)`` is step 2; ``inclusive`` tells which
-    comparison step 4 uses. ``printed`` quotes the paper's condition.
+    ``threshold(specificity, has_hash, x)`` is step 2 (its docstring quotes the
+    paper); ``inclusive`` tells which comparison step 4 uses. ``printed`` quotes the
+    paper's condition and ``summary`` says what it does when read literally.
     """
 
     name: str
@@ -77,39 +78,54 @@ class Approach:
 
 
 def _all(spec, has_hash, x):
+    """Baseline, the paper's basic cycle: no condition, so the threshold is +inf."""
     return math.inf
 
 
 def _a_literal(spec, has_hash, x):
+    """A, as printed: "Step 2: Compute the mean of specificity for all default
+    hierarchies (those rules with '#')"; "Step 4: ... If mclassifier &
+    (σ < (Mean(σ) / nclassifier)", nclassifier = "number of all classifiers"."""
     return mean_over(spec, has_hash) / len(spec)
 
 
 def _a_intended(spec, has_hash, x):
+    """Our reading of A: σ < Mean(σ) over the rules with '#'."""
     return mean_over(spec, has_hash)
 
 
 def _b_literal(spec, has_hash, x):
+    """B, as printed: A with "Step 2: Compute the mean of specificity for all
+    classifiers in the classifier store (those rules with or without '#')"."""
     return mean_over(spec) / len(spec)
 
 
 def _b_intended(spec, has_hash, x):
+    """Our reading of B: σ < Mean(σ) over all classifiers."""
     return mean_over(spec)
 
 
 def _c(spec, has_hash, x):
+    """C, as printed: A's mean (rules with '#') and "If mclassifier &
+    (σ < (Mean(σ)* X))", "X: is parameter, in the experiment its value is 1.25"."""
     return mean_over(spec, has_hash) * x
 
 
 def _d(spec, has_hash, x):
+    """D, as printed: the mean over all classifiers and "If mclassifier &
+    (σ ≤ (Mean(σ)* X)"."""
     return mean_over(spec) * x
 
 
 def _e_literal(spec, has_hash, x):
+    """E, as printed: "Step 2: For all classifiers ... compute VAR(σ), STDEV(σ)";
+    "Step 4: ... if mclassifier & (σ ≤ ((Mean(σ) + STDEV(σ)) / (Mean(σ) + STDEV(σ))))"."""
     m, s = mean_over(spec), stdev(spec)
     return (m + s) / (m + s) if m + s != 0 else math.nan
 
 
 def _e_intended(spec, has_hash, x):
+    """Our reading of E: σ ≤ Mean(σ) + STDEV(σ) over all classifiers."""
     return mean_over(spec) + stdev(spec)
 
 
@@ -121,12 +137,15 @@ A = Approach(
     "A", "If mclassifier & (σ < (Mean(σ) / nclassifier)), Mean over rules with '#'",
     _a_literal, False,
     "As printed: the threshold Mean_#(σ)/n is tiny (about 0.003 for n = 164), so only "
-    "fully general rules (σ = 0) can ever enter the pool; with none, nothing is admitted.")
+    "fully general rules (σ = 0) can ever enter the pool; with none, nothing is admitted. "
+    "A store without any '#' rule has no Mean_#: the threshold is NaN and nothing is "
+    "admitted.")
 
 A_INTENDED = Approach(
     "A-intended", "our reading of A: σ < Mean(σ), Mean over rules with '#'", _a_intended, False,
     "We read '/ nclassifier' as the definition of the mean (Σσ / n) printed into the "
-    "condition: admit matching rules more general than the average '#'-rule.")
+    "condition: admit matching rules more general than the average '#'-rule. With no "
+    "'#' rule at all the mean is undefined (NaN) and nothing is admitted.")
 
 B = Approach(
     "B", "If mclassifier & (σ < (Mean(σ) / nclassifier)), Mean over all classifiers",
@@ -140,7 +159,8 @@ B_INTENDED = Approach(
 C = Approach(
     "C", "If mclassifier & (σ < (Mean(σ) * X)), X = 1.25, Mean over rules with '#'", _c, False,
     "As printed; behaves sensibly: admits matching rules up to 25% more specific than the "
-    "average '#'-rule. Note that fully specific rules (σ = 1) pass only if Mean_# > 0.8.")
+    "average '#'-rule. Fully specific rules (σ = 1) pass only if Mean_# > 0.8; with no "
+    "'#' rule at all the mean is undefined (NaN) and nothing is admitted.")
 
 D = Approach(
     "D", "If mclassifier & (σ ≤ (Mean(σ) * X)), X = 1.25, Mean over all classifiers", _d, True,

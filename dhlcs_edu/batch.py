@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import auction, ga, taxes
-from .classifier_system import ClassifierSystem
+from .classifier_system import ClassifierSystem, forget_replaced
 from .multiplexer import Multiplexer, correct_output
 from .params import Params
 from .randomness import BLOCK
@@ -112,8 +112,10 @@ def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
         previous = winner
         if p.ga_period and (t + 1) % p.ga_period == 0:
             for k, cs in enumerate(systems):
-                ga.run_ga(cs.store, cs.rngs["ga"], p.p_select, p.p_crossover, p.p_mutation,
-                          p.replacement, p.crowding_factor, p.crowding_subpop)
+                births = ga.run_ga(cs.store, cs.rngs["ga"], p.p_select, p.p_crossover,
+                                   p.p_mutation, p.replacement, p.crowding_factor,
+                                   p.crowding_subpop)
+                previous[k] = forget_replaced(int(previous[k]), births)
                 cs._invalidate()
                 cs.compute_statistics()
                 care[k], value[k] = cs.store.care, cs.store.value

@@ -36,7 +36,7 @@ from .approaches import APPROACHES
 from .errors import ParameterError
 from .params import PARAM_NAMES, Params
 from .performance import Performance
-from .randomness import BlockStream, generators
+from .randomness import BLOCK, BlockStream, generators
 from .rules import bits_to_str, match, parse_rules
 from .store import random_store, store_from_rules
 
@@ -108,6 +108,13 @@ class Trace:
         }
 
 
+def forget_replaced(winner: int, births: Sequence[ga.Birth]) -> int:
+    """The previous winner for the next cycle: -1 if the GA replaced it."""
+    if winner >= 0 and any(b.replaced == winner for b in births):
+        return -1
+    return winner
+
+
 def split_message(message: int, lengths: Sequence[int]) -> tuple[str, ...]:
     """An integer message as bit strings, one per condition."""
     text = bits_to_str(message, sum(lengths))
@@ -166,6 +173,7 @@ class ClassifierSystem:
         self.taxes: np.ndarray | None = None
         self.action: int | None = None
         self.reward, self.correct, self.births = 0.0, None, []
+        self.winner_rule: str | None = None
 
     @property
     def message_length(self) -> int:
@@ -181,7 +189,13 @@ class ClassifierSystem:
                 raise ParameterError("message", int(messages),
                                      f"an integer message must lie in [0, 2**{length})")
             return int(messages)
-        text = messages if isinstance(messages, str) else "".join(messages)
+        if isinstance(messages, str):
+            text = messages
+        elif isinstance(messages, list | tuple) and all(isinstance(m, str) for m in messages):
+            text = "".join(messages)
+        else:
+            raise ParameterError("message", messages, f"must be an integer in [0, 2**{length}), "
+                                 "a bit string, or a list of bit strings (one per condition)")
         text = text.replace(";", "")
         if len(text) != length or set(text) - {"0", "1"}:
             raise ParameterError("message", messages,
@@ -215,6 +229,8 @@ class ClassifierSystem:
         mask, the admitted pool, the tax rates before the winner is known) is
         cached per message until the GA changes the rules.
         """
+        if self.eligible is None:
+            self.compute_statistics()
         hit = self._cache.get(self.message)
         if hit is None:
             hit = self._analyse(self.message)
@@ -234,6 +250,8 @@ class ClassifierSystem:
             rates = taxes.paper_rates(matched, admitted, no_winner, p.tax_bid, p.tax_life)
         else:
             rates = taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
+        for array in (matched, admitted, rates):
+            array.flags.writeable = False  # shared by the cache and the traces
         return matched, admitted, admitted.nonzero()[0], rates
 
     def admit(self) -> np.ndarray:
@@ -311,12 +329,19 @@ class ClassifierSystem:
         return self.effect()
 
     def finish(self, correct: bool) -> Trace | None:
-        """Steps 9-10, then advance to the next cycle; returns the trace if recording."""
+        """Steps 9-10, then advance to the next cycle; returns the trace if recording.
+
+        The winner's rule is read before the GA may replace it. If the GA replaced
+        this cycle's winner, the next cycle's bucket-brigade payment goes to nobody:
+        the rule that earned it is gone.
+        """
         self.reinforce(correct)
         self.cycle += 1
-        self.run_ga_if_due()
+        self.winner_rule = (self.rule_text(self.winner)
+                            if self.record and self.winner >= 0 else None)
+        births = self.run_ga_if_due()
         trace = self.trace() if self.record else None
-        self.previous_winner = self.winner
+        self.previous_winner = forget_replaced(self.winner, births)
         return trace
 
     def step(self, messages: int | str | Sequence[str],
@@ -358,7 +383,7 @@ class ClassifierSystem:
             cycle=self.cycle, message=self.message, condition_lengths=self.store.split,
             matched_mask=self.matched, admitted_mask=self.admitted, all_bids=self.bids,
             winner=self.winner,
-            winner_rule=self.rule_text(self.winner) if self.winner >= 0 else None,
+            winner_rule=self.winner_rule,
             action=(bits_to_str(self.action, self.store.action_length)
                     if self.action is not None else None),
             taxes=self.taxes, payments=tuple(payments), reward=float(self.reward),
@@ -395,25 +420,51 @@ class ClassifierSystem:
         cs.performance.moves, cs.performance.correct = perf["moves"], perf["correct"]
         cs.performance._recent[:] = perf["recent"]
         rng = state["rng"]
-        cs.rngs["init"].bit_generator.state = rng["init"]
-        cs.rngs["ga"].bit_generator.state = rng["ga"]
+        _restore_generator(cs.rngs["init"], rng["init"], "init")
+        _restore_generator(cs.rngs["ga"], rng["ga"], "ga")
+        _restore_generator(cs.noise.rng, rng["noise"]["block_state"], "noise")
+        _restore_generator(cs.tie.rng, rng["tie"]["block_state"], "tie")
         cs.noise.set_state(rng["noise"])
         cs.tie.set_state(rng["tie"])
         return cs
 
     def save(self, path: str | Path) -> None:
+        """Write :meth:`state_dict` as JSON. It covers this classifier system only; an
+        environment has its own state (see :func:`dhlcs_edu.experiment.save_run`)."""
         Path(path).write_text(json.dumps(self.state_dict()))
 
     @classmethod
     def load(cls, path: str | Path) -> ClassifierSystem:
-        return cls.from_state(json.loads(Path(path).read_text()))
+        """Read a file written by :meth:`save` (validated; ParameterError if bad)."""
+        return cls.from_state(read_json(path))
+
+
+def read_json(path: str | Path):
+    """A JSON file's content; unreadable or invalid files raise ParameterError."""
+    try:
+        return json.loads(Path(path).read_text())
+    except OSError as err:
+        raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
+    except json.JSONDecodeError as err:
+        raise ParameterError("FILE", str(path), f"is not valid JSON ({err})") from None
 
 
 _STATE_KEYS = ("format", "version", "seed", "params", "condition_lengths", "rules",
                "strength", "cycle", "previous_winner", "performance", "rng")
+_STREAM_KEYS = ("block_state", "position", "drawn")
+
+
+def _is_int(value, lo: int = 0, hi: float = float("inf")) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and lo <= value <= hi
+
+
+def _need(ok: bool, name: str, value, allowed: str) -> None:
+    if not ok:
+        raise ParameterError(f"state.{name}", value, allowed)
 
 
 def _validate_state(state: dict) -> None:
+    """Check the structure and ranges of a saved state; raise ParameterError."""
     if not isinstance(state, dict):
         raise ParameterError("state", type(state).__name__, "must be a JSON object")
     missing = [k for k in _STATE_KEYS if k not in state]
@@ -422,17 +473,46 @@ def _validate_state(state: dict) -> None:
     if state["format"] != STATE_FORMAT or state["version"] != STATE_VERSION:
         raise ParameterError("state.format", f"{state['format']} v{state['version']}",
                              f"expected {STATE_FORMAT} v{STATE_VERSION}")
-    unknown = set(state["params"]) - set(PARAM_NAMES)
-    if unknown:
-        raise ParameterError("state.params", sorted(unknown), "unknown parameter names")
-    strength = np.asarray(state["strength"], dtype=float)
-    if strength.shape != (len(state["rules"]),) or not np.isfinite(strength).all() \
-            or (strength < 0).any():
-        raise ParameterError("state.strength", f"{len(strength)} values",
-                             f"need {len(state['rules'])} finite values >= 0")
-    if not isinstance(state["cycle"], int) or state["cycle"] < 0:
-        raise ParameterError("state.cycle", state["cycle"], "must be an integer >= 0")
-    n = len(state["rules"])
-    if not isinstance(state["previous_winner"], int) or not -1 <= state["previous_winner"] < n:
-        raise ParameterError("state.previous_winner", state["previous_winner"],
-                             f"must be -1 or a rule index below {n}")
+    _need(_is_int(state["seed"]), "seed", state["seed"], "must be an integer >= 0")
+    params = state["params"]
+    _need(isinstance(params, dict) and set(params) == set(PARAM_NAMES), "params",
+          sorted(params) if isinstance(params, dict) else params,
+          f"must hold exactly the parameters {', '.join(PARAM_NAMES)}")
+    rules = state["rules"]
+    _need(isinstance(rules, list) and rules and all(isinstance(r, str) for r in rules),
+          "rules", rules, "must be a non-empty list of rule strings")
+    n = len(rules)
+    strength = state["strength"]
+    _need(isinstance(strength, list) and len(strength) == n and all(
+        isinstance(x, int | float) and not isinstance(x, bool) and np.isfinite(x) and x >= 0
+        for x in strength), "strength", f"{type(strength).__name__} of "
+        f"{len(strength) if isinstance(strength, list) else '?'} values",
+        f"need {n} finite numbers >= 0, one per rule")
+    _need(_is_int(state["cycle"]), "cycle", state["cycle"], "must be an integer >= 0")
+    _need(_is_int(state["previous_winner"], -1, n - 1), "previous_winner",
+          state["previous_winner"], f"must be -1 or a rule index below {n}")
+    perf = state["performance"]
+    _need(isinstance(perf, dict) and set(perf) == {"moves", "correct", "recent"},
+          "performance", perf, "must hold moves, correct and recent")
+    _need(_is_int(perf["moves"]) and _is_int(perf["correct"], 0, perf["moves"]),
+          "performance", perf, "needs 0 <= correct <= moves")
+    _need(isinstance(perf["recent"], list) and len(perf["recent"]) == Performance().window
+          and all(isinstance(x, bool) for x in perf["recent"]), "performance.recent",
+          perf["recent"], f"must be {Performance().window} true/false values")
+    rng = state["rng"]
+    _need(isinstance(rng, dict) and set(rng) == {"init", "ga", "noise", "tie"}, "rng",
+          sorted(rng) if isinstance(rng, dict) else rng, "must hold init, ga, noise and tie")
+    for name in ("noise", "tie"):
+        stream = rng[name]
+        _need(isinstance(stream, dict) and set(stream) == set(_STREAM_KEYS)
+              and _is_int(stream["position"], 0, BLOCK) and isinstance(stream["drawn"], bool),
+              f"rng.{name}", stream, f"needs block_state, position in 0..{BLOCK} and drawn")
+
+
+def _restore_generator(generator: np.random.Generator, state, name: str) -> None:
+    try:
+        generator.bit_generator.state = state
+    except (TypeError, ValueError, KeyError) as err:
+        raise ParameterError(f"state.rng.{name}", type(state).__name__,
+                             f"is not a {type(generator.bit_generator).__name__} state "
+                             f"({err})") from None

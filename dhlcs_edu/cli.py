@@ -82,7 +82,7 @@ def cmd_run(args) -> int:
     from .experiment import load_experiment, read_toml, run_experiment
 
     overrides = dict(parse_assignment(a) for a in args.set)
-    if read_toml(args.file).get("environment") == "robot":
+    if {**read_toml(args.file), **overrides}.get("environment") == "robot":
         return cmd_robot(args, overrides)
     if args.seed is not None:
         overrides["seed"] = args.seed
@@ -154,6 +154,8 @@ def main(argv: list[str] | None = None) -> int:
         return {"run": cmd_run}[args.command](args)
     except (ValueError, OSError) as err:
         return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
+    except MemoryError:
+        return fail("out of memory: try fewer rules, runs or steps")
 
 
 if __name__ == "__main__":

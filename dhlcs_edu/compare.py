@@ -152,15 +152,14 @@ def identical_to(comparison: Comparison) -> dict[str, str]:
 def write_png(comparison: Comparison, path: Path) -> None:
     """Top: mean eq. (1) over seeds with its 95% band, one curve per variant.
     Bottom: the mean moving-window performance, which shows learning sooner."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     exp = comparison.experiment
     same = identical_to(comparison)
-    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 8), dpi=110, sharex=True,
-                                  height_ratios=(3, 2))
+    fig = Figure(figsize=(9, 8), dpi=110)  # no pyplot: the caller's backend is untouched
+    FigureCanvasAgg(fig)
+    ax, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     x = np.arange(1, exp.steps + 1)
     for v in exp.variants:
         curves = comparison.curves(v)
@@ -182,11 +181,11 @@ def write_png(comparison: Comparison, path: Path) -> None:
     ax.legend(ncol=2, fontsize=8, loc="upper right")
     fig.tight_layout()
     fig.savefig(path)
-    plt.close(fig)
 
 
 def summary_markdown(rows: list[dict]) -> str:
-    """The summary as a Markdown table."""
+    """The summary as a Markdown table (Student-t intervals over seeds; near 0 or 1 a
+    t-interval of a proportion can extend past the [0, 1] range — we report it as is)."""
     lines = ["| variant | final eq. (1) | 95% CI | Δ vs baseline | 95% CI of Δ |",
              "|---|---|---|---|---|"]
     for r in rows:
@@ -211,5 +210,7 @@ def write_outputs(comparison: Comparison, directory: str | Path) -> dict[str, Pa
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
-    paths["summary.md"].write_text(summary_markdown(rows) + "\n")
+    paths["summary.md"].write_text(
+        summary_markdown(rows) + "\n\nIntervals: Student t over the seeds (paired for Δ); "
+        "near 0 or 1 they can extend past [0, 1] and are reported as computed.\n")
     return paths

@@ -19,9 +19,10 @@ class ParameterError(ValueError):
 class RuleSyntaxError(ValueError):
     """A rule text has a bad symbol or length; names the line and column (1-based)."""
 
-    def __init__(self, message: str, line: int, column: int, text: str = ""):
-        self.line, self.column, self.text = line, column, text
-        super().__init__(f"rule line {line}, column {column}: {message}")
+    def __init__(self, message: str, line: int, column: int, text: str = "",
+                 where: str = "rule line"):
+        self.line, self.column, self.text, self.reason = line, column, text, message
+        super().__init__(f"{where} {line}, column {column}: {message}")
 
 
 def check_probability(name: str, value: float) -> None:

@@ -25,17 +25,20 @@ An unknown key is an error that suggests the nearest known key.
 from __future__ import annotations
 
 import csv
+import json
+import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .classifier_system import ClassifierSystem
-from .errors import ParameterError, check_choice, check_keys
+from .classifier_system import ClassifierSystem, read_json
+from .errors import ParameterError, RuleSyntaxError, check_choice, check_keys
 from .multiplexer import Multiplexer
 from .params import PARAM_NAMES, Params
 from .performance import WINDOW, moving_window, proportion_correct
+from .rules import parse_rules
 
 ENVIRONMENTS = {"multiplexer6": 2, "multiplexer11": 3}
 RUN_KEYS = ("seed", "steps", "environment", "rules", "window")
@@ -74,10 +77,12 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
     check_choice("environment", env, list(ENVIRONMENTS))
     rules = data.get("rules")
     if isinstance(rules, str):
+        parse_rules(rules)  # errors give the line and column within the string
         rules = tuple(rules.split())
     elif rules is not None:
         if not isinstance(rules, list) or not all(isinstance(r, str) for r in rules):
             raise ParameterError("rules", rules, "must be a list of rule strings or one string")
+        parse_rules(rules)  # errors give the list item as the "line"
         rules = tuple(rules)
     return Experiment(params, _int_key("seed", data.get("seed", 0), 0),
                       _int_key("steps", data.get("steps", 10000), 1), env, rules,
@@ -88,7 +93,33 @@ def load_experiment(path: str | Path, overrides: dict | None = None) -> Experime
     """Read a TOML experiment; ``overrides`` (e.g. from ``--set``) win."""
     data = read_toml(path)
     data.update(overrides or {})
-    return experiment_from_dict(data, source=Path(path).name)
+    try:
+        return experiment_from_dict(data, source=Path(path).name)
+    except RuleSyntaxError as err:
+        if "rules" in (overrides or {}):
+            raise
+        raise _in_file(err, Path(path), data["rules"]) from None
+
+
+def _in_file(err: RuleSyntaxError, path: Path, rules) -> RuleSyntaxError:
+    """Translate a position inside the ``rules`` value into a position in the file."""
+    if not isinstance(rules, str):
+        return RuleSyntaxError(err.reason, err.line, err.column, err.text,
+                               where=f"{path.name}: rules item")
+    lines = path.read_text().splitlines()
+    for k, line in enumerate(lines, start=1):
+        m = re.match(r"\s*rules\s*=\s*(\"\"\"|\'\'\'|\"|\')", line)
+        if m:
+            quote, rest = m.group(1), line[m.end():]
+            if len(quote) == 3 and not rest.strip():   # content starts on the next line
+                return RuleSyntaxError(err.reason, k + err.line, err.column, err.text,
+                                       where=f"{path.name}: line")
+            if err.line == 1:
+                return RuleSyntaxError(err.reason, k, m.end() + err.column, err.text,
+                                       where=f"{path.name}: line")
+            return RuleSyntaxError(err.reason, k + err.line - 1, err.column, err.text,
+                                   where=f"{path.name}: line")
+    return err
 
 
 def read_toml(path: str | Path) -> dict:
@@ -164,10 +195,43 @@ def run_experiment(exp: Experiment) -> Result:
                   moving_window(correct, exp.window), cs)
 
 
+RUN_FORMAT = "dhlcs-edu/multiplexer-run"
+
+
+def save_run(path: str | Path, system: ClassifierSystem, environment: Multiplexer) -> None:
+    """Save a classifier system *and* its environment, so that :func:`load_run`
+    continues exactly as the uninterrupted run would."""
+    Path(path).write_text(json.dumps({"format": RUN_FORMAT, "system": system.state_dict(),
+                                      "environment": environment.state()}))
+
+
+def load_run(path: str | Path) -> tuple[ClassifierSystem, Multiplexer]:
+    """Read a file written by :func:`save_run` (validated; ParameterError if bad)."""
+    data = read_json(path)
+    if not isinstance(data, dict) or data.get("format") != RUN_FORMAT:
+        raise ParameterError("state.format", data.get("format") if isinstance(data, dict)
+                             else type(data).__name__, f"expected {RUN_FORMAT}")
+    system = ClassifierSystem.from_state(data["system"])
+    env_state = data.get("environment")
+    if not isinstance(env_state, dict) or set(env_state) != {"stream", "signal",
+                                                             "address_bits"}:
+        raise ParameterError("state.environment", env_state,
+                             "must hold stream, signal and address_bits")
+    env = Multiplexer(system.rngs["environment"], env_state["address_bits"])
+    if env.length != system.message_length:
+        raise ParameterError("state.environment.address_bits", env_state["address_bits"],
+                             f"do not fit conditions of length {system.message_length}")
+    try:
+        env.set_state(env_state)
+    except (TypeError, ValueError, KeyError) as err:
+        raise ParameterError("state.environment.stream", "…", f"is not valid ({err})") from None
+    return system, env
+
+
 def replace(exp: Experiment, **changes) -> Experiment:
     """A copy with run keys and/or parameters changed (validated again)."""
     return experiment_from_dict({**exp.to_dict(), **changes})
 
 
 __all__ = ["Experiment", "KEYS", "Result", "build", "experiment_from_dict",
-           "load_experiment", "replace", "run_experiment"]
+           "load_experiment", "load_run", "replace", "run_experiment", "save_run"]

@@ -145,21 +145,25 @@ class Controller:
 
     ``params`` apply to every LCS (paper: 164 rules, strength 50, C_bid 0.45,
     GA 0.5/0.5/0.008; all run the same approach). ``seed`` drives everything:
-    the world's object starts and every LCS's own generators.
+    the world's object starts and every LCS's own generators. ``tolerance`` and
+    ``coordinator_target`` set how the trainer judges (see :mod:`dhlcs_edu.trainer`).
     """
 
     def __init__(self, params: Params | None = None, wiring: Wiring | str = "hierarchical",
                  seed: int = 0, layout: Layout | None = None,
-                 encoding=DEFAULT_ENCODING, tolerance: int = trainer.HEADING_TOLERANCE):
+                 encoding=DEFAULT_ENCODING, tolerance: int = trainer.HEADING_TOLERANCE,
+                 coordinator_target: str = "input"):
         if isinstance(wiring, str):
             check_choice("wiring", wiring, list(WIRINGS))
             wiring = WIRINGS[wiring]
         check_encoding(encoding)
         self.params = params or Params()
-        if not isinstance(tolerance, int) or not 0 <= tolerance <= 4:
+        if not isinstance(tolerance, int) or isinstance(tolerance, bool) or not 0 <= tolerance <= 4:
             raise ParameterError("tolerance", tolerance, "octants: an integer in 0..4")
         self.wiring, self.encoding, self.seed = wiring, encoding, seed
+        check_choice("coordinator_target", coordinator_target, trainer.COORDINATOR_TARGETS)
         self.tolerance = tolerance
+        self.coordinator_target = coordinator_target
         self.message_bits = sum(slice_lengths(encoding))
         check_wiring(wiring, self.message_bits)
         seeds = np.random.SeedSequence(seed).generate_state(len(wiring.nodes) + 1)
@@ -203,6 +207,8 @@ class Controller:
         if node.role == "monolithic":
             return trainer.correct_move(percept)[0], trainer.ALL
         control = trainer.in_control(self._behaviours[node.name], percept)
+        if self.coordinator_target == "truth":
+            return trainer.move_code(trainer.heading(control, percept)), trainer.ALL
         for spec, value in zip(node.inputs, input_values, strict=True):
             if control in self._behaviours.get(spec, ()):
                 return value, trainer.ALL
@@ -236,8 +242,10 @@ class Controller:
         self.last_correct = correct
         node_correct, traces = {}, {}
         for node, cs, _, _ in self._plans:
+            tolerance = (0 if node.role == "coordinator" and self.coordinator_target == "exact"
+                         else self.tolerance)
             ok = trainer.is_right(outputs[node.name],
-                                  self.target(node, percept, inputs[node.name]), self.tolerance)
+                                  self.target(node, percept, inputs[node.name]), tolerance)
             node_correct[node.name] = ok
             traces[node.name] = cs.finish(ok)
         self.cycle += 1

@@ -17,6 +17,7 @@ from .ga import REPLACEMENTS
 from .taxes import SCHEMES
 
 EMPTY_POOL = ("no_winner", "all_matched")
+MAX_RULES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -24,7 +25,8 @@ class Params:
     """Parameters of a :class:`~dhlcs_edu.classifier_system.ClassifierSystem`."""
 
     n_rules: int = 164
-    """nclassifier, the fixed size of the classifier store; paper: 164."""
+    """nclassifier, the fixed size of the classifier store; paper: 164. Allowed:
+    1..1,000,000 (a practical bound, so a typo cannot exhaust the memory)."""
     initial_strength: float = 50.0
     """Initial strength of every rule; paper: 50."""
     p_hash: float = 0.5
@@ -115,6 +117,8 @@ def _check_int(name: str, value, lo: int) -> None:
 def validate(p: Params) -> None:
     """Raise :class:`ParameterError` naming the first bad parameter."""
     _check_int("n_rules", p.n_rules, 1)
+    if p.n_rules > MAX_RULES:
+        raise ParameterError("n_rules", p.n_rules, f"must be an integer in 1..{MAX_RULES:,}")
     _check_number("initial_strength", p.initial_strength, 0, lo_open=True,
                   allowed="must be a finite number > 0")
     for name in ("p_hash", "p_select", "p_crossover", "p_mutation"):

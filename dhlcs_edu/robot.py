@@ -16,6 +16,8 @@ window             moving-window length (default 50)
 workers            worker processes for the local executor (default: all cores)
 heading_tolerance  octants a heading may be off and still be "toward" (default 1;
                    see :mod:`dhlcs_edu.trainer`)
+coordinator_target how the trainer judges coordinators: "input" (default),
+                   "exact" or "truth" (see :mod:`dhlcs_edu.trainer`)
 c_bid ...          every field of :class:`~dhlcs_edu.params.Params`, applied to
                    all five LCSs (``approach`` is set per variant)
 =================  ==========================================================
@@ -36,7 +38,7 @@ from .trainer import HEADING_TOLERANCE
 from .world import Layout, load_layout
 
 ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
-              "workers", "heading_tolerance")
+              "workers", "heading_tolerance", "coordinator_target")
 KEYS = ROBOT_KEYS + PARAM_NAMES
 DEFAULT_VARIANTS = PRINTED + INTENDED
 
@@ -49,8 +51,8 @@ C_bid 0.45, GA 0.5 / 0.5 / 0.008) plus three choices of ours, none given by the 
   consecutive cycles pays its bid to itself. Under the paper's taxes (the winner is
   exempt from Tax_bid) such a rule then loses nothing when it is wrong and can never
   be displaced (see course_notes). Set it to true to see this happen.
-* ``punishment = 5.0``: the paper mentions "penalties"; a small one (a fifth of the
-  reward) speeds up the removal of wrong winners without driving every rule to 0.
+* ``punishment = 5.0``: the paper mentions "penalties"; a small one (under a quarter
+  of the reward of 22.5) speeds up the removal of wrong winners without driving every rule to 0.
 * ``ga_period = 5000``: each GA event replaces half of the store (p_select 0.5), so it
   runs twice in a 10,000-cycle run; more often, the store collapses into clones.
 """
@@ -70,18 +72,28 @@ class RobotExperiment:
     workers: int | None = None
     base_dir: str = "."
     heading_tolerance: int = HEADING_TOLERANCE
+    coordinator_target: str = "input"
 
     def load_layout(self) -> Layout:
+        """The layout named by ``layout`` (a path is relative to the experiment file)."""
         if self.layout == "default":
             return load_layout()
         path = Path(self.layout)
-        return load_layout(path if path.is_absolute() else Path(self.base_dir) / path)
+        path = path if path.is_absolute() else Path(self.base_dir) / path
+        try:
+            return load_layout(path)
+        except OSError as err:
+            raise ParameterError("layout", self.layout,
+                                 f"cannot read {path} ({err.strerror})") from None
+        except ValueError as err:
+            raise ParameterError("layout", self.layout, str(err)) from None
 
     def controller(self, approach: str | None = None, seed: int | None = None) -> Controller:
         """The controller of one run (``approach`` defaults to the first variant)."""
         params = self.params.replace(approach=approach or self.variants[0])
         return Controller(params, self.wiring, self.seeds[0] if seed is None else seed,
-                          self.load_layout(), tolerance=self.heading_tolerance)
+                          self.load_layout(), tolerance=self.heading_tolerance,
+                          coordinator_target=self.coordinator_target)
 
 
 def _positive_int(name, value, lo=1):
@@ -93,9 +105,10 @@ def _positive_int(name, value, lo=1):
 def robot_experiment_from_dict(data: dict, source: str = "experiment",
                                base_dir: str = ".") -> RobotExperiment:
     """Validate flat keys into a :class:`RobotExperiment`."""
-    check_keys(data, KEYS, source)
     if data.get("environment", "robot") != "robot":
-        raise ParameterError("environment", data["environment"], "must be 'robot' here")
+        raise ParameterError(f"{source}: environment", data["environment"],
+                             "this is not a robot experiment (environment = \"robot\")")
+    check_keys(data, KEYS, source)
     wiring = data.get("wiring", "hierarchical")
     check_choice("wiring", wiring, list(WIRINGS))
     variants = data.get("variants", list(DEFAULT_VARIANTS))
@@ -121,7 +134,8 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     exp = RobotExperiment(params, wiring, layout, tuple(variants), tuple(seeds),
                           _positive_int("steps", data.get("steps", 10000)),
                           _positive_int("window", data.get("window", WINDOW)), workers,
-                          base_dir, data.get("heading_tolerance", HEADING_TOLERANCE))
+                          base_dir, data.get("heading_tolerance", HEADING_TOLERANCE),
+                          data.get("coordinator_target", "input"))
     exp.controller()  # bad values (e.g. heading_tolerance) are reported now
     return exp
 

@@ -13,8 +13,18 @@ program watches the robot and rewards each classifier system:
 * Each LCS is rewarded when its own output is right for its own role. A basic
   behaviour's output is (heading, active): when its behaviour applies, both
   must be right; when it does not, only ``active = 0`` is checked. A
-  coordinator is right when it passes through, unchanged, the input of the
-  behaviour that should be in control.
+  coordinator is judged by ``coordinator_target``:
+
+  - ``"input"`` (default): it must pass through the input of the behaviour
+    that should be in control, its heading within ``tolerance`` octants of that
+    input's heading. Easy enough to learn in 10,000 cycles, but the tolerance
+    adds up level by level: every LCS can be judged right while the final
+    move is two or three octants off (the course notes measure how often).
+  - ``"exact"``: the same input, copied exactly (tolerance 0 for coordinators).
+    Nothing accumulates, but copying 4 bits needs a specific rule per value and
+    the coordinators learn it poorly.
+  - ``"truth"``: its output must be the right move of the behaviour in control
+    (within ``tolerance``), whatever its inputs say.
 
 Outputs are 4 bits: a 3-bit heading octant then an ``active``/``move`` bit.
 A target is a pair ``(value, care)``: with ``care = ACTIVE_ONLY`` only the
@@ -37,6 +47,8 @@ PRIORITY = ("escape", "avoid", "chase")
 """Behaviours from the highest priority down; "chase" covers chasing and approaching."""
 ALL = 0b1111
 ACTIVE_ONLY = 0b0001
+COORDINATOR_TARGETS = ("input", "exact", "truth")
+"""How a coordinator is judged; see the module docstring."""
 HEADING_TOLERANCE = 1
 """Octants a heading may be off and still count as "toward" (ours; see above)."""
 

@@ -90,3 +90,16 @@ def test_C_is_strict_and_D_inclusive_at_the_threshold():
     matched = np.ones(5, dtype=bool)
     assert APPROACHES["D"](spec, has_hash, matched).all()
     assert not APPROACHES["C"](spec, has_hash, matched)[0]
+
+
+@pytest.mark.parametrize("name", ["A", "A-intended", "C"])
+def test_means_over_hash_rules_are_undefined_without_hash_rules(name):
+    spec = np.ones(5)  # every rule fully specific
+    assert not APPROACHES[name](spec, spec < 1, np.ones(5, dtype=bool)).any()
+    assert "NaN" in APPROACHES[name].summary
+
+
+def test_each_threshold_function_quotes_or_names_the_paper():
+    for approach in APPROACHES.values():
+        doc = approach.threshold.__doc__
+        assert doc and ("printed" in doc or "reading" in doc or "Baseline" in doc)

@@ -87,3 +87,16 @@ def test_bad_toml_file(tmp_path):
     bad.write_text("c_bid = = 3")
     out = run_cli("run", str(bad))
     assert out.returncode == 2 and "not valid TOML" in out.stderr
+
+
+@pytest.mark.parametrize("text, position", [
+    ('# comment\nrules = """\n###000:0 ###100:1\n##0#01:0 ####x#:0\n"""\n', "line 4, column 14"),
+    ('steps = 10\nrules = "###000:0 ##2000:1"\n', "line 2, column 21"),
+    ('steps = 10\nrules = ["###000:0", "##2000:1"]\n', "rules item 2, column 3"),
+])
+def test_rule_errors_point_into_the_toml_file(tmp_path, text, position):
+    path = tmp_path / "exp.toml"
+    path.write_text(text)
+    out = run_cli("run", str(path))
+    assert out.returncode == 2
+    assert f"exp.toml: {position}: invalid condition symbol" in out.stderr

@@ -2,13 +2,13 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from dhlcs_edu.batch import make_run, run_batch
 from dhlcs_edu.classifier_system import ClassifierSystem
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.experiment import load_experiment, replace, run_experiment
+from dhlcs_edu.experiment import load_experiment, load_run, replace, run_experiment, save_run
 from dhlcs_edu.params import Params
 
 HOMOMORPHIC = ["00;00:00", "01;01:11", "10;10:11", "11;11:11"]
@@ -135,11 +135,9 @@ def test_save_load_continue_equals_uninterrupted(seed, split, noise, approach, t
 
     cs, env = make_run(p, seed)
     first = cs.run(env, split)
-    path = tmp_path_factory.mktemp("state") / "cs.json"
-    cs.save(path)
-    env_state = json.loads(json.dumps(env.state()))
-    loaded = ClassifierSystem.load(path)
-    env.set_state(env_state)
+    path = tmp_path_factory.mktemp("state") / "run.json"
+    save_run(path, cs, env)
+    loaded, env = load_run(path)
     rest = loaded.run(env, 600 - split)
     assert np.concatenate([first, rest]).tolist() == reference.tolist()
     assert loaded.store.strength.tolist() == final[0].tolist()
@@ -162,8 +160,62 @@ def test_load_rejects_bad_state():
     bad = {k: v for k, v in state.items() if k != "rng"}
     with pytest.raises(ValueError, match="missing keys: rng"):
         ClassifierSystem.from_state(bad)
+    for key, value, name in (
+            ("rng", {}, "state.rng"),
+            ("rng", dict(state["rng"], noise={"position": 999}), "state.rng.noise"),
+            ("rng", dict(state["rng"], ga={"bit_generator": "MT19937"}), "state.rng.ga"),
+            ("performance", {}, "state.performance"),
+            ("performance", dict(state["performance"], recent=[True]), "performance.recent"),
+            ("params", {}, "state.params"),
+            ("params", 3, "state.params"),
+            ("seed", "a", "state.seed"),
+            ("cycle", True, "state.cycle"),
+            ("rules", [], "state.rules")):
+        with pytest.raises(ParameterError, match=name.replace(".", r"\.")):
+            ClassifierSystem.from_state(dict(state, **{key: value}))
 
 
+def test_load_run_rejects_a_bad_file(tmp_path):
+    (tmp_path / "x.json").write_text("{not json")
+    with pytest.raises(ParameterError, match="not valid JSON"):
+        load_run(tmp_path / "x.json")
+    (tmp_path / "y.json").write_text('{"format": "other"}')
+    with pytest.raises(ParameterError, match="state.format"):
+        load_run(tmp_path / "y.json")
+
+
+def test_trace_names_the_rule_that_fired_even_when_the_ga_replaces_it():
+    p = Params(n_rules=20, ga_period=1, p_select=1.0, p_mutation=0.3, bid_noise=0.5)
+    cs, env = make_run(p, 3)
+    for _ in range(200):
+        cs.read_detectors(env.message())
+        before = cs.store.copy()
+        cs.compute_statistics()
+        cs.match()
+        cs.admit()
+        winner = cs.auction()
+        cs.collect_taxes()
+        cs.clear()
+        action = cs.effect()
+        trace = cs.finish(env.judge(action))
+        if winner >= 0:
+            assert trace.winner_rule == before.rule_text(winner)
+
+
+def test_bucket_brigade_does_not_pay_a_rule_the_ga_replaced():
+    p = Params(n_rules=10, ga_period=1, p_select=1.0, replacement="weakest", tax_bid=0,
+               tax_life=0)
+    cs = ClassifierSystem(p, seed=0, condition_lengths=[2], action_length=1)
+    for _ in range(50):
+        trace = cs.step(int(cs.rngs["init"].integers(0, 4)))
+        replaced = {b.replaced for b in trace.ga}
+        if trace.winner in replaced:
+            assert cs.previous_winner == -1
+        else:
+            assert cs.previous_winner == trace.winner
+
+
+@settings(max_examples=12)
 @given(seed=st.integers(0, 10_000), scheme=st.sampled_from(["paper", "goldberg"]),
        bb=st.booleans(), tax=st.floats(0, 0.3), punishment=st.floats(0, 100),
        b2=st.floats(0, 1.2))
@@ -175,7 +227,7 @@ def test_strengths_stay_finite_and_non_negative(seed, scheme, bb, tax, punishmen
     except ParameterError:
         assume(False)
     cs, env = make_run(p, seed)
-    cs.run(env, 400)
+    cs.run(env, 3000)
     s = cs.store.strength
     assert np.isfinite(s).all() and (s >= 0).all()
 

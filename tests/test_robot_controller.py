@@ -170,3 +170,33 @@ def test_robot_defaults_are_documented_choices():
     assert exp.variants[:6] == ("baseline", "A", "B", "C", "D", "E")
     assert exp.seeds == tuple(range(10)) and exp.steps == 10000
     assert np.isclose(exp.params.c_bid, 0.45)
+
+
+def test_coordinator_target_modes():
+    percept = situation(too_close=True)   # avoid in control, heading (5 + 4) % 8 = 1
+    chase_out, avoid_out = trainer.move_code(2), trainer.move_code(7)
+    node = Controller(ROBOT_PARAMS, seed=0).wiring.nodes[3]
+    targets = {mode: Controller(ROBOT_PARAMS, seed=0, coordinator_target=mode).target(
+        node, percept, [chase_out, avoid_out]) for mode in trainer.COORDINATOR_TARGETS}
+    assert targets["input"] == targets["exact"] == (avoid_out, trainer.ALL)
+    assert targets["truth"] == (trainer.move_code(1), trainer.ALL)
+    with pytest.raises(ParameterError, match="coordinator_target"):
+        Controller(coordinator_target="vote")
+
+
+def test_exact_coordinators_use_no_heading_tolerance():
+    for mode, tolerance in (("exact", 0), ("input", 1)):
+        c = Controller(ROBOT_PARAMS, seed=2, coordinator_target=mode)
+        for _ in range(150):
+            r = c.step()
+            for node in c.wiring.nodes[3:]:
+                values = [int(v, 2) for v in r.inputs[node.name]]
+                out = r.outputs[node.name]
+                expected = trainer.is_right(None if out is None else int(out, 2),
+                                            c.target(node, r.percept, values), tolerance)
+                assert r.node_correct[node.name] == expected
+
+
+def test_a_multiplexer_file_is_not_a_robot_experiment():
+    with pytest.raises(ParameterError, match="not a robot experiment"):
+        robot_experiment_from_dict({"environment": "multiplexer6", "rules": "1:1"})
