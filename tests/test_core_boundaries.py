@@ -28,3 +28,15 @@ def test_same_seed_same_output_across_processes():
     first, second = once(), once()
     assert first == second
     assert first["steps"] == 6000 and first["seed"] == 7
+
+
+def test_robot_run_is_identical_across_processes():
+    code = ("from dhlcs_edu.robot import RobotExperiment\n"
+            "c = RobotExperiment().controller('C', 3)\n"
+            "f = c.run(1500)\n"
+            "s = c.world.snapshot()\n"
+            "print(repr((s.robot, s.object, s.episode, f['final'].tobytes().hex()[:200],"
+            " c.systems['coordinator3'].store.strength.tobytes().hex())))")
+    outs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           check=True).stdout for _ in range(2)}
+    assert len(outs) == 1

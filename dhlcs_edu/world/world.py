@@ -57,7 +57,8 @@ class World:
     ``seed`` is an int (or ``None`` for fresh entropy) fed to
     ``numpy.random.default_rng``, or a ready ``numpy.random.Generator``; it only
     drives the object's random starts, so the same seed gives a bit-identical
-    run within one process. ``reset_robot``: if True the robot is put back at
+    run, in one process and across processes on the same machine and versions
+    (tested); pymunk promises nothing across platforms. ``reset_robot``: if True the robot is put back at
     the layout's start at every new episode; by default (False) it stays where
     it is, as a real robot would. ``substeps``: physics steps per tick.
     """
