@@ -59,7 +59,9 @@ class Trace:
     """Everything one cycle did; plain data for notebooks and the TUI.
 
     ``matched`` and ``admitted`` are rule indices; ``bids`` are the bids of the
-    admitted rules in the same order; ``taxes`` has one entry per rule. The
+    admitted rules in the same order; ``taxes`` has one entry per rule.
+    ``winner_rule`` and ``winner_strength`` are taken at the end of the cycle but
+    before a GA event, which may replace the winner (then ``ga`` says so). The
     record keeps the cycle's masks and derives the index lists on first use,
     so recording every cycle stays cheap.
     """
@@ -72,6 +74,7 @@ class Trace:
     all_bids: np.ndarray
     winner: int
     winner_rule: str | None
+    winner_strength: float | None
     action: str | None
     taxes: np.ndarray
     payments: tuple[Payment, ...]
@@ -102,6 +105,7 @@ class Trace:
             "cycle": self.cycle, "messages": list(self.messages),
             "matched": self.matched.tolist(), "admitted": self.admitted.tolist(),
             "bids": self.bids.tolist(), "winner": self.winner, "winner_rule": self.winner_rule,
+            "winner_strength": self.winner_strength,
             "action": self.action, "taxes": self.taxes.tolist(),
             "payments": [p._asdict() for p in self.payments], "reward": self.reward,
             "correct": self.correct, "ga": [vars(b) for b in self.ga],
@@ -174,6 +178,7 @@ class ClassifierSystem:
         self.action: int | None = None
         self.reward, self.correct, self.births = 0.0, None, []
         self.winner_rule: str | None = None
+        self.winner_strength: float | None = None
 
     @property
     def message_length(self) -> int:
@@ -339,6 +344,8 @@ class ClassifierSystem:
         self.cycle += 1
         self.winner_rule = (self.rule_text(self.winner)
                             if self.record and self.winner >= 0 else None)
+        self.winner_strength = (float(self.store.strength[self.winner])
+                                if self.record and self.winner >= 0 else None)
         births = self.run_ga_if_due()
         trace = self.trace() if self.record else None
         self.previous_winner = forget_replaced(self.winner, births)
@@ -383,7 +390,7 @@ class ClassifierSystem:
             cycle=self.cycle, message=self.message, condition_lengths=self.store.split,
             matched_mask=self.matched, admitted_mask=self.admitted, all_bids=self.bids,
             winner=self.winner,
-            winner_rule=self.winner_rule,
+            winner_rule=self.winner_rule, winner_strength=self.winner_strength,
             action=(bits_to_str(self.action, self.store.action_length)
                     if self.action is not None else None),
             taxes=self.taxes, payments=tuple(payments), reward=float(self.reward),

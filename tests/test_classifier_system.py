@@ -267,3 +267,11 @@ def test_bucket_brigade_self_payment_makes_a_wrong_winner_immortal():
     for _ in range(500):
         goldberg.step("0", judge=False)
     assert goldberg.store.strength[0] < 5.0
+
+
+def test_trace_winner_strength_is_the_winners_strength_at_the_end_of_the_cycle():
+    p = Params(ga_period=0, tax_bid=0.1, tax_life=0.01)
+    cs = ClassifierSystem(p, rules=["1#:1", "##:0", "0#:1"], seed=0)
+    trace = cs.step("10", judge=lambda action: action == 1)
+    assert trace.winner_strength == cs.store.strength[trace.winner]
+    assert ClassifierSystem(p, rules=["1#:1"]).step("01").winner_strength is None
