@@ -1,6 +1,7 @@
 """The ``dhlcs`` command line.
 
-    dhlcs run FILE [--seed N] [--steps N] [--set key=value ...] [--json] [--out DIR]
+    dhlcs run FILE [--seed N | --seeds N|LIST] [--steps N] [--set key=value ...]
+                   [--json] [--out DIR]
 
 Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
 """
@@ -48,6 +49,9 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run an experiment TOML file")
     run.add_argument("file", metavar="FILE")
     run.add_argument("--seed", type=int)
+    run.add_argument("--seeds", metavar="N|LIST",
+                     help="many seeds: a count N (seeds 0..N-1) or a list like 3,5,8; "
+                          "multiplexer experiments then run in batched mode")
     run.add_argument("--steps", type=int)
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="override any key of the file (repeatable)")
@@ -82,8 +86,13 @@ def cmd_run(args) -> int:
     from .experiment import load_experiment, read_toml, run_experiment
 
     overrides = dict(parse_assignment(a) for a in args.set)
+    if args.seed is not None and args.seeds is not None:
+        raise ParameterError("--seed/--seeds", f"{args.seed} and {args.seeds}",
+                             "give one of them, not both")
     if {**read_toml(args.file), **overrides}.get("environment") == "robot":
         return cmd_robot(args, overrides)
+    if args.seeds is not None:
+        return cmd_sweep(args, overrides)
     if args.seed is not None:
         overrides["seed"] = args.seed
     if args.steps is not None:
@@ -97,6 +106,57 @@ def cmd_run(args) -> int:
         print(json.dumps(summary))
     else:
         print(_summary_text(summary, out))
+    return 0
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``--seeds``: a count ``N`` (seeds 0..N-1) or a comma-separated list."""
+    try:
+        if "," not in text:
+            n = int(text)
+            if n < 1:
+                raise ValueError
+            return list(range(n))
+        seeds = [int(s) for s in text.split(",")]
+        if any(s < 0 for s in seeds):
+            raise ValueError
+        return seeds
+    except ValueError:
+        raise ParameterError("--seeds", text, "a count >= 1 or a list of integers >= 0 "
+                             "like 3,5,8") from None
+
+
+def cmd_sweep(args, overrides: dict) -> int:
+    """``dhlcs run FILE --seeds N`` on a multiplexer experiment: batched mode, where
+    run k equals the single run with seed k."""
+    from .batch import run_batch
+    from .compare import mean_ci
+    from .experiment import ENVIRONMENTS, load_experiment, write_sweep_csv
+
+    seeds = parse_seeds(args.seeds)
+    if args.steps is not None:
+        overrides["steps"] = args.steps
+    exp = load_experiment(args.file, overrides)
+    result = run_batch(exp.params, seeds, exp.steps, rules=exp.rules,
+                       address_bits=ENVIRONMENTS[exp.environment])
+    final = result.correct.mean(axis=1)
+    lo, hi = mean_ci(final)
+    out = str(write_sweep_csv(args.out, seeds, result.correct, exp.window)) if args.out else None
+    summary = {"proportion_correct": float(final.mean()), "ci_low": lo, "ci_high": hi,
+               "steps": exp.steps, "seeds": seeds, "approach": exp.params.approach,
+               "environment": exp.environment,
+               "per_seed": {str(s): float(f) for s, f in zip(seeds, final, strict=True)}}
+    if args.json:
+        if out:
+            summary["csv"] = out
+        print(json.dumps(summary))
+        return 0
+    print(f"environment {exp.environment}, approach {exp.params.approach}, "
+          f"{len(seeds)} seeds in batched mode, {exp.steps} steps each")
+    print(f"performance (eq. 1 at the end): mean {final.mean():.4f}, "
+          f"95% CI [{lo:.4f}, {hi:.4f}], min {final.min():.4f}, max {final.max():.4f}")
+    if out:
+        print(f"wrote {out}")
     return 0
 
 
@@ -119,6 +179,8 @@ def cmd_robot(args, overrides: dict) -> int:
 
     if args.seed is not None:
         overrides["seeds"] = [args.seed]
+    if args.seeds is not None:
+        overrides["seeds"] = parse_seeds(args.seeds)
     if args.steps is not None:
         overrides["steps"] = args.steps
     if args.workers is not None:

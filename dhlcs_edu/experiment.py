@@ -195,6 +195,24 @@ def run_experiment(exp: Experiment) -> Result:
                   moving_window(correct, exp.window), cs)
 
 
+def write_sweep_csv(directory: str | Path, seeds, correct: np.ndarray, window: int) -> Path:
+    """Write ``sweep.csv``: per cycle, the mean over seeds of eq. (1) and of the
+    moving window, plus eq. (1) of every seed."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / "sweep.csv"
+    curves = np.stack([proportion_correct(c) for c in correct])
+    windows = np.stack([moving_window(c, window) for c in correct])
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["cycle", "mean_proportion_correct", "mean_moving_window",
+                    *(f"seed_{s}" for s in seeds)])
+        for t in range(correct.shape[1]):
+            w.writerow([t + 1, f"{curves[:, t].mean():.6f}", f"{windows[:, t].mean():.6f}",
+                        *(f"{v:.6f}" for v in curves[:, t])])
+    return path
+
+
 RUN_FORMAT = "dhlcs-edu/multiplexer-run"
 
 

@@ -100,3 +100,29 @@ def test_rule_errors_point_into_the_toml_file(tmp_path, text, position):
     out = run_cli("run", str(path))
     assert out.returncode == 2
     assert f"exp.toml: {position}: invalid condition symbol" in out.stderr
+
+
+def test_cli_seed_sweep_equals_single_runs(tmp_path, capsys):
+    import json
+
+    from dhlcs_edu.experiment import load_experiment, replace, run_experiment
+    args = ["run", "experiments/goldberg_random_ga.toml", "--steps", "1200",
+            "--set", "ga_period=400", "--seeds", "4,9", "--json", "--out", str(tmp_path)]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    exp = load_experiment("experiments/goldberg_random_ga.toml", {"ga_period": 400})
+    for seed in (4, 9):
+        single = run_experiment(replace(exp, seed=seed, steps=1200)).proportion[-1]
+        assert data["per_seed"][str(seed)] == pytest.approx(single, abs=1e-12)
+    assert data["ci_low"] <= data["proportion_correct"] <= data["ci_high"]
+    rows = (tmp_path / "sweep.csv").read_text().splitlines()
+    assert rows[0].endswith("seed_4,seed_9") and len(rows) == 1201
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--seeds", "0"], "--seeds"), (["--seeds", "1,-2"], "--seeds"),
+    (["--seeds", "3", "--seed", "1"], "not both")])
+def test_cli_bad_seeds(args, fragment):
+    out = run_cli("run", PERFECT, *args)
+    assert out.returncode == 2 and fragment in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
