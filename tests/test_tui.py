@@ -17,14 +17,14 @@ from dhlcs_tui.app import MIN_HEIGHT, MIN_WIDTH, DhlcsApp, main
 from dhlcs_tui.cli import FRAME_HEIGHT, FRAME_WIDTH
 from dhlcs_tui.help_screen import HelpScreen
 from dhlcs_tui.session import SPEEDS, Session
-from dhlcs_tui.widgets import HierarchyPanel, RuleTable, WorldView
+from dhlcs_tui.widgets import HierarchyPanel, PerformancePlot, RuleTable, StatusBar, WorldView
+from dhlcs_tui.widgets.performance_plot import LABEL_WIDTH
 from dhlcs_tui.widgets.rule_table import rule_rows
+from textual.geometry import Region
 from textual.widgets import Input, Static, TextArea
 
 from dhlcs_edu.robot import RobotExperiment
 from dhlcs_edu.world import render_ascii
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(autouse=True)
@@ -62,11 +62,21 @@ async def test_step_keys_advance_one_cycle_each():
 async def test_space_toggles_play_and_the_timer():
     app = paused_app()
     async with app.run_test() as pilot:
+        await pilot.pause(0.2)
+        assert app.ticks == 0 and app.session.cycle == 0  # paused: the timer does not tick
         await pilot.press("space")
-        # Timer has no public "is paused"; its _active event is what pause() clears.
-        assert app.playing and app.timer._active.is_set()
+        assert app.playing
+        for _ in range(100):  # playing: ticks come (20 per second); wait up to 5 s
+            if app.ticks:
+                break
+            await pilot.pause(0.05)
+        assert app.ticks > 0 and app.session.cycle == app.ticks  # one step per tick
         await pilot.press("space")
-        assert not app.playing and not app.timer._active.is_set()
+        assert not app.playing
+        await pilot.pause(0.1)  # a tick already on its way may still land
+        ticks, cycle = app.ticks, app.session.cycle
+        await pilot.pause(0.3)
+        assert (app.ticks, app.session.cycle) == (ticks, cycle)
 
 
 async def test_speed_keys_walk_the_speed_table_and_stop_at_the_ends():
@@ -139,17 +149,32 @@ async def test_question_mark_opens_help_and_escape_closes_it():
         text = str(app.screen.query_one("#help-text", Static).content)
         for panel in ("World", "Hierarchy", "Rules", "Performance", "Status"):
             assert panel in text
-        await pilot.press("n")  # app keys still work under the help? they must not crash
+        await pilot.press("n")  # the help page is modal: the app's keys wait
+        assert app.session.cycle == 0 and isinstance(app.screen, HelpScreen)
         await pilot.press("escape")
+        assert not isinstance(app.screen, HelpScreen)
+        await pilot.press("question_mark", "question_mark")  # ? closes it too
         assert not isinstance(app.screen, HelpScreen)
 
 
 async def test_s_saves_an_svg_screenshot(tmp_path):
-    app = paused_app(screenshot_dir=tmp_path)
+    app = paused_app(screenshot_dir=tmp_path / "shots")
+    notes = []
+    app.notify = lambda message, **kwargs: notes.append(message)
     async with app.run_test() as pilot:
         await pilot.press("n", "s")
-    svgs = list(tmp_path.glob("*.svg"))
+    svgs = list((tmp_path / "shots").glob("*.svg"))
     assert len(svgs) == 1 and "<svg" in svgs[0].read_text()
+    assert notes == [f"saved {svgs[0]}"]
+
+
+async def test_s_saves_into_out_screenshots_by_default(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("s")
+    assert len(list((tmp_path / "out" / "screenshots").glob("*.svg"))) == 1
+    assert not list(tmp_path.glob("*.svg"))
 
 
 # -- same trajectory as the library ---------------------------------------------
@@ -210,15 +235,32 @@ async def test_rule_table_is_sorted_and_flags_pool_membership():
         await pilot.press("n", "n")
         name = app.session.node_names[0]
         cs = app.session.controller.systems[name]
+        store = cs.store
         rows = rule_rows(app.session, name)
-        assert len(rows) == cs.store.n
+        assert len(rows) == store.n
         strengths = [float(text.split()[-2]) for text, _ in rows]
         assert strengths == sorted(strengths, reverse=True)
+        for text, kind in rows:
+            _, index, flags, *_, strength, sigma = text.split()
+            i = int(index)
+            assert (flags[0] == "#") == bool(store.has_hash[i]), text
+            assert (flags[1] == "m") == bool(cs.matched[i]), text
+            assert (flags[2] == "a") == bool(cs.admitted[i]), text
+            assert float(sigma) == round(float(store.specificity[i]), 2), text
+            assert float(strength) == round(float(store.strength[i]), 2), text
+            assert ("▶" in text) == (kind == "fired") == (i == cs.winner), text
         kinds = [kind for _, kind in rows]
         assert kinds.count("fired") == 1
         assert kinds.count("admitted") + 1 == int(cs.admitted.sum())
         table = app.query_one(RuleTable)
-        assert "▶" in table.render_line(kinds.index("fired")).text or kinds.index("fired") > 8
+        fired = kinds.index("fired")
+        table.scroll_to(y=fired, animate=False, immediate=True)
+        await pilot.pause()
+        assert "▶" in table.render_line(fired - table.scroll_offset.y).text
+        shown = screen_text(table)
+        assert [line.rstrip() for line in shown] == [
+            text[:table.size.width].rstrip() for text, _ in
+            rows[table.scroll_offset.y:table.scroll_offset.y + len(shown)]]
 
 
 async def test_hierarchy_shows_levels_and_the_fired_rules():
@@ -357,3 +399,158 @@ async def test_hierarchy_fits_its_box_at_80x24():
         lines = app.query_one(HierarchyPanel).render().plain.splitlines()
         assert len(lines) <= box.content_size.height
         assert sum("] " in line for line in lines) == 5
+
+
+# -- review fixes -------------------------------------------------------------------
+def screen_text(widget) -> list[str]:
+    """What ``widget`` shows on screen, row by row (the compositor's own rendering)."""
+    return [strip.text for strip in widget.render_lines(Region(0, 0, *widget.size))]
+
+
+def svg_text(svg: str) -> str:
+    """The characters of an SVG screenshot (which also checks it is well-formed)."""
+    return "".join(ET.fromstring(svg).itertext()).replace("\xa0", " ")
+
+
+@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
+async def test_no_color_runs(size, monkeypatch):
+    """NO_COLOR is read when the App is built; every panel must draw in monochrome."""
+    monkeypatch.setenv("NO_COLOR", "1")
+    app = paused_app()
+    assert app.no_color
+    async with app.run_test(size=size) as pilot:
+        gx, gy, _ = app.session.snapshot.goal
+        app.session.controller.world.place_object(gx - 6, gy)
+        app.show_state()
+        await pilot.pause()
+        assert app.session.snapshot.emergency
+        await pilot.press("n", "n", "4", "n")
+        await pilot.resize_terminal(30, 10)
+        await pilot.resize_terminal(*size)
+        await pilot.press("n", "question_mark", "escape")
+        assert app.is_running and app.session.cycle == 4
+
+
+def test_a_crash_gives_a_nonzero_exit_status(monkeypatch, capsys):
+    from dhlcs_tui import cli
+
+    class Crashing(DhlcsApp):
+        CSS_PATH = Path(cli.__file__).with_name("app.tcss")
+
+        def on_mount(self) -> None:
+            raise RuntimeError("boom")
+
+        def run(self, **kwargs):
+            return super().run(headless=True, size=(80, 24))
+
+    monkeypatch.setattr(cli, "has_terminal", lambda: True)
+    assert cli.run(["--paused"], Crashing) == 1
+    captured = capsys.readouterr()
+    assert "boom" in captured.err + captured.out
+
+
+async def test_plot_resamples_after_too_small_and_back():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        app.advance(300)
+        await pilot.pause()
+        plot = app.query_one(PerformancePlot)
+        assert len(plot.samples) == plot.size.width - LABEL_WIDTH
+        await pilot.resize_terminal(30, 10)
+        await pilot.pause()
+        for size in [(120, 40), (200, 50), (80, 24)]:
+            await pilot.resize_terminal(*size)
+            await pilot.pause()
+            assert plot.size.width > LABEL_WIDTH
+            assert len(plot.samples) == plot.size.width - LABEL_WIDTH, size
+            bars = screen_text(plot)[0][LABEL_WIDTH:]
+            assert len(bars) == len(plot.samples)
+
+
+@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
+async def test_emergency_banner_does_not_resize_the_world(size):
+    app = paused_app()
+    async with app.run_test(size=size) as pilot:
+        await pilot.pause()
+        world = app.query_one(WorldView)
+        before = world.size
+        assert not app.session.snapshot.emergency
+        gx, gy, _ = app.session.snapshot.goal
+        app.session.controller.world.place_object(gx - 6, gy)
+        app.show_state()
+        await pilot.pause()
+        assert app.session.snapshot.emergency
+        banner = app.query_one("#emergency")
+        assert banner.display and banner.region.height == 1
+        assert "EMERGENCY" in screen_text(banner)[0]
+        assert world.size == before
+        await pilot.press("r")
+        assert not app.session.snapshot.emergency and world.size == before
+
+
+async def test_compact_hierarchy_lines_fit_at_80x24():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press(*["n"] * 12)
+        panel = app.query_one(HierarchyPanel)
+        shown = screen_text(panel)
+        assert not any("…" in line for line in shown)
+        record = app.session.record
+        for name, trace in record.traces.items():
+            assert trace.winner >= 0
+            head = next(i for i, line in enumerate(shown) if f"] {name} " in line)
+            line = shown[head + 1]  # the pool line under the LCS's own line
+            assert trace.winner_rule.replace(":", "→") in line, line
+            assert f"S{trace.winner_strength:.1f}" in line, line
+            assert f"b{trace.all_bids[trace.winner]:.2f}" in line, line
+
+
+async def test_a_winner_the_ga_replaced_is_shown_as_replaced():
+    app = paused_app("A", 2)  # at cycle 5000 the GA replaces chase's winner
+    async with app.run_test(size=(120, 40)) as pilot:
+        app.session.step(4999)
+        await pilot.press("n")
+        trace = app.session.record.traces["chase"]
+        store = app.session.controller.systems["chase"].store
+        assert trace.winner in {birth.replaced for birth in trace.ga}
+        assert store.strength[trace.winner] != trace.winner_strength  # a newborn now
+        text = app.query_one(HierarchyPanel).render().plain
+        line = next(line for line in text.splitlines() if trace.winner_rule.replace(":", " → ")
+                    in line)
+        assert f"S {trace.winner_strength:.1f}" in line and "†GA" in line
+        rows = rule_rows(app.session, "chase")
+        assert "fired" not in [kind for _, kind in rows] and not any("▶" in t for t, _ in rows)
+        born = {birth.replaced for birth in trace.ga}
+        for text, kind in rows:  # newborns are marked, and did not take part in the cycle
+            _, index, flags, mark, *_ = text.split()
+            if int(index) in born:
+                assert kind == "born" and mark == "+" and flags[1:] == "--", text
+        title = app.query_one("#rules-title", Static)
+        assert f"GA replaced ▶{trace.winner}" in str(title.content)
+        await pilot.resize_terminal(80, 24)
+        await pilot.pause()
+        assert title.content.cell_len <= title.size.width
+
+
+async def test_status_keeps_the_seed_at_80_columns_on_long_runs():
+    app = paused_app("E-intended", seed=12345, speed=50)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n")
+        app.session.controller.cycle = 1234567  # a long run, without running it
+        app.show_state()
+        await pilot.pause()
+        (line,) = screen_text(app.query_one(StatusBar))
+        assert "cycle 1234567" in line and "seed 12345" in line
+
+
+async def test_small_print_fits_at_both_sizes():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n", "4")
+        assert app.query_one("#legend").size.height == 1  # the key does not wrap
+        assert "n/→ Step" in svg_text(app.export_screenshot())
+        await pilot.resize_terminal(80, 24)
+        await pilot.pause()
+        title = app.query_one("#rules-title", Static)
+        assert title.content.cell_len <= title.size.width  # not cut, not wrapped
+        assert "n/→ Step" in svg_text(app.export_screenshot())

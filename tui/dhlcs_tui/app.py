@@ -23,6 +23,8 @@ from .widgets.world_view import LEGEND_TEXT
 
 MIN_WIDTH, MIN_HEIGHT = 60, 20
 """Below this the panels cannot be drawn; the app says so instead."""
+SCREENSHOT_DIR = Path("out", "screenshots")
+"""Where ``s`` saves SVGs by default (relative to the working directory; out/ is ignored)."""
 EMERGENCY_TEXT = "!! EMERGENCY: the object is near the goal; the robot should ESCAPE to L !!"
 
 
@@ -38,7 +40,7 @@ class DhlcsApp(App[None]):
                             (50, "-very-tall")]
     BINDINGS = [
         Binding("space", "toggle_play", "Play"),
-        Binding("n,right", "single_step", "Step"),
+        Binding("n,right", "single_step", "Step", key_display="n/→"),
         Binding("plus,equals_sign", "faster", "Fast", key_display="+"),
         Binding("minus", "slower", "Slow", key_display="-"),
         Binding("1", "select_lcs(0)", "LCS", key_display="1-5"),
@@ -51,7 +53,7 @@ class DhlcsApp(App[None]):
     ]
 
     def __init__(self, session: Session | None = None, *, fps: int = 20, paused: bool = False,
-                 speed: int = 1, screenshot_dir: str | Path = ".") -> None:
+                 speed: int = 1, screenshot_dir: str | Path = SCREENSHOT_DIR) -> None:
         super().__init__()
         self.session = session or Session()
         self.fps = fps
@@ -67,22 +69,29 @@ class DhlcsApp(App[None]):
         return SPEEDS[self.speed_index]
 
     def compose(self) -> ComposeResult:
-        """The panels; app.tcss places them."""
-        with Vertical(id="main"):
+        """The panels; app.tcss places them. Every tick updates the widgets kept
+        here as attributes, so :meth:`show_state` does no DOM queries."""
+        self.world = WorldView(id="world")
+        self.hierarchy = HierarchyPanel(self.session, id="hierarchy")
+        self.rules_title = Static(id="rules-title")
+        self.rules = RuleTable(id="rules")
+        self.plot = PerformancePlot(id="performance")
+        self.status = StatusBar(id="status")
+        with Vertical(id="main") as self.main:
             yield Static(EMERGENCY_TEXT, id="emergency")
             with Horizontal(id="top"):
-                with Vertical(id="world-box"):
-                    yield WorldView(id="world")
+                with Vertical(id="world-box") as self.world_box:
+                    yield self.world
                     yield Static(LEGEND_TEXT, id="legend")
                 with VerticalScroll(id="hierarchy-box"):
-                    yield HierarchyPanel(self.session, id="hierarchy")
+                    yield self.hierarchy
             with Horizontal(id="bottom"):
-                with Vertical(id="rules-box"):
-                    yield Static(id="rules-title")
+                with Vertical(id="rules-box") as self.rules_box:
+                    yield self.rules_title
                     yield Static(HEADER, id="rules-header")
-                    yield RuleTable(id="rules")
-                yield PerformancePlot(id="performance")
-            yield StatusBar(id="status")
+                    yield self.rules
+                yield self.plot
+            yield self.status
         yield Static(f"Terminal too small: dhlcs-tui needs at least {MIN_WIDTH} x {MIN_HEIGHT}."
                      "\nEnlarge the window, or press q to quit.", id="too-small")
         yield Footer(compact=True)
@@ -97,8 +106,9 @@ class DhlcsApp(App[None]):
         self.show_state()
 
     def on_resize(self) -> None:
-        """Redraw every panel once the new layout is in place (sizes feed the plot)."""
-        self.query_one(HierarchyPanel).refresh(layout=True)
+        """Redraw every panel once the new layout is in place (the panel's lines
+        depend on its width; the world and the plot follow their own resize)."""
+        self.hierarchy.refresh(layout=True)
         self.call_after_refresh(self.show_state)
 
     # -- the simulation ---------------------------------------------------------
@@ -116,19 +126,18 @@ class DhlcsApp(App[None]):
         """Hand the latest records down to every panel (attributes down)."""
         session = self.session
         name = session.node_names[self.selected]
+        snap = session.snapshot
         with self.batch_update():
-            self.query_one(WorldView).show(session.snapshot)
-            snap = session.snapshot
-            self.query_one("#world-box").border_subtitle = (
+            self.world.show(snap)
+            self.world_box.border_subtitle = (
                 f"episode {snap.episode}: caught {snap.catches}, goal {snap.goals_reached}")
-            self.query_one(HierarchyPanel).show(session, self.selected)
-            self.query_one("#rules-box").border_title = f"Rules of [{self.selected + 1}] {name}"
-            self.query_one("#rules-title", Static).update(summary(session, name), layout=False)
-            self.query_one(RuleTable).show(session, name)
-            self.query_one(PerformancePlot).show(session.history,
-                                                 session.controller.performance.window)
-            self.query_one(StatusBar).show(session, self.playing, self.speed, self.fps)
-            self.query_one("#main").set_class(session.snapshot.emergency, "-emergency")
+            self.hierarchy.show(session, self.selected)
+            self.rules_box.border_title = f"Rules of [{self.selected + 1}] {name}"
+            self.rules_title.update(summary(session, name), layout=False)
+            self.rules.show(session, name)
+            self.plot.show(session.history, session.controller.performance.window)
+            self.status.show(session, self.playing, self.speed, self.fps)
+            self.main.set_class(snap.emergency, "-emergency")
 
     # -- actions (one per key) --------------------------------------------------
     def action_toggle_play(self) -> None:
@@ -155,7 +164,7 @@ class DhlcsApp(App[None]):
         """1-5: show LCS number ``index + 1`` (bottom-up) in the rule table."""
         if index < len(self.session.node_names):
             self.selected = index
-            self.query_one(RuleTable).scroll_home(animate=False)
+            self.rules.scroll_home(animate=False)
             self.show_state()
 
     def action_next_approach(self) -> None:
@@ -170,8 +179,13 @@ class DhlcsApp(App[None]):
         self.show_state()
 
     def action_save_svg(self) -> None:
-        """s: save an SVG screenshot in the screenshot directory."""
-        path = self.save_screenshot(path=str(self.screenshot_dir))
+        """s: save an SVG screenshot in the screenshot directory (made if missing)."""
+        try:
+            self.screenshot_dir.mkdir(parents=True, exist_ok=True)
+            path = self.save_screenshot(path=str(self.screenshot_dir))
+        except OSError as err:
+            self.notify(f"could not save the screenshot: {err}", severity="error")
+            return
         self.notify(f"saved {path}")
 
     def action_help(self) -> None:

@@ -3,7 +3,8 @@
     dhlcs-tui [--seed N] [--approach NAME] [--config FILE] [--fps N] [--speed N]
               [--paused] [--frames N]
 
-Bad input prints one line (``dhlcs-tui: error: ...``) and exits with status 2.
+Bad input prints one line (``dhlcs-tui: error: ...``) and exits with status 2;
+a crash inside the app exits with Textual's return code (1).
 ``--frames N`` prints N ASCII frames and exits, for pipes and machines with no
 terminal; without a terminal and without ``--frames`` we say so and exit 2
 rather than hang.
@@ -101,5 +102,6 @@ def run(argv: list[str] | None, app_class) -> int:
     if not has_terminal():
         return fail("no terminal here (stdin/stdout is not a TTY); "
                     "use --frames N to print N ASCII frames instead")
-    app_class(session, fps=args.fps, paused=args.paused, speed=args.speed).run()
-    return 0
+    app = app_class(session, fps=args.fps, paused=args.paused, speed=args.speed)
+    app.run()
+    return app.return_code or 0  # Textual sets 1 after an unhandled exception

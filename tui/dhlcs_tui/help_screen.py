@@ -18,18 +18,20 @@ is heard a red banner says EMERGENCY and dots ring the hearing circle around the
 
 [b]Hierarchy[/b]: the LCSs by level, top first; each shows its input bits, its output, its \
 matching pool (admitted/matched rules) and the rule that fired (condition → action, \
-strength S, bid), and the ▲ lines show which outputs feed the level above.
+strength S before any GA event, bid b; †GA when the genetic algorithm then replaced it), \
+and the ▲ lines show which outputs feed the level above.
 
 [b]Rules[/b]: every rule of the selected LCS, strongest first, with σ (specificity) and \
-flags: # a default rule, m matched, a admitted to the pool by the approach, ▶ fired.
+flags: # a default rule, m matched, a admitted to the pool by the approach, ▶ fired, \
++ born in this cycle's GA event.
 
 [b]Performance[/b]: eq. (1), correct moves / all moves since the start, and the share of \
 correct moves among the last 50, on a 0..1 scale over the whole run (cycle 0 at the left).
 
-[b]Status[/b]: playing or paused, cycle, episode, approach, speed (steps per tick), seed.
+[b]Status[/b]: playing or paused, cycle, episode, approach, seed, speed (steps per tick).
 
 [b]Keys[/b]: space play/pause · n or → one step · + / - speed · 1-5 select an LCS · \
-a next approach (restarts, same seed) · r reset · s save an SVG screenshot · \
+a next approach (restarts, same seed) · r reset · s save an SVG screenshot (in out/screenshots/) · \
 ? this help · q quit.
 
 Press escape or ? to close."""

@@ -3,7 +3,10 @@
 Each LCS shows its input message, its output, the size of its matching pool
 and the rule that just fired (condition -> action, strength, bid). Between
 the levels a flow line names the lower outputs the level above reads, so the
-path from the sensors to the robot's action can be followed upwards.
+path from the sensors to the robot's action can be followed upwards. The
+strength is the winner's at the end of its cycle, before a GA event; if the
+GA then replaced the rule, ``†GA`` says so. Narrow panels (80 columns) get
+shorter labels, so no line needs cutting.
 """
 
 from __future__ import annotations
@@ -36,7 +39,12 @@ def verdict(ok: bool | None) -> Text:
     return Text(" ✓", style="bold green") if ok else Text(" ✗", style="bold red")
 
 
-def node_lines(session: Session, index: int, selected: bool) -> list[Text]:
+NARROW_BELOW = 56
+"""Panels narrower than this many cells get the short labels."""
+
+
+def node_lines(session: Session, index: int, selected: bool, narrow: bool = False
+               ) -> list[Text]:
     """Two lines for LCS ``index``: what it read and wrote, and its pool and winner."""
     node = session.controller.wiring.nodes[index]
     record = session.record
@@ -46,21 +54,33 @@ def node_lines(session: Session, index: int, selected: bool) -> list[Text]:
         return [head, Text("     (not stepped yet)", style="dim")]
     out = record.outputs[node.name]
     head.append_text(verdict(record.node_correct[node.name]))
-    head.append(f" in {'·'.join(record.inputs[node.name])} → {out or '----'} ")
+    inputs = "·".join(record.inputs[node.name])
+    head.append(f" {inputs}→{out or '----'} " if narrow else
+                f" in {inputs} → {out or '----'} ")
     head.append(describe_output(out), style="italic")
-    return [head, pool_line(session, node.name, record)]
+    return [head, pool_line(record, node.name, narrow)]
 
 
-def pool_line(session: Session, name: str, record: StepRecord) -> Text:
-    """Matching pool size (admitted/matched) and the winning rule with its strength and bid."""
+def pool_line(record: StepRecord, name: str, narrow: bool = False) -> Text:
+    """Matching pool size (admitted/matched) and the winning rule with its strength and bid.
+
+    Narrow: ``  2/18 ▶ ####;####→1001 S7.3 b7.30``; wide: the same with the
+    words ``pool`` and ``bid`` and spaces around the arrow.
+    """
     trace = record.traces[name]
-    line = Text(f"   pool {len(trace.admitted):>3}/{len(trace.matched):<3} ")
+    pool = f"{len(trace.admitted):>3}/{len(trace.matched):<3}"
+    line = Text(f"  {pool} " if narrow else f"   pool {pool} ")
     if trace.winner < 0:
         line.append("no winner", style="dim")
         return line
-    strength = session.controller.systems[name].store.strength[trace.winner]
-    line.append(f"▶ {trace.winner_rule.replace(':', ' → ')}", style=FIRED)
-    line.append(f" S {strength:.1f} bid {trace.all_bids[trace.winner]:.2f}")
+    bid = trace.all_bids[trace.winner]
+    replaced = trace.winner in {birth.replaced for birth in trace.ga}
+    rule = trace.winner_rule.replace(":", "→" if narrow else " → ")
+    line.append(f"▶ {rule}", style=FIRED + (" strike" if replaced else ""))
+    line.append(f" S{trace.winner_strength:.1f} b{bid:.2f}" if narrow else
+                f" S {trace.winner_strength:.1f} bid {bid:.2f}")
+    if replaced:  # the GA replaced the rule at the end of the cycle
+        line.append("†GA" if narrow else " †GA", style="bold")
     return line
 
 
@@ -73,9 +93,8 @@ def flow_line(session: Session, level: int) -> Text | None:
         return None
     line = Text()
     line.append("   ▲ ", style="bold cyan")
-    for spec in feeds:
-        bits = record.outputs[spec] if record else None
-        line.append(f"{spec} ⇒ {bits or '----'}   ")
+    line.append("  ".join(f"{spec} ⇒ {(record.outputs[spec] if record else None) or '----'}"
+                          for spec in feeds))
     return line
 
 
@@ -97,11 +116,13 @@ def action_line(session: Session) -> Text:
     return line
 
 
-def hierarchy_lines(session: Session, selected: int, compact: bool = False) -> list[Text]:
+def hierarchy_lines(session: Session, selected: int, compact: bool = False,
+                    narrow: bool = False) -> list[Text]:
     """The whole panel, top level first, with a flow line under each level.
 
     ``compact`` leaves out the two lines that repeat what the LCS lines say
-    (the top output and the sensor message), for short terminals.
+    (the top output and the sensor message), for short terminals; ``narrow``
+    uses the short labels, for narrow ones.
     """
     nodes = session.controller.wiring.nodes
     lines = [action_line(session)]
@@ -112,7 +133,7 @@ def hierarchy_lines(session: Session, selected: int, compact: bool = False) -> l
     for level in sorted({node.level for node in nodes}, reverse=True):
         for index, node in enumerate(nodes):
             if node.level == level:
-                lines.extend(node_lines(session, index, index == selected))
+                lines.extend(node_lines(session, index, index == selected, narrow))
         flow = flow_line(session, level)
         if flow is not None:
             lines.append(flow)
@@ -127,7 +148,7 @@ class HierarchyPanel(Widget):
     """The controller's LCSs by level; set :attr:`selected` and call :meth:`show`."""
 
     COMPACT_BELOW = 32
-    """Terminal heights below this get the compact panel."""
+    """Terminal heights below this get the compact panel (fewer lines)."""
 
     def __init__(self, session: Session, *, id: str | None = None) -> None:
         super().__init__(id=id)
@@ -141,4 +162,5 @@ class HierarchyPanel(Widget):
 
     def render(self) -> Text:
         compact = self.app.size.height < self.COMPACT_BELOW
-        return Text("\n").join(hierarchy_lines(self.session, self.selected, compact))
+        narrow = self.size.width < NARROW_BELOW
+        return Text("\n").join(hierarchy_lines(self.session, self.selected, compact, narrow))

@@ -3,6 +3,8 @@
 The library's own ``Sparkline`` rescales to the data's maximum; a proportion
 needs a fixed scale, or 0.02 and 0.9 would look the same. One sample per
 column; the plot spans the whole run, cycle 0 at the left, now at the right.
+The widget keeps the run's :class:`~dhlcs_tui.session.History`, so it can
+resample for a new width by itself when it is resized.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ SERIES = (
     ("window", Style(color="bright_green")),
 )
 LABEL_WIDTH = 14
+BOLD = Style(bold=True)
 
 
 def column_heights(values: Sequence[float], rows: int) -> list[int]:
@@ -41,16 +44,36 @@ class PerformancePlot(Widget):
 
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
+        self.history: History | None = None
         self.samples: list[tuple[float, float]] = []
+        """What is drawn: one sample per column of bars."""
         self.cycles = 0
         self.window = 50
+        self._heights: dict[tuple[int, int], list[int]] = {}
 
     def show(self, history: History, window: int) -> None:
         """Plot the run so far, resampled to the width."""
-        self.samples = history.resample(max(1, self.size.width - LABEL_WIDTH))
-        self.cycles = history.steps
-        self.window = window
+        self.history, self.window = history, window
+        self._resample()
+
+    def on_resize(self) -> None:
+        """A new width needs a new resampling (e.g. back from "too small")."""
+        self._resample()
+
+    def _resample(self) -> None:
+        if self.history is None:
+            return
+        self.samples = self.history.resample(max(1, self.size.width - LABEL_WIDTH))
+        self.cycles = self.history.steps
+        self._heights.clear()
         self.refresh()
+
+    def heights(self, series: int, rows: int) -> list[int]:
+        """Bar heights of one series (computed once per resampling, not once per row)."""
+        key = (series, rows)
+        if key not in self._heights:
+            self._heights[key] = column_heights([s[series] for s in self.samples], rows)
+        return self._heights[key]
 
     def _rows_per_series(self) -> int:
         return max(1, self.size.height // 2)
@@ -60,18 +83,18 @@ class PerformancePlot(Widget):
         rows = self._rows_per_series()
         series, row = divmod(y, rows)
         width = self.size.width
+        base = self.visual_style.rich_style  # every segment needs a style (NO_COLOR)
         if series > 1:
-            return Strip.blank(width)
+            return Strip.blank(width, base)
         name, style = SERIES[series]
-        values = [sample[series] for sample in self.samples]
         label = " " * LABEL_WIDTH
         if row == 0:
-            now = f"{values[-1]:.3f}" if values else "-"
+            now = f"{self.samples[-1][series]:.3f}" if self.samples else "-"
             title = name if series == 0 else f"last {self.window}"
             label = f"{title:<8}{now:>5} "
         elif row == rows - 1 and series == 1:
             label = f"0..{self.cycles}"
         label = label[:LABEL_WIDTH].ljust(LABEL_WIDTH)
-        bars = bar_row(column_heights(values, rows), row, rows)
-        segments = [Segment(label, Style(bold=True)), Segment(bars, style)]
-        return Strip(segments).extend_cell_length(width).crop(0, width)
+        bars = bar_row(self.heights(series, rows), row, rows)
+        segments = [Segment(label, BOLD), Segment(bars, style)]
+        return Strip(segments).extend_cell_length(width, base).crop(0, width)

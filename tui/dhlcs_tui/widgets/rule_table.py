@@ -3,9 +3,11 @@
 One row per rule: rank, index, condition -> action, strength, σ (its
 specificity), and flags: ``#`` for a default rule (it has a '#'), ``m`` when
 it matched the last message, ``a`` when the current approach admitted it to
-the matching pool, and ``▶`` for the rule that fired. The rows are drawn with
-the Line API, so only the visible ones cost anything. Colour repeats the
-flags: fired (yellow bar), admitted (green), matched only (yellow), other (dim).
+the matching pool, ``▶`` for the rule that fired and ``+`` for a rule the GA
+created at the end of the cycle (it replaced an older rule, perhaps the one
+that fired; then no row is marked ▶). The rows are drawn with the Line API and
+built only when they come into view. Colour repeats the flags: fired (yellow
+bar), admitted (green), matched only (yellow), newborn (magenta), other (dim).
 """
 
 from __future__ import annotations
@@ -26,42 +28,90 @@ STYLES = {
     "fired": Style(color="black", bgcolor="yellow", bold=True),
     "admitted": Style(color="bright_green"),
     "matched": Style(color="yellow"),
+    "born": Style(color="bright_magenta", italic=True),
     "other": Style(dim=True),
 }
+MARKS = {"fired": "▶", "born": "+"}
 
 
 def row_text(rank: int, index: int, rule: str, strength: float, sigma: float,
-             default: bool, matched: bool, admitted: bool, fired: bool) -> str:
-    """One rule as a fixed-width row."""
+             default: bool, matched: bool, admitted: bool, mark: str = " ") -> str:
+    """One rule as a fixed-width row; ``mark`` is ▶ (fired), + (newborn) or blank."""
     flags = ("#" if default else "-") + ("m" if matched else "-") + ("a" if admitted else "-")
-    return (f"{rank:>3} {index:>3} {flags} {'▶' if fired else ' '} "
+    return (f"{rank:>3} {index:>3} {flags} {mark} "
             f"{rule.replace(':', ' → '):<21} {strength:>8.2f} {sigma:>4.2f}")
+
+
+def ga_replaced_winner(session: Session, name: str) -> int:
+    """The index of the rule that fired if the GA replaced it this cycle, else -1."""
+    record = session.record
+    if record is None:
+        return -1
+    trace = record.traces[name]
+    if trace.winner >= 0 and trace.winner in {birth.replaced for birth in trace.ga}:
+        return trace.winner
+    return -1
+
+
+class RuleRows:
+    """The rows of one LCS after one step, built on demand (rank 0 is the strongest)."""
+
+    def __init__(self, session: Session, name: str) -> None:
+        cs = session.controller.systems[name]
+        self.cs, self.store = cs, cs.store
+        n = cs.store.n
+        trace = session.record.traces[name] if session.record is not None else None
+        self.born = {birth.replaced for birth in trace.ga} if trace is not None else set()
+        self.fired = trace.winner if trace is not None and trace.winner not in self.born else -1
+        none = np.zeros(n, dtype=bool)
+        self.matched = cs.matched if cs.matched is not None else none
+        self.admitted = cs.admitted if cs.admitted is not None else none
+        self.order = np.argsort(-cs.store.strength, kind="stable")
+        self._cache: dict[int, tuple[str, str]] = {}
+
+    def __len__(self) -> int:
+        return len(self.order)
+
+    def __getitem__(self, rank: int) -> tuple[str, str]:
+        """(row text, style key) of the ``rank``-th strongest rule (0-based)."""
+        if rank not in self._cache:
+            i = int(self.order[rank])
+            born = i in self.born  # a newborn neither matched nor bid this cycle
+            matched, admitted = not born and bool(self.matched[i]), not born and bool(
+                self.admitted[i])
+            kind = ("fired" if i == self.fired else "born" if born else
+                    "admitted" if admitted else "matched" if matched else "other")
+            store = self.store
+            text = row_text(rank + 1, i, self.cs.rule_text(i), float(store.strength[i]),
+                            float(store.specificity[i]), bool(store.has_hash[i]),
+                            matched, admitted, MARKS.get(kind, " "))
+            self._cache[rank] = (text, kind)
+        return self._cache[rank]
 
 
 def rule_rows(session: Session, name: str) -> list[tuple[str, str]]:
     """Every rule of LCS ``name`` as (row text, style key), sorted by strength."""
-    cs = session.controller.systems[name]
-    store = cs.store
-    matched = cs.matched if cs.matched is not None else np.zeros(store.n, dtype=bool)
-    admitted = cs.admitted if cs.admitted is not None else np.zeros(store.n, dtype=bool)
-    rows = []
-    for rank, i in enumerate(np.argsort(-store.strength, kind="stable"), start=1):
-        fired = session.record is not None and i == cs.winner
-        kind = ("fired" if fired else "admitted" if admitted[i] else
-                "matched" if matched[i] else "other")
-        rows.append((row_text(rank, int(i), cs.rule_text(int(i)), float(store.strength[i]),
-                              float(store.specificity[i]), bool(store.has_hash[i]),
-                              bool(matched[i]), bool(admitted[i]), fired), kind))
-    return rows
+    rows = RuleRows(session, name)
+    return [rows[rank] for rank in range(len(rows))]
 
 
 def summary(session: Session, name: str) -> Text:
-    """The title line: which LCS, how many defaults, matched and admitted."""
+    """The title line: how many rules and defaults, matched and admitted.
+
+    The box's title names the LCS already, so the line is short enough for the
+    52 columns the box gets at 80 x 24.
+    """
     cs = session.controller.systems[name]
     matched = 0 if cs.matched is None else int(cs.matched.sum())
     admitted = 0 if cs.admitted is None else int(cs.admitted.sum())
-    return Text.assemble((name, "bold"), f": {cs.store.n} rules ({int(cs.store.has_hash.sum())}"
-                         f" with #) · matched {matched} · pool {admitted}")
+    replaced = ga_replaced_winner(session, name)
+    text = Text(f"{cs.store.n} rules", style="bold")
+    if replaced < 0:
+        text.append(f" ({int(cs.store.has_hash.sum())} with #)")
+    text.append(f" · matched {matched} · pool {admitted}")
+    if replaced >= 0:
+        text.append(f" · GA replaced ▶{replaced}", style="bold")
+    return text
 
 
 class RuleTable(ScrollView):
@@ -71,12 +121,12 @@ class RuleTable(ScrollView):
 
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
-        self.rows: list[tuple[str, str]] = []
+        self.rows: RuleRows | list[tuple[str, str]] = []
 
     def show(self, session: Session, name: str) -> None:
-        """Rebuild the rows for LCS ``name`` after a step."""
-        self.rows = rule_rows(session, name)
-        width = max((len(text) for text, _ in self.rows), default=0)
+        """New rows for LCS ``name`` after a step (each is built when first drawn)."""
+        self.rows = RuleRows(session, name)
+        width = len(self.rows[0][0]) if len(self.rows) else 0  # fixed-width rows
         self.virtual_size = Size(width, len(self.rows))
         self.refresh()
 
@@ -85,8 +135,9 @@ class RuleTable(ScrollView):
         scroll_x, scroll_y = self.scroll_offset
         row = y + scroll_y
         width = self.size.width
+        base = self.visual_style.rich_style  # every segment needs a style (NO_COLOR)
         if row >= len(self.rows):
-            return Strip.blank(width)
+            return Strip.blank(width, base)
         text, kind = self.rows[row]
         strip = Strip([Segment(text, STYLES[kind])], len(text))
-        return strip.crop(scroll_x, scroll_x + width).extend_cell_length(width)
+        return strip.crop(scroll_x, scroll_x + width).extend_cell_length(width, base)

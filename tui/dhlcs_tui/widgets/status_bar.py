@@ -1,6 +1,9 @@
-"""One line of state: playing or paused, cycle, episode, approach, speed, seed.
+"""One line of state: playing or paused, cycle, episode, approach, seed, speed, fps.
 
-Most important first, so an 80-column terminal cuts only the frame rate.
+Most important first, so a narrow terminal cuts from the end: the frame rate,
+then the speed. The seed comes before them; with the longest approach name
+and seven-digit cycle and five-digit episode numbers everything up to the
+seed still fits 80 columns.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ def status_text(session: Session, playing: bool, speed: int, fps: int) -> Text:
     text.append("▶ PLAYING" if playing else "⏸ PAUSED", style="bold reverse")
     text.append(f"  cycle {session.cycle}  episode {snap.episode}  ")
     text.append(f"approach {session.approach}", style="bold")
-    text.append(f"  speed {speed}/tick  seed {session.seed}  {fps} fps")
+    text.append(f"  seed {session.seed}  speed {speed}/tick  {fps} fps")
     return text
 
 

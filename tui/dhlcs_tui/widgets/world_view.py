@@ -34,8 +34,9 @@ GLYPH_STYLES: dict[str, Style] = {
 """Glyph -> colour; anything else (blank floor) is unstyled."""
 BANNER_STYLE = Style(color="bright_white", bgcolor="red", bold=True)
 """Letters and '!' written into the top wall: the emergency banner."""
-LEGEND_TEXT = "#:wall %:obstacle @>:robot o:object G:goal L:lair .:hearing"
-"""A one-line key for the glyphs, shown under the world (the full one is ``LEGEND``)."""
+LEGEND_TEXT = "#:wall %:obstacle @:robot o:object G:goal L:lair .:hearing"
+"""A one-line key for the glyphs, shown under the world (the full one is ``LEGEND``).
+58 cells: one line in the world box at 120 columns (the heading arrows are in the help)."""
 
 
 def glyph_style(glyph: str, top_row: bool) -> Style:
@@ -91,6 +92,6 @@ class WorldView(Widget):
 
     def render_line(self, y: int) -> Strip:
         """Row ``y`` of the current picture (blank past it)."""
-        if y >= len(self.lines):
-            return Strip.blank(self.size.width)
+        if y >= len(self.lines):  # a styled blank: NO_COLOR's filter needs a style
+            return Strip.blank(self.size.width, self.visual_style.rich_style)
         return line_strip(self.lines[y], y == 0)
