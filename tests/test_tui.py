@@ -59,24 +59,40 @@ async def test_step_keys_advance_one_cycle_each():
         assert not app.playing
 
 
+class RecordingTimer:
+    """Stands in for the app's Textual timer: records pause/resume, never ticks."""
+
+    def __init__(self):
+        self.calls = []
+
+    def pause(self):
+        self.calls.append("pause")
+
+    def resume(self):
+        self.calls.append("resume")
+
+    def stop(self):
+        self.calls.append("stop")
+
+
 async def test_space_toggles_play_and_the_timer():
     app = paused_app()
     async with app.run_test() as pilot:
-        await pilot.pause(0.2)
-        assert app.ticks == 0 and app.session.cycle == 0  # paused: the timer does not tick
+        app.timer = RecordingTimer()   # no clock in this test: we call the tick ourselves
         await pilot.press("space")
-        assert app.playing
-        for _ in range(100):  # playing: ticks come (20 per second); wait up to 5 s
-            if app.ticks:
-                break
-            await pilot.pause(0.05)
-        assert app.ticks > 0 and app.session.cycle == app.ticks  # one step per tick
+        assert app.playing and app.timer.calls == ["resume"]
         await pilot.press("space")
-        assert not app.playing
-        await pilot.pause(0.1)  # a tick already on its way may still land
-        ticks, cycle = app.ticks, app.session.cycle
-        await pilot.pause(0.3)
-        assert (app.ticks, app.session.cycle) == (ticks, cycle)
+        assert not app.playing and app.timer.calls == ["resume", "pause"]
+
+
+async def test_each_tick_does_a_fixed_number_of_steps():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        app.timer = RecordingTimer()
+        await pilot.press("plus", "plus")          # speed 5 steps per tick
+        app.on_tick()
+        app.on_tick()
+        assert app.ticks == 2 and app.session.cycle == 2 * app.speed == 10
 
 
 async def test_speed_keys_walk_the_speed_table_and_stop_at_the_ends():
