@@ -6,28 +6,16 @@ import sys
 
 import numpy as np
 import pytest
+from world_layouts import small_layout_data
 
 from dhlcs_edu.world import EVENT_CAUGHT, EVENT_GOAL, Layout, Percept, Snapshot, World
 from dhlcs_edu.world.geometry import point_in_convex_polygon, point_polygon_distance
 
 
 def small_layout(**changes):
-    """A 40 x 20 arena: robot west, a block in the middle, goal south-east, lair north-east."""
-    data = {
-        "name": "small",
-        "emergency_distance": 8.0,
-        "sight_range": 30.0,
-        "too_close_distance": 1.0,
-        "min_start_distance": 5.0,
-        "arena": {"width": 40.0, "height": 20.0},
-        "robot": {"x": 5.0, "y": 10.0, "radius": 2.0, "speed": 1.0},
-        "object": {"radius": 1.0, "speed": 0.5},
-        "goal": {"x": 34.0, "y": 4.0, "radius": 2.0},
-        "lair": {"x": 35.0, "y": 15.0, "radius": 3.0},
-        "obstacles": [{"vertices": [[15, 5], [20, 5], [20, 15], [15, 15]]}],
-    }
-    data.update(changes)
-    return Layout.from_dict(data)
+    """The shared small arena with a block in the middle."""
+    changes.setdefault("obstacles", [{"vertices": [[15, 5], [20, 5], [20, 15], [15, 15]]}])
+    return Layout.from_dict(small_layout_data(**changes))
 
 
 def random_run(world, ticks, seed, keep=0.9):
