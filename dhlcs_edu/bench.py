@@ -67,14 +67,20 @@ def engine_rows(steps: int, batch_steps: int) -> list[tuple[str, float, str, str
     return [(label, v, unit, target, v / naive) for label, v, unit, target in rows]
 
 
-def bench_controller(steps: int, record: bool) -> float:
-    """Full steps/s (world + five LCSs + trainer) in one process."""
+def bench_controller(steps: int, record: bool, repeats: int = 3) -> float:
+    """Full steps/s (world + five LCSs + trainer) in one process: the best of
+    ``repeats`` fresh runs (as ``timeit`` does), so a busy moment does not count."""
     from .robot import RobotExperiment
 
-    controller = RobotExperiment().controller("baseline", 0)
-    if not record:
-        return steps / _timed(lambda: controller.run(steps))
-    return steps / _timed(lambda: [controller.step() for _ in range(steps)])
+    best = 0.0
+    for _ in range(repeats):
+        controller = RobotExperiment().controller("baseline", 0)
+        if record:
+            seconds = _timed(lambda c=controller: [c.step() for _ in range(steps)])
+        else:
+            seconds = _timed(lambda c=controller: c.run(steps))
+        best = max(best, steps / seconds)
+    return best
 
 
 def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float, float, int]:
@@ -93,10 +99,10 @@ def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float,
 
 
 def robot_rows(steps: int) -> list[tuple]:
-    rows = [("full step (world + 5 LCSs), no records", bench_controller(steps, False),
-             "steps/s", ">= 10,000"),
-            ("full step (world + 5 LCSs), StepRecord each", bench_controller(steps // 2, True),
-             "steps/s", "")]
+    rows = [("full step (world + 5 LCSs), no records, best of 3",
+             bench_controller(steps, False), "steps/s", ">= 10,000"),
+            ("full step (world + 5 LCSs), StepRecord each, best of 3",
+             bench_controller(steps // 2, True), "steps/s", "")]
     seconds, peak_mib, runs = bench_paper_experiment()
     rows += [(f"paper experiment ({runs} runs x 10,000 steps)", seconds, "s wall", "<= 60"),
              ("paper experiment peak memory (largest process)", peak_mib, "MiB", "<= 1,024")]
@@ -104,11 +110,11 @@ def robot_rows(steps: int) -> list[tuple]:
 
 
 def print_table(rows) -> None:
-    print(f"{'benchmark':<48} {'value':>12} {'unit':<13} {'x naive':>8}  target")
+    print(f"{'benchmark':<54} {'value':>12} {'unit':<13} {'x naive':>8}  target")
     for label, value, unit, target, *ratio in rows:
         r = f"{ratio[0]:8.1f}" if ratio else " " * 8
         number = f"{value:12,.1f}" if unit.startswith("s ") else f"{value:12,.0f}"
-        print(f"{label:<48} {number} {unit:<13} {r}  {target}")
+        print(f"{label:<54} {number} {unit:<13} {r}  {target}")
 
 
 def main(argv: list[str] | None = None) -> int:
