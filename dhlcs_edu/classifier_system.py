@@ -167,7 +167,7 @@ class ClassifierSystem:
         """Forget everything derived from the rules (after the GA)."""
         self.eligible: np.ndarray | None = None
         self._coef: np.ndarray | None = None
-        self._cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._cache: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
         self._texts: list[str] | None = None
 
     def _reset_cycle(self) -> None:
