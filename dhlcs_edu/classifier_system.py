@@ -207,10 +207,6 @@ class ClassifierSystem:
                                  f"must be {length} bits of 0/1 (conditions {self.store.split})")
         return int(text, 2)
 
-    def messages_text(self) -> tuple[str, ...]:
-        """The current message list as bit strings, one per condition."""
-        return split_message(self.message, self.store.split)
-
     # -- the execution cycle ----------------------------------------------------
     def read_detectors(self, messages: int | str | Sequence[str]) -> None:
         """Step 1: read messages by detectors and place them on the message list."""
