@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dhlcs_edu.approaches import APPROACHES, INTENDED, PRINTED
+from dhlcs_edu.engine.approaches import APPROACHES, INTENDED, PRINTED
 
 
 def direct_reading(name, spec, has_hash, matched):

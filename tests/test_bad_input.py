@@ -3,10 +3,10 @@ import sys
 
 import pytest
 
-from dhlcs_edu.cli import main
+from dhlcs_edu.engine.params import Params
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.experiment import experiment_from_dict
-from dhlcs_edu.params import Params
+from dhlcs_edu.experiments.cli import main
+from dhlcs_edu.experiments.experiment import experiment_from_dict
 
 
 @pytest.mark.parametrize("changes, name, allowed", [
@@ -36,7 +36,7 @@ def test_unknown_config_key_suggests_nearest():
 
 
 def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", *args], capture_output=True,
                           text=True, cwd=cwd)
 
 
@@ -105,7 +105,7 @@ def test_rule_errors_point_into_the_toml_file(tmp_path, text, position):
 def test_cli_seed_sweep_equals_single_runs(tmp_path, capsys):
     import json
 
-    from dhlcs_edu.experiment import load_experiment, replace, run_experiment
+    from dhlcs_edu.experiments.experiment import load_experiment, replace, run_experiment
     args = ["run", "experiments/goldberg_random_ga.toml", "--steps", "1200",
             "--set", "ga_period=400", "--seeds", "4,9", "--json", "--out", str(tmp_path)]
     assert main(args) == 0

@@ -5,11 +5,17 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from dhlcs_edu.batch import make_run, run_batch
-from dhlcs_edu.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.batch import make_run, run_batch
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.experiment import load_experiment, load_run, replace, run_experiment, save_run
-from dhlcs_edu.params import Params
+from dhlcs_edu.experiments.experiment import (
+    load_experiment,
+    load_run,
+    replace,
+    run_experiment,
+    save_run,
+)
 
 HOMOMORPHIC = ["00;00:00", "01;01:11", "10;10:11", "11;11:11"]
 QUASI_HOMOMORPHIC = ["00;00:00", "##;##:11"]
@@ -239,7 +245,7 @@ def test_strengths_stay_finite_and_non_negative(seed, scheme, bb, tax, punishmen
     {"approach": "A", "ga_period": 250, "replacement": "weakest"},
 ])
 def test_batched_run_k_equals_single_run_k(changes):
-    from dhlcs_edu.bench import WORKLOAD
+    from dhlcs_edu.experiments.bench import WORKLOAD
     p = WORKLOAD.replace(**changes)
     seeds = [3, 11, 12]
     batch = run_batch(p, seeds, 1300)

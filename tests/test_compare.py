@@ -8,9 +8,9 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from dhlcs_edu.cli import main
-from dhlcs_edu.compare import compare, identical_to, mean_ci, write_outputs
-from dhlcs_edu.robot import load_robot_experiment
+from dhlcs_edu.experiments.cli import main
+from dhlcs_edu.experiments.compare import compare, identical_to, mean_ci, write_outputs
+from dhlcs_edu.experiments.robot import load_robot_experiment
 
 SMALL = {"seeds": 3, "steps": 400, "variants": ["baseline", "A", "C", "E"]}
 
@@ -84,7 +84,7 @@ def test_cli_robot_run_json(tmp_path, capsys):
     (["--executor", "spark"], "--executor"),
 ])
 def test_cli_robot_bad_input(args, fragment):
-    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", "run",
+    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run",
                           "experiments/paper.toml", "--steps", "10", *args],
                          capture_output=True, text=True)
     assert out.returncode == 2
@@ -96,7 +96,7 @@ def test_cli_rejects_a_bad_layout_in_one_line(tmp_path):
     import re
     from pathlib import Path
 
-    text = Path("dhlcs_edu/world/layouts/default.toml").read_text()
+    text = Path("dhlcs_edu/environments/robot/world/layouts/default.toml").read_text()
     # move the lair onto the goal
     bad = re.sub(r"(\[lair\][^\[]*?)x = [0-9.]+", r"\1x = 92.0", text, count=1)
     bad = re.sub(r"(\[lair\][^\[]*?)y = [0-9.]+", r"\1y = 30.0", bad, count=1)
@@ -105,7 +105,7 @@ def test_cli_rejects_a_bad_layout_in_one_line(tmp_path):
     layout.write_text(bad)
     config = tmp_path / "exp.toml"
     config.write_text(f'environment = "robot"\nlayout = "{layout.name}"\nsteps = 10\n')
-    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", "run", str(config),
+    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run", str(config),
                           "--out", str(tmp_path / "out")], capture_output=True, text=True)
     assert out.returncode == 2, out.stdout
     lines = out.stderr.strip().splitlines()

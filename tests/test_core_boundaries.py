@@ -4,9 +4,9 @@ import json
 import subprocess
 import sys
 
-CORE = ["dhlcs_edu", "dhlcs_edu.classifier_system", "dhlcs_edu.batch", "dhlcs_edu.hierarchy",
-        "dhlcs_edu.robot", "dhlcs_edu.compare", "dhlcs_edu.experiment", "dhlcs_edu.world",
-        "dhlcs_edu.cli"]
+CORE = ["dhlcs_edu", "dhlcs_edu.engine.classifier_system", "dhlcs_edu.engine.batch", "dhlcs_edu.environments.robot.hierarchy",
+        "dhlcs_edu.experiments.robot", "dhlcs_edu.experiments.compare", "dhlcs_edu.experiments.experiment", "dhlcs_edu.environments.robot.world",
+        "dhlcs_edu.experiments.cli"]
 
 
 def test_core_imports_no_ui_library():
@@ -20,7 +20,7 @@ def test_core_imports_no_ui_library():
 
 def test_same_seed_same_output_across_processes():
     def once():
-        out = subprocess.run([sys.executable, "-m", "dhlcs_edu.cli", "run",
+        out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run",
                               "experiments/goldberg_random_ga.toml", "--steps", "6000",
                               "--set", "ga_period=1000", "--seed", "7", "--json"],
                              capture_output=True, text=True, check=True)
@@ -31,7 +31,7 @@ def test_same_seed_same_output_across_processes():
 
 
 def test_robot_run_is_identical_across_processes():
-    code = ("from dhlcs_edu.robot import RobotExperiment\n"
+    code = ("from dhlcs_edu.experiments.robot import RobotExperiment\n"
             "c = RobotExperiment().controller('C', 3)\n"
             "f = c.run(1500)\n"
             "s = c.world.snapshot()\n"

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from dhlcs_edu import auction, clearinghouse, ga, taxes
-from dhlcs_edu.store import store_from_rules
+from dhlcs_edu.engine import auction, clearinghouse, ga, taxes
+from dhlcs_edu.engine.store import store_from_rules
 
 
 def test_paper_bid_is_c_bid_times_strength():

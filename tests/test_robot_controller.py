@@ -5,12 +5,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from dhlcs_edu import trainer
+from dhlcs_edu.environments.robot import trainer
+from dhlcs_edu.environments.robot.hierarchy import FLAT, MONOLITHIC, Controller, Node, Wiring
+from dhlcs_edu.environments.robot.sensors import encode, slice_lengths
+from dhlcs_edu.environments.robot.world import Percept
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.hierarchy import FLAT, MONOLITHIC, Controller, Node, Wiring
-from dhlcs_edu.robot import ROBOT_PARAMS, RobotExperiment, robot_experiment_from_dict
-from dhlcs_edu.sensors import encode, slice_lengths
-from dhlcs_edu.world import Percept
+from dhlcs_edu.experiments.robot import ROBOT_PARAMS, RobotExperiment, robot_experiment_from_dict
 
 BASE = Percept(object_octant=2, object_distance=30.0, object_visible=True, goal_octant=0,
                goal_distance=50.0, nearest_obstacle_octant=5, obstacle_distance=10.0,

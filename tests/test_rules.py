@@ -3,10 +3,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dhlcs_edu import naive
+from dhlcs_edu.engine.rules import match, parse_rule, parse_rules
+from dhlcs_edu.engine.store import random_store, store_from_rules
 from dhlcs_edu.errors import RuleSyntaxError
-from dhlcs_edu.rules import match, parse_rule, parse_rules
-from dhlcs_edu.store import random_store, store_from_rules
+from dhlcs_edu.experiments import naive
 
 
 def test_parse_simple_and_two_condition_rules():

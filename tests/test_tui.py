@@ -23,8 +23,8 @@ from dhlcs_tui.widgets.rule_table import rule_rows
 from textual.geometry import Region
 from textual.widgets import Input, Static, TextArea
 
-from dhlcs_edu.robot import RobotExperiment
-from dhlcs_edu.world import render_ascii
+from dhlcs_edu.environments.robot.world import render_ascii
+from dhlcs_edu.experiments.robot import RobotExperiment
 
 
 @pytest.fixture(autouse=True)
@@ -40,7 +40,7 @@ def paused_app(approach: str = "baseline", seed: int = 0, **kwargs) -> DhlcsApp:
 
 # -- layers -----------------------------------------------------------------------
 def test_library_does_not_import_textual():
-    code = ("import sys, dhlcs_edu.hierarchy, dhlcs_edu.robot, dhlcs_edu.world;"
+    code = ("import sys, dhlcs_edu.environments.robot.hierarchy, dhlcs_edu.experiments.robot, dhlcs_edu.environments.robot.world;"
             "print('textual' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)

@@ -8,8 +8,18 @@ import numpy as np
 import pytest
 from world_layouts import small_layout_data
 
-from dhlcs_edu.world import EVENT_CAUGHT, EVENT_GOAL, Layout, Percept, Snapshot, World
-from dhlcs_edu.world.geometry import point_in_convex_polygon, point_polygon_distance
+from dhlcs_edu.environments.robot.world import (
+    EVENT_CAUGHT,
+    EVENT_GOAL,
+    Layout,
+    Percept,
+    Snapshot,
+    World,
+)
+from dhlcs_edu.environments.robot.world.geometry import (
+    point_in_convex_polygon,
+    point_polygon_distance,
+)
 
 
 def small_layout(**changes):
@@ -105,7 +115,7 @@ def test_percept_directions_and_distances():
 
 
 def octant_between(a, b):
-    from dhlcs_edu.world import octant
+    from dhlcs_edu.environments.robot.world import octant
 
     return octant(b[0] - a[0], b[1] - a[1])
 
@@ -302,7 +312,7 @@ def test_snapshot_holds_only_plain_values():
 
 def test_the_world_never_imports_a_user_interface():
     code = (
-        "import sys, dhlcs_edu.world as w; w.World().step(0, True); "
+        "import sys, dhlcs_edu.environments.robot.world as w; w.World().step(0, True); "
         "print(sorted(m for m in ('textual', 'ipywidgets', 'matplotlib') if m in sys.modules))"
     )
     result = subprocess.run(
@@ -323,7 +333,7 @@ def test_a_layout_with_no_room_for_an_object_start_fails_clearly():
 
 
 def test_the_benchmark_reports_positive_timings():
-    from dhlcs_edu.world.bench import measure
+    from dhlcs_edu.experiments.bench_world import measure
 
     timings = measure(ticks=50)
     assert set(timings) == {"step_us", "step_and_percept_us", "snapshot_us", "render_120x40_us"}
@@ -333,6 +343,6 @@ def test_the_benchmark_reports_positive_timings():
 def test_the_package_docstring_example_runs():
     import doctest
 
-    import dhlcs_edu.world
+    import dhlcs_edu.environments.robot.world
 
-    assert doctest.testmod(dhlcs_edu.world).failed == 0
+    assert doctest.testmod(dhlcs_edu.environments.robot.world).failed == 0

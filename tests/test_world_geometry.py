@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dhlcs_edu.world import octant
-from dhlcs_edu.world.geometry import (
+from dhlcs_edu.environments.robot.world import octant
+from dhlcs_edu.environments.robot.world.geometry import (
     HEADING_VECTORS,
     counter_clockwise,
     is_convex,

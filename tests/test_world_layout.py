@@ -5,7 +5,7 @@ import copy
 import pytest
 from world_layouts import small_layout_data
 
-from dhlcs_edu.world import Layout, default_layout_path, load_layout
+from dhlcs_edu.environments.robot.world import Layout, default_layout_path, load_layout
 
 
 def small_layout(**changes):

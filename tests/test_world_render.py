@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dhlcs_edu.world import LEGEND, Snapshot, World, render_ascii
+from dhlcs_edu.environments.robot.world import LEGEND, Snapshot, World, render_ascii
 
 
 def tiny_snapshot(emergency=False, heading=0.0):

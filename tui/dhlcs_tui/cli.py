@@ -16,11 +16,11 @@ import argparse
 import os
 import sys
 
-from dhlcs_edu.cli import OneLineParser
-from dhlcs_edu.cli import fail as one_line_error
+from dhlcs_edu.environments.robot.world import render_ascii
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.robot import load_robot_experiment
-from dhlcs_edu.world import render_ascii
+from dhlcs_edu.experiments.cli import OneLineParser
+from dhlcs_edu.experiments.cli import fail as one_line_error
+from dhlcs_edu.experiments.robot import load_robot_experiment
 
 from .session import SPEEDS, Session
 

@@ -8,10 +8,10 @@ session, so a pipe and the screen show the same run.
 
 from __future__ import annotations
 
-from dhlcs_edu.approaches import APPROACHES
+from dhlcs_edu.engine.approaches import APPROACHES
+from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
 from dhlcs_edu.errors import ParameterError, check_choice
-from dhlcs_edu.hierarchy import Controller, StepRecord
-from dhlcs_edu.robot import RobotExperiment
+from dhlcs_edu.experiments.robot import RobotExperiment
 
 SPEEDS = (1, 2, 5, 10, 20, 50)
 """Controller steps per timer tick, from slow to fast."""

@@ -14,7 +14,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual.widget import Widget
 
-from dhlcs_edu.hierarchy import StepRecord
+from dhlcs_edu.environments.robot.hierarchy import StepRecord
 
 from ..session import Session
 

@@ -1,6 +1,6 @@
 """The world, drawn by the library's ASCII renderer through one Line-API widget.
 
-Each new snapshot is rendered with :func:`dhlcs_edu.world.render_ascii` at the
+Each new snapshot is rendered with :func:`dhlcs_edu.environments.robot.world.render_ascii` at the
 widget's size; only the rows whose text changed are repainted. Colour is added
 per glyph, but every thing already has its own character, so the picture
 reads the same without colour (``NO_COLOR``).
@@ -17,8 +17,8 @@ from textual.geometry import Region
 from textual.strip import Strip
 from textual.widget import Widget
 
-from dhlcs_edu.world import Snapshot, render_ascii
-from dhlcs_edu.world.render import MIN_HEIGHT, MIN_WIDTH, ROBOT_ARROWS
+from dhlcs_edu.environments.robot.world import Snapshot, render_ascii
+from dhlcs_edu.environments.robot.world.render import MIN_HEIGHT, MIN_WIDTH, ROBOT_ARROWS
 
 _ROBOT = Style(color="bright_white", bgcolor="blue", bold=True)
 GLYPH_STYLES: dict[str, Style] = {

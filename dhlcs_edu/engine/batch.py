@@ -15,13 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import auction, ga, taxes
-from .classifier_system import ClassifierSystem, forget_replaced
-from .multiplexer import Multiplexer, correct_output
-from .params import Params
-from .randomness import BLOCK
-from .rules import match
-from .store import ClassifierStore
+from dhlcs_edu.engine import auction, ga, taxes
+from dhlcs_edu.engine.classifier_system import ClassifierSystem, forget_replaced
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.engine.randomness import BLOCK
+from dhlcs_edu.engine.rules import match
+from dhlcs_edu.engine.store import ClassifierStore
+from dhlcs_edu.environments.multiplexer import Multiplexer, correct_output
 
 
 @dataclass

@@ -25,8 +25,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from .errors import ParameterError
-from .world import Percept
+from dhlcs_edu.environments.robot.world import Percept
+from dhlcs_edu.errors import ParameterError
 
 
 def target_octant(p: Percept) -> int:

@@ -1,4 +1,4 @@
-"""A pure ASCII picture of a :class:`~dhlcs_edu.world.records.Snapshot`.
+"""A pure ASCII picture of a :class:`~dhlcs_edu.environments.robot.world.records.Snapshot`.
 
 The outer ring of characters is the arena's wall; the cells inside map the
 arena linearly, world y up, so screen row 0 is the top (north) of the arena.
@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
-from .geometry import grid_inside_convex, octant_from_degrees
-from .records import Snapshot
+from dhlcs_edu.environments.robot.world.geometry import grid_inside_convex, octant_from_degrees
+from dhlcs_edu.environments.robot.world.records import Snapshot
 
 MIN_WIDTH = 10
 MIN_HEIGHT = 5

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .store import ClassifierStore
+from dhlcs_edu.engine.store import ClassifierStore
 
 REPLACEMENTS = ("crowding", "weakest")
 

@@ -3,7 +3,7 @@
 This is the benchmark's reference point ("a naive pure-Python Holland
 classifier system") and a readable oracle for tests: every step is a plain
 loop over rules, exactly what the vectorised engine avoids. It runs the same
-cycle as :class:`~dhlcs_edu.classifier_system.ClassifierSystem` on the
+cycle as :class:`~dhlcs_edu.engine.classifier_system.ClassifierSystem` on the
 multiplexer (auction with specificity-weighted noisy bids, taxes,
 clearinghouse, reward, GA with crowding), with Python's ``random``.
 """

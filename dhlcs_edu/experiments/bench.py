@@ -1,4 +1,4 @@
-"""Benchmarks: ``uv run python -m dhlcs_edu.bench`` prints a table.
+"""Benchmarks: ``uv run python -m dhlcs_edu.experiments.bench`` prints a table.
 
 Workload (Goldberg's Fig. 6.22 setting, ``experiments/goldberg_random_ga.toml``):
 the 6-multiplexer, 100 random rules, GA every 5,000 cycles, 45,000 cycles.
@@ -13,9 +13,9 @@ import time
 
 import numpy as np
 
-from .batch import make_run, run_batch
-from .naive import NaiveClassifierSystem
-from .params import Params
+from dhlcs_edu.engine.batch import make_run, run_batch
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.experiments.naive import NaiveClassifierSystem
 
 WORKLOAD = Params(
     n_rules=100, p_hash=0.5, c_bid=0.1, bid_b1=0.25, bid_b2=0.75, bid_noise=0.075,
@@ -70,7 +70,7 @@ def engine_rows(steps: int, batch_steps: int) -> list[tuple[str, float, str, str
 def bench_controller(steps: int, record: bool, repeats: int = 3) -> float:
     """Full steps/s (world + five LCSs + trainer) in one process: the best of
     ``repeats`` fresh runs (as ``timeit`` does), so a busy moment does not count."""
-    from .robot import RobotExperiment
+    from dhlcs_edu.experiments.robot import RobotExperiment
 
     best = 0.0
     for _ in range(repeats):
@@ -88,8 +88,8 @@ def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float,
     peak memory (the largest of this process and its worker processes), and runs."""
     import resource
 
-    from .compare import compare
-    from .robot import load_robot_experiment
+    from dhlcs_edu.experiments.compare import compare
+    from dhlcs_edu.experiments.robot import load_robot_experiment
 
     exp = load_robot_experiment(path)
     seconds = _timed(lambda: compare(exp, progress=False))
@@ -118,7 +118,7 @@ def print_table(rows) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m dhlcs_edu.bench")
+    parser = argparse.ArgumentParser(prog="python -m dhlcs_edu.experiments.bench")
     parser.add_argument("--steps", type=int, default=45000,
                         help="cycles per run (default 45,000, Goldberg's Fig. 6.22)")
     parser.add_argument("--batch-steps", type=int, default=None,

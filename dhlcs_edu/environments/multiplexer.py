@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import ParameterError
-from .randomness import BlockStream
+from dhlcs_edu.engine.randomness import BlockStream
+from dhlcs_edu.errors import ParameterError
 
 
 def correct_output(signal, address_bits: int = 2):

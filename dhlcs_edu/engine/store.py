@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import ParameterError, check_probability
-from .rules import (
+from dhlcs_edu.engine.rules import (
     HASH,
     Rule,
     bits_to_str,
@@ -26,6 +25,7 @@ from .rules import (
     specificity,
     symbols_to_str,
 )
+from dhlcs_edu.errors import ParameterError, check_probability
 
 
 @dataclass

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .geometry import (
+from dhlcs_edu.environments.robot.world.geometry import (
     Polygon,
     distance,
     grid_polygon_distance,
@@ -22,7 +22,7 @@ from .geometry import (
 )
 
 if TYPE_CHECKING:
-    from .layout import Layout, Zone
+    from dhlcs_edu.environments.robot.world.layout import Layout, Zone
 
 MAX_REACH_CELLS = 40_000
 """Upper bound on flood-fill cells. The paper gives no value; we use 40,000

@@ -13,7 +13,7 @@ import json
 import sys
 import tomllib
 
-from .errors import ParameterError
+from dhlcs_edu.errors import ParameterError
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -83,7 +83,7 @@ def _summary_text(s: dict, out: str | None) -> str:
 
 
 def cmd_run(args) -> int:
-    from .experiment import load_experiment, read_toml, run_experiment
+    from dhlcs_edu.experiments.experiment import load_experiment, read_toml, run_experiment
 
     overrides = dict(parse_assignment(a) for a in args.set)
     if args.seed is not None and args.seeds is not None:
@@ -129,9 +129,9 @@ def parse_seeds(text: str) -> list[int]:
 def cmd_sweep(args, overrides: dict) -> int:
     """``dhlcs run FILE --seeds N`` on a multiplexer experiment: batched mode, where
     run k equals the single run with seed k."""
-    from .batch import run_batch
-    from .compare import mean_ci
-    from .experiment import ENVIRONMENTS, load_experiment, write_sweep_csv
+    from dhlcs_edu.engine.batch import run_batch
+    from dhlcs_edu.experiments.compare import mean_ci
+    from dhlcs_edu.experiments.experiment import ENVIRONMENTS, load_experiment, write_sweep_csv
 
     seeds = parse_seeds(args.seeds)
     if args.steps is not None:
@@ -174,8 +174,8 @@ def cmd_robot(args, overrides: dict) -> int:
     """``dhlcs run`` on a robot experiment: every variant and seed, then the outputs."""
     from pathlib import Path
 
-    from .compare import compare, summary_markdown, write_outputs
-    from .robot import load_robot_experiment
+    from dhlcs_edu.experiments.compare import compare, summary_markdown, write_outputs
+    from dhlcs_edu.experiments.robot import load_robot_experiment
 
     if args.seed is not None:
         overrides["seeds"] = [args.seed]

@@ -11,10 +11,10 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from .approaches import APPROACHES, X
-from .errors import ParameterError, check_choice, check_probability
-from .ga import REPLACEMENTS
-from .taxes import SCHEMES
+from dhlcs_edu.engine.approaches import APPROACHES, X
+from dhlcs_edu.engine.ga import REPLACEMENTS
+from dhlcs_edu.engine.taxes import SCHEMES
+from dhlcs_edu.errors import ParameterError, check_choice, check_probability
 
 EMPTY_POOL = ("no_winner", "all_matched")
 MAX_RULES = 1_000_000
@@ -22,7 +22,7 @@ MAX_RULES = 1_000_000
 
 @dataclass(frozen=True)
 class Params:
-    """Parameters of a :class:`~dhlcs_edu.classifier_system.ClassifierSystem`."""
+    """Parameters of a :class:`~dhlcs_edu.engine.classifier_system.ClassifierSystem`."""
 
     n_rules: int = 164
     """nclassifier, the fixed size of the classifier store; paper: 164. Allowed:

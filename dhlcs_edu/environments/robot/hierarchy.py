@@ -26,14 +26,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import trainer
-from .classifier_system import ClassifierSystem, Trace
-from .errors import ParameterError, check_choice
-from .params import Params
-from .performance import Performance
-from .rules import bits_to_str
-from .sensors import DEFAULT_ENCODING, check_encoding, encode, slice_lengths
-from .world import Layout, Percept, Snapshot, World
+from dhlcs_edu.engine.classifier_system import ClassifierSystem, Trace
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.engine.performance import Performance
+from dhlcs_edu.engine.rules import bits_to_str
+from dhlcs_edu.environments.robot import trainer
+from dhlcs_edu.environments.robot.sensors import (
+    DEFAULT_ENCODING,
+    check_encoding,
+    encode,
+    slice_lengths,
+)
+from dhlcs_edu.environments.robot.world import Layout, Percept, Snapshot, World
+from dhlcs_edu.errors import ParameterError, check_choice
 
 OUTPUT_BITS = 4
 """Every LCS writes 4 bits: a heading octant (3 bits) and an active/move bit."""
@@ -146,7 +151,7 @@ class Controller:
     ``params`` apply to every LCS (paper: 164 rules, strength 50, C_bid 0.45,
     GA 0.5/0.5/0.008; all run the same approach). ``seed`` drives everything:
     the world's object starts and every LCS's own generators. ``tolerance`` and
-    ``coordinator_target`` set how the trainer judges (see :mod:`dhlcs_edu.trainer`).
+    ``coordinator_target`` set how the trainer judges (see :mod:`dhlcs_edu.environments.robot.trainer`).
     """
 
     def __init__(self, params: Params | None = None, wiring: Wiring | str = "hierarchical",

@@ -31,14 +31,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import auction, clearinghouse, ga, taxes
-from .approaches import APPROACHES
-from .errors import ParameterError
-from .params import PARAM_NAMES, Params
-from .performance import Performance
-from .randomness import BLOCK, BlockStream, generators
-from .rules import bits_to_str, match, parse_rules
-from .store import random_store, store_from_rules
+from dhlcs_edu.engine import auction, clearinghouse, ga, taxes
+from dhlcs_edu.engine.approaches import APPROACHES
+from dhlcs_edu.engine.params import PARAM_NAMES, Params
+from dhlcs_edu.engine.performance import Performance
+from dhlcs_edu.engine.randomness import BLOCK, BlockStream, generators
+from dhlcs_edu.engine.rules import bits_to_str, match, parse_rules
+from dhlcs_edu.engine.store import random_store, store_from_rules
+from dhlcs_edu.errors import ParameterError
 
 STATE_FORMAT = "dhlcs-edu/classifier-system"
 STATE_VERSION = 1
@@ -433,7 +433,7 @@ class ClassifierSystem:
 
     def save(self, path: str | Path) -> None:
         """Write :meth:`state_dict` as JSON. It covers this classifier system only; an
-        environment has its own state (see :func:`dhlcs_edu.experiment.save_run`)."""
+        environment has its own state (see :func:`dhlcs_edu.experiments.experiment.save_run`)."""
         Path(path).write_text(json.dumps(self.state_dict()))
 
     @classmethod

@@ -15,10 +15,10 @@ steps              controller steps per run (default 10,000)
 window             moving-window length (default 50)
 workers            worker processes for the local executor (default: all cores)
 heading_tolerance  octants a heading may be off and still be "toward" (default 1;
-                   see :mod:`dhlcs_edu.trainer`)
+                   see :mod:`dhlcs_edu.environments.robot.trainer`)
 coordinator_target how the trainer judges coordinators: "input" (default),
-                   "exact" or "truth" (see :mod:`dhlcs_edu.trainer`)
-c_bid ...          every field of :class:`~dhlcs_edu.params.Params`, applied to
+                   "exact" or "truth" (see :mod:`dhlcs_edu.environments.robot.trainer`)
+c_bid ...          every field of :class:`~dhlcs_edu.engine.params.Params`, applied to
                    all five LCSs (``approach`` is set per variant)
 =================  ==========================================================
 """
@@ -28,14 +28,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .approaches import APPROACHES, INTENDED, PRINTED
-from .errors import ParameterError, check_choice, check_keys
-from .experiment import read_toml
-from .hierarchy import WIRINGS, Controller
-from .params import PARAM_NAMES, Params
-from .performance import WINDOW
-from .trainer import HEADING_TOLERANCE
-from .world import Layout, load_layout
+from dhlcs_edu.engine.approaches import APPROACHES, INTENDED, PRINTED
+from dhlcs_edu.engine.params import PARAM_NAMES, Params
+from dhlcs_edu.engine.performance import WINDOW
+from dhlcs_edu.environments.robot.hierarchy import WIRINGS, Controller
+from dhlcs_edu.environments.robot.trainer import HEADING_TOLERANCE
+from dhlcs_edu.environments.robot.world import Layout, load_layout
+from dhlcs_edu.errors import ParameterError, check_choice, check_keys
+from dhlcs_edu.experiments.experiment import read_toml
 
 ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
               "workers", "heading_tolerance", "coordinator_target")

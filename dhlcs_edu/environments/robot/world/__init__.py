@@ -4,7 +4,7 @@ State flows one way: :class:`World` is stepped with an action, reports a
 :class:`Percept` for the classifier systems and a :class:`Snapshot` for any
 viewer; :func:`render_ascii` turns a snapshot into text.
 
->>> from dhlcs_edu.world import World, render_ascii
+>>> from dhlcs_edu.environments.robot.world import World, render_ascii
 >>> world = World(seed=1)              # the default layout, layouts/default.toml
 >>> world.step(heading=0, move=True)   # one control tick, driving east
 >>> world.percept().goal_octant        # the goal lies east of the robot
@@ -13,11 +13,17 @@ viewer; :func:`render_ascii` turns a snapshot into text.
 40
 """
 
-from .geometry import octant
-from .layout import Layout, Zone, default_layout_path, load_layout
-from .records import EVENT_CAUGHT, EVENT_GOAL, EVENT_NONE, Percept, Snapshot
-from .render import LEGEND, render_ascii
-from .world import World
+from dhlcs_edu.environments.robot.world.geometry import octant
+from dhlcs_edu.environments.robot.world.layout import Layout, Zone, default_layout_path, load_layout
+from dhlcs_edu.environments.robot.world.records import (
+    EVENT_CAUGHT,
+    EVENT_GOAL,
+    EVENT_NONE,
+    Percept,
+    Snapshot,
+)
+from dhlcs_edu.environments.robot.world.render import LEGEND, render_ascii
+from dhlcs_edu.environments.robot.world.world import World
 
 __all__ = [
     "EVENT_CAUGHT",

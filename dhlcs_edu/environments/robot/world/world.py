@@ -19,10 +19,22 @@ import math
 
 import numpy as np
 
-from .geometry import HEADING_VECTORS, OCTANT_COUNT, Point, distance, octant
-from .layout import Layout, load_layout
-from .physics import BLOCKERS, build_space
-from .records import EVENT_CAUGHT, EVENT_GOAL, EVENT_NONE, Percept, Snapshot
+from dhlcs_edu.environments.robot.world.geometry import (
+    HEADING_VECTORS,
+    OCTANT_COUNT,
+    Point,
+    distance,
+    octant,
+)
+from dhlcs_edu.environments.robot.world.layout import Layout, load_layout
+from dhlcs_edu.environments.robot.world.physics import BLOCKERS, build_space
+from dhlcs_edu.environments.robot.world.records import (
+    EVENT_CAUGHT,
+    EVENT_GOAL,
+    EVENT_NONE,
+    Percept,
+    Snapshot,
+)
 
 DEFAULT_SUBSTEPS = 2
 """Physics substeps per control tick. The paper gives no value; we use 2

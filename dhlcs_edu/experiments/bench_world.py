@@ -1,4 +1,4 @@
-"""Time the world's hot path: ``python -m dhlcs_edu.world.bench``.
+"""Time the world's hot path: ``python -m dhlcs_edu.experiments.bench_world``.
 
 Prints microseconds per control step, per step plus percept, per snapshot,
 and milliseconds per 120 x 40 ASCII frame. A benchmark prints numbers; the
@@ -11,8 +11,8 @@ import timeit
 
 import numpy as np
 
-from .render import render_ascii
-from .world import World
+from dhlcs_edu.environments.robot.world.render import render_ascii
+from dhlcs_edu.environments.robot.world.world import World
 
 
 def _best_of(function, number: int, repeat: int = 3) -> float:

@@ -40,8 +40,8 @@ exact octant.
 
 from __future__ import annotations
 
-from .sensors import target_octant
-from .world import Percept
+from dhlcs_edu.environments.robot.sensors import target_octant
+from dhlcs_edu.environments.robot.world import Percept
 
 PRIORITY = ("escape", "avoid", "chase")
 """Behaviours from the highest priority down; "chase" covers chasing and approaching."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from .geometry import Polygon
+from dhlcs_edu.environments.robot.world.geometry import Polygon
 
 EVENT_NONE = ""
 EVENT_CAUGHT = "caught"
@@ -24,7 +24,7 @@ class Percept:
     """What the robot senses at one moment, all relative to its centre.
 
     Octants are compass octants 0..7 (0 = east, counter-clockwise, see
-    :func:`~dhlcs_edu.world.geometry.octant`). The direction fields are filled
+    :func:`~dhlcs_edu.environments.robot.world.geometry.octant`). The direction fields are filled
     in even when the thing is out of sight; which of them a detector may use
     is the classifier system's business, not the world's.
     """

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .performance import moving_window, proportion_correct
-from .robot import RobotExperiment
+from dhlcs_edu.engine.performance import moving_window, proportion_correct
+from dhlcs_edu.experiments.robot import RobotExperiment
 
 CONFIDENCE = 0.95
 

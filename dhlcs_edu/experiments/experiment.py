@@ -1,11 +1,11 @@
 """Experiments as data: a TOML file of flat keys named after the paper's symbols.
 
-Schema (every key optional; defaults are :class:`~dhlcs_edu.params.Params`'s):
+Schema (every key optional; defaults are :class:`~dhlcs_edu.engine.params.Params`'s):
 
 =================  ==========================================================
 key                meaning
 =================  ==========================================================
-c_bid ...          every field of :class:`~dhlcs_edu.params.Params`
+c_bid ...          every field of :class:`~dhlcs_edu.engine.params.Params`
                    (c_bid, tax_bid, tax_life, tax_scheme, initial_strength,
                    n_rules, p_hash, p_select, p_crossover, p_mutation,
                    ga_period, approach, bid_b1, bid_b2, bid_noise,
@@ -33,12 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .classifier_system import ClassifierSystem, read_json
-from .errors import ParameterError, RuleSyntaxError, check_choice, check_keys
-from .multiplexer import Multiplexer
-from .params import PARAM_NAMES, Params
-from .performance import WINDOW, moving_window, proportion_correct
-from .rules import parse_rules
+from dhlcs_edu.engine.classifier_system import ClassifierSystem, read_json
+from dhlcs_edu.engine.params import PARAM_NAMES, Params
+from dhlcs_edu.engine.performance import WINDOW, moving_window, proportion_correct
+from dhlcs_edu.engine.rules import parse_rules
+from dhlcs_edu.environments.multiplexer import Multiplexer
+from dhlcs_edu.errors import ParameterError, RuleSyntaxError, check_choice, check_keys
 
 ENVIRONMENTS = {"multiplexer6": 2, "multiplexer11": 3}
 RUN_KEYS = ("seed", "steps", "environment", "rules", "window")

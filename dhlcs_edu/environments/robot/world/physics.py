@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import pymunk
 
-from .layout import Layout
+from dhlcs_edu.environments.robot.world.layout import Layout
 
 CAT_ROBOT = 0b0001
 CAT_WALL = 0b0010

@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .checks import check_layout
-from .geometry import Point, Polygon, counter_clockwise
+from dhlcs_edu.environments.robot.world.checks import check_layout
+from dhlcs_edu.environments.robot.world.geometry import Point, Polygon, counter_clockwise
 
 LAYOUTS_DIR = Path(__file__).parent / "layouts"
 

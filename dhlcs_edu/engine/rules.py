@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import RuleSyntaxError
+from dhlcs_edu.errors import RuleSyntaxError
 
 SYMBOLS = "01#"
 HASH = 2  # the code of '#' in condition arrays

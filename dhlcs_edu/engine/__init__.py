@@ -1,0 +1,2 @@
+"""The classifier-system engine: rules, store, approaches, auction, taxes,
+clearinghouse, GA, performance and the execution cycle."""

@@ -1,0 +1,1 @@
+"""Environments the classifier systems learn in: the 6-multiplexer and the robot."""

@@ -1,0 +1,1 @@
+"""The robot: the pymunk world, its sensors, the trainer and the five-LCS controller."""
