@@ -25,6 +25,24 @@ class RuleSyntaxError(ValueError):
         super().__init__(f"{where} {line}, column {column}: {message}")
 
 
+def is_int(value, lo: float = float("-inf"), hi: float = float("inf")) -> bool:
+    """Is ``value`` a true integer (not a bool) with ``lo <= value <= hi``?"""
+    return (isinstance(value, int) and not isinstance(value, bool)) and lo <= value <= hi
+
+
+def check_int(name: str, value, lo: float = float("-inf"), hi: float = float("inf")) -> int:
+    """Return ``value`` if it is an integer in ``[lo, hi]``; else raise ParameterError."""
+    if not is_int(value, lo, hi):
+        if hi == float("inf"):
+            allowed = f"must be an integer >= {lo:g}" if lo > float("-inf") else "an integer"
+        else:
+            allowed = f"must be an integer in {lo:g}..{hi:g}"
+        if isinstance(value, str):
+            allowed += " (got text, not a number)"
+        raise ParameterError(name, value, allowed)
+    return value
+
+
 def check_probability(name: str, value: float) -> None:
     """Raise unless ``0 <= value <= 1``."""
     if not isinstance(value, int | float) or isinstance(value, bool) or not 0 <= value <= 1:

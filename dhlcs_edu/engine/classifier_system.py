@@ -38,7 +38,8 @@ from dhlcs_edu.engine.performance import Performance
 from dhlcs_edu.engine.randomness import BLOCK, BlockStream, generators
 from dhlcs_edu.engine.rules import bits_to_str, match, parse_rules
 from dhlcs_edu.engine.store import random_store, store_from_rules
-from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.errors import ParameterError, is_int
+from dhlcs_edu.files import read_json
 
 STATE_FORMAT = "dhlcs-edu/classifier-system"
 STATE_VERSION = 1
@@ -442,23 +443,13 @@ class ClassifierSystem:
         return cls.from_state(read_json(path))
 
 
-def read_json(path: str | Path):
-    """A JSON file's content; unreadable or invalid files raise ParameterError."""
-    try:
-        return json.loads(Path(path).read_text())
-    except OSError as err:
-        raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
-    except json.JSONDecodeError as err:
-        raise ParameterError("FILE", str(path), f"is not valid JSON ({err})") from None
-
-
 _STATE_KEYS = ("format", "version", "seed", "params", "condition_lengths", "rules",
                "strength", "cycle", "previous_winner", "performance", "rng")
 _STREAM_KEYS = ("block_state", "position", "drawn")
 
 
 def _is_int(value, lo: int = 0, hi: float = float("inf")) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and lo <= value <= hi
+    return is_int(value, lo, hi)
 
 
 def _need(ok: bool, name: str, value, allowed: str) -> None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from dhlcs_edu.engine.approaches import APPROACHES, X
 from dhlcs_edu.engine.ga import REPLACEMENTS
 from dhlcs_edu.engine.taxes import SCHEMES
-from dhlcs_edu.errors import ParameterError, check_choice, check_probability
+from dhlcs_edu.errors import ParameterError, check_choice, check_int, check_probability
 
 EMPTY_POOL = ("no_winner", "all_matched")
 MAX_RULES = 1_000_000
@@ -110,8 +110,7 @@ def _check_number(name: str, value, lo: float, hi: float = math.inf, lo_open: bo
 
 
 def _check_int(name: str, value, lo: int) -> None:
-    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
-        raise ParameterError(name, value, f"must be an integer >= {lo}")
+    check_int(name, value, lo)
 
 
 def validate(p: Params) -> None:

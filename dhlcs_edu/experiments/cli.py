@@ -83,7 +83,8 @@ def _summary_text(s: dict, out: str | None) -> str:
 
 
 def cmd_run(args) -> int:
-    from dhlcs_edu.experiments.experiment import load_experiment, read_toml, run_experiment
+    from dhlcs_edu.experiments.experiment import load_experiment, run_experiment
+    from dhlcs_edu.files import read_toml
 
     overrides = dict(parse_assignment(a) for a in args.set)
     if args.seed is not None and args.seeds is not None:

@@ -27,18 +27,18 @@ from __future__ import annotations
 import csv
 import json
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from dhlcs_edu.engine.classifier_system import ClassifierSystem, read_json
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import PARAM_NAMES, Params
 from dhlcs_edu.engine.performance import WINDOW, moving_window, proportion_correct
 from dhlcs_edu.engine.rules import parse_rules
 from dhlcs_edu.environments.multiplexer import Multiplexer
-from dhlcs_edu.errors import ParameterError, RuleSyntaxError, check_choice, check_keys
+from dhlcs_edu.errors import ParameterError, RuleSyntaxError, check_choice, check_int, check_keys
+from dhlcs_edu.files import read_json, read_toml
 
 ENVIRONMENTS = {"multiplexer6": 2, "multiplexer11": 3}
 RUN_KEYS = ("seed", "steps", "environment", "rules", "window")
@@ -64,9 +64,7 @@ class Experiment:
 
 
 def _int_key(name: str, value, lo: int) -> int:
-    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
-        raise ParameterError(name, value, f"must be an integer >= {lo}")
-    return value
+    return check_int(name, value, lo)
 
 
 def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
@@ -120,19 +118,6 @@ def _in_file(err: RuleSyntaxError, path: Path, rules) -> RuleSyntaxError:
             return RuleSyntaxError(err.reason, k + err.line - 1, err.column, err.text,
                                    where=f"{path.name}: line")
     return err
-
-
-def read_toml(path: str | Path) -> dict:
-    """A TOML file as a dict; unreadable or invalid files raise ParameterError."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise ParameterError("FILE", str(path), f"cannot be read ({err.strerror})") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise ParameterError("FILE", str(path), f"is not valid TOML ({err})") from None
 
 
 def build(exp: Experiment) -> tuple[ClassifierSystem, Multiplexer]:

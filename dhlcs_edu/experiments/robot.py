@@ -34,8 +34,8 @@ from dhlcs_edu.engine.performance import WINDOW
 from dhlcs_edu.environments.robot.hierarchy import WIRINGS, Controller
 from dhlcs_edu.environments.robot.trainer import HEADING_TOLERANCE
 from dhlcs_edu.environments.robot.world import Layout, load_layout
-from dhlcs_edu.errors import ParameterError, check_choice, check_keys
-from dhlcs_edu.experiments.experiment import read_toml
+from dhlcs_edu.errors import ParameterError, check_choice, check_int, check_keys
+from dhlcs_edu.files import read_toml
 
 ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
               "workers", "heading_tolerance", "coordinator_target")
@@ -97,9 +97,7 @@ class RobotExperiment:
 
 
 def _positive_int(name, value, lo=1):
-    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
-        raise ParameterError(name, value, f"must be an integer >= {lo}")
-    return value
+    return check_int(name, value, lo)
 
 
 def robot_experiment_from_dict(data: dict, source: str = "experiment",

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import difflib
 import functools
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import Any
 
 from dhlcs_edu.environments.robot.world.checks import check_layout
 from dhlcs_edu.environments.robot.world.geometry import Point, Polygon, counter_clockwise
+from dhlcs_edu.files import read_toml
 
 LAYOUTS_DIR = Path(__file__).parent / "layouts"
 
@@ -146,15 +146,13 @@ def load_layout(path: str | Path | None = None) -> Layout:
     """Read a layout TOML file; ``None`` gives the default layout (read once, then reused)."""
     if path is None:
         return _default_layout()
-    with Path(path).open("rb") as handle:
-        return Layout.from_dict(tomllib.load(handle))
+    return Layout.from_dict(read_toml(path))
 
 
 @functools.cache
 def _default_layout() -> Layout:
     """The shipped layout; layouts are immutable, so one copy serves every world."""
-    with default_layout_path().open("rb") as handle:
-        return Layout.from_dict(tomllib.load(handle))
+    return Layout.from_dict(read_toml(default_layout_path()))
 
 
 def _check_keys(table: Mapping[str, Any], allowed: tuple[str, ...], prefix: str) -> None:
