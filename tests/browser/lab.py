@@ -1,0 +1,225 @@
+"""Driving JupyterLab in Chromium the way a student does, and reading what the student sees.
+
+Everything here goes through the page: menus are clicked, sliders get key presses and drags,
+and the checks read the rendered DOM (never the kernel), so a widget that works in Python but
+not in the browser is caught.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from playwright.sync_api import ConsoleMessage, Locator, Page, Route, expect
+
+OPEN_TIMEOUT_MS = 60_000  # opening a notebook and starting its kernel, on a loaded machine
+RUN_TIMEOUT_MS = 120_000  # running all cells of one notebook
+CHANGE_TIMEOUT_MS = 20_000  # a widget callback's round trip to the kernel
+
+# Text that JupyterLab shows instead of a widget when the front end cannot render it.
+WIDGET_FAILURES = ("Error displaying widget", "Loading widget...", "Failed to load model class")
+# A widget's Python repr (IntSlider(value=3), interactive(children=(...)), VBox(children=...)):
+# what a student sees when the widget front end is missing.
+WIDGET_REPR = re.compile(
+    r"\b[A-Za-z]\w*\((?:children|value|description|options|index|layout|style|min|max)="
+)
+
+# Everything a notebook, a widget or JupyterLab logs as an error fails the test, except these
+# messages, which say nothing about the notebooks. Keep the list short and say why.
+IGNORED_CONSOLE = (
+    # Chromium asks for /favicon.ico on its own; JupyterLab serves its icon elsewhere.
+    re.compile(r"favicon\.ico"),
+)
+
+
+@dataclass
+class ConsoleLog:
+    """Errors the page reported: console.error, uncaught exceptions, requests off the machine."""
+
+    base_url: str
+    errors: list[str] = field(default_factory=list)
+    external_requests: list[str] = field(default_factory=list)
+
+    @classmethod
+    def attach(cls, page: Page, base_url: str) -> ConsoleLog:
+        log = cls(base_url)
+        page.on("console", log._on_console)
+        page.on("pageerror", lambda error: log.errors.append(f"uncaught: {error}"))
+        page.context.route(lambda url: not url.startswith(base_url), log._block)
+        return log
+
+    def _on_console(self, message: ConsoleMessage) -> None:
+        if message.type != "error":
+            return
+        location = message.location.get("url", "") if message.location else ""
+        text = f"{message.text} ({location})" if location else message.text
+        if not any(pattern.search(text) for pattern in IGNORED_CONSOLE):
+            self.errors.append(text)
+
+    def _block(self, route: Route) -> None:
+        self.external_requests.append(route.request.url)
+        route.abort()
+
+    def problems(self) -> list[str]:
+        return [f"console error: {e}" for e in self.errors] + [
+            f"request off the machine: {url}" for url in self.external_requests
+        ]
+
+
+def shut_down_kernels(page: Page, base_url: str) -> None:
+    """Stop every kernel the server runs, so kernels from earlier tests do not pile up.
+
+    Goes through the browser's own session (its cookies and XSRF token), as JupyterLab does.
+    """
+    xsrf = next((c["value"] for c in page.context.cookies() if c["name"] == "_xsrf"), "")
+    api = page.context.request
+    for kernel in api.get(f"{base_url}api/kernels").json():
+        api.delete(f"{base_url}api/kernels/{kernel['id']}", headers={"X-XSRFToken": xsrf})
+
+
+def notebook_panel(page: Page) -> Locator:
+    """The notebook the student is looking at (JupyterLab keeps hidden tabs in the DOM)."""
+    return page.locator(".jp-NotebookPanel:visible")
+
+
+def kernel_status(page: Page) -> Locator:
+    return notebook_panel(page).locator(".jp-Notebook-ExecutionIndicator")
+
+
+def open_notebook(page: Page, base_url: str, path: str) -> Locator:
+    """Open `path` (relative to the server root) with a fresh workspace; wait for an idle kernel."""
+    page.goto(f"{base_url}lab/tree/{path}?reset", timeout=OPEN_TIMEOUT_MS)
+    panel = notebook_panel(page)
+    panel.locator(".jp-Notebook").wait_for(timeout=OPEN_TIMEOUT_MS)
+    expect(panel.locator(".jp-KernelName")).to_have_text(
+        re.compile(r"Python"), timeout=OPEN_TIMEOUT_MS
+    )
+    expect(kernel_status(page)).to_have_attribute("data-status", "idle", timeout=OPEN_TIMEOUT_MS)
+    # More room for the notebook: hide the file browser, as one would on a small screen.
+    # Clicking the open sidebar tab closes it.
+    if page.locator("#jp-left-stack:visible").count():
+        page.locator(".jp-SideBar.jp-mod-left .lm-TabBar-tab.lm-mod-current").click()
+        expect(page.locator("#jp-left-stack")).to_be_hidden()
+    return panel
+
+
+def run_all_cells(page: Page) -> None:
+    """Run → Run All Cells, then wait until nothing is queued and the kernel is idle."""
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    page.wait_for_function(
+        """() => {
+            const panel = [...document.querySelectorAll('.jp-NotebookPanel')]
+                .find(p => p.offsetParent !== null);
+            if (!panel) return false;
+            const status = panel.querySelector('.jp-Notebook-ExecutionIndicator');
+            if (!status || status.dataset.status !== 'idle') return false;
+            const prompts = [...panel.querySelectorAll('.jp-CodeCell')]
+                .filter(c => (c.querySelector('.cm-content')?.textContent ?? '').trim())
+                .map(c => c.querySelector('.jp-InputPrompt')?.textContent ?? '');
+            if (prompts.some(t => t.includes('*'))) return false;
+            const errors = panel.querySelectorAll('[data-mime-type="application/vnd.jupyter.stderr"]');
+            return errors.length > 0 || prompts.every(t => /\\[\\d+\\]/.test(t));
+        }""",
+        timeout=RUN_TIMEOUT_MS,
+        polling=250,
+    )
+    # Let the widget views that the last messages created finish rendering.
+    expect(notebook_panel(page).get_by_text("Loading widget...")).to_have_count(0)
+
+
+def output_problems(panel: Locator) -> list[str]:
+    """What a student would see as broken: tracebacks and stderr, cells that did not run,
+    widgets that did not render (an error message or the widget's text repr instead)."""
+    return panel.evaluate(
+        """(panel, [failures, reprSource]) => {
+            const repr = new RegExp(reprSource);
+            const problems = [];
+            const cells = [...panel.querySelectorAll('.jp-CodeCell')];
+            cells.forEach((cell, i) => {
+                const where = `code cell ${i + 1}`;
+                const source = cell.querySelector('.cm-content')?.textContent ?? '';
+                const prompt = cell.querySelector('.jp-InputPrompt')?.textContent ?? '';
+                if (source.trim() && !/\\[\\d+\\]/.test(prompt)) {
+                    problems.push(`${where} did not run (prompt ${prompt.trim()})`);
+                }
+                for (const out of cell.querySelectorAll('.jp-OutputArea-output')) {
+                    const mime = out.dataset.mimeType ?? '';
+                    const text = out.innerText.trim();
+                    const tail = text.split('\\n').slice(-3).join(' | ').slice(0, 300);
+                    if (mime === 'application/vnd.jupyter.stderr') {
+                        const kind = /Traceback|Error|Exception/.test(text) ? 'an error' : 'stderr';
+                        problems.push(`${where} shows ${kind}: ${tail}`);
+                    } else if (mime === 'text/plain' || mime === 'application/vnd.jupyter.stdout') {
+                        if (repr.test(text)) problems.push(`${where} shows a widget as text: ${tail}`);
+                    }
+                    for (const f of failures) {
+                        if (text.includes(f)) problems.push(`${where} shows "${f}": ${tail}`);
+                    }
+                }
+            });
+            return [...new Set(problems)];
+        }""",
+        [list(WIDGET_FAILURES), WIDGET_REPR.pattern],
+    )
+
+
+def widget_count(panel: Locator) -> int:
+    """How many widget views JupyterLab rendered as outputs."""
+    return panel.locator(".jp-OutputArea-output > .jupyter-widgets").count()
+
+
+# Controls, found by their description label as a student finds them.
+
+
+def slider(panel: Locator, description: str) -> Locator:
+    return panel.locator(".widget-slider").filter(
+        has=panel.page.locator(".widget-label", has_text=re.compile(f"^{re.escape(description)}$"))
+    )
+
+
+def slider_readout(control: Locator) -> Locator:
+    return control.locator(".widget-readout")
+
+
+def press_slider(control: Locator, key: str, times: int = 1) -> None:
+    """Click a slider's handle (it takes the focus) and press a key, like ArrowRight."""
+    handle = control.locator(".noUi-handle")
+    handle.click()
+    expect(handle).to_be_focused()
+    for _ in range(times):
+        handle.press(key)
+
+
+def drag_slider(control: Locator, fraction: float) -> None:
+    """Drag a slider's handle with the mouse to `fraction` (0..1) of the track."""
+    page = control.page
+    handle = control.locator(".noUi-handle").bounding_box()
+    track = control.locator(".noUi-base").bounding_box()
+    assert handle and track, "slider is not on screen"
+    page.mouse.move(handle["x"] + handle["width"] / 2, handle["y"] + handle["height"] / 2)
+    page.mouse.down()
+    target_x = track["x"] + fraction * track["width"]
+    page.mouse.move(target_x, handle["y"] + handle["height"] / 2, steps=8)
+    page.mouse.up()
+
+
+def button(panel: Locator, label: str) -> Locator:
+    return panel.locator("button.jupyter-button", has_text=re.compile(f"^\\s*{re.escape(label)}\\s*$"))
+
+
+def play_button(panel: Locator, nth: int = 0) -> Locator:
+    """The ▶ button of a Play control."""
+    return panel.locator(".widget-play button").filter(
+        has=panel.page.locator(".fa-play")
+    ).nth(nth)
+
+
+def screenshot(page: Page, path: Path, focus: Locator | None = None) -> Path:
+    """Save what is on screen (scrolled to `focus` if given) as a PNG."""
+    if focus is not None:
+        focus.evaluate("element => element.scrollIntoView({block: 'center'})")
+    page.mouse.move(0, 0)  # no hover highlight in the picture
+    page.screenshot(path=str(path))
+    return path
