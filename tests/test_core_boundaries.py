@@ -1,18 +1,85 @@
-"""The core never imports a UI library; results are identical across processes."""
+"""Layers: the core never imports a UI or plotting library; results are identical across
+processes.
 
+The boundary is read from the source's import statements (also those inside functions), not
+only from ``sys.modules`` after an import, so a lazy ``import matplotlib`` inside a core
+function is caught too.
+"""
+
+import ast
 import json
 import subprocess
 import sys
+from pathlib import Path
 
-CORE = ["dhlcs_edu", "dhlcs_edu.engine.classifier_system", "dhlcs_edu.engine.batch", "dhlcs_edu.environments.robot.hierarchy",
-        "dhlcs_edu.experiments.robot", "dhlcs_edu.experiments.compare", "dhlcs_edu.experiments.experiment", "dhlcs_edu.environments.robot.world",
-        "dhlcs_edu.experiments.cli"]
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "dhlcs_edu"
+UI = {"textual", "ipywidgets", "IPython", "rich", "tui", "dhlcs_tui"}
+PLOTTING = {"matplotlib", "tqdm"}
+LAYERS = {
+    # layer: (its files, the top-level libraries it must not import, our layers it must not import)
+    "engine": (["engine/**/*.py", "errors.py", "files.py"], UI | PLOTTING,
+               {"environments", "experiments", "teaching"}),
+    "environments": (["environments/**/*.py"], UI | PLOTTING, {"experiments", "teaching"}),
+    "experiments": (["experiments/**/*.py"], UI, {"teaching"}),
+}
+
+# Known crossings, to be removed: batch.py still builds the multiplexer itself (issue 7 makes
+# batched mode take the environment as a parameter; delete this entry when it does).
+ALLOWED = {"engine/batch.py: dhlcs_edu.environments.multiplexer"}
 
 
-def test_core_imports_no_ui_library():
+def imported_modules(path: Path) -> set[str]:
+    """Every module an ``import``/``from ... import`` in the file names, at any depth."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            found.add(node.module)
+        elif isinstance(node, ast.ImportFrom) and node.level:
+            found.add("." * node.level + (node.module or ""))
+    return found
+
+
+def layer_files(patterns) -> list[Path]:
+    return sorted({f for pattern in patterns for f in PACKAGE.glob(pattern)})
+
+
+@pytest.mark.parametrize("layer", list(LAYERS))
+def test_layer_imports_stay_inside_its_boundary(layer):
+    patterns, libraries, our_layers = LAYERS[layer]
+    files = layer_files(patterns)
+    assert files, f"no files for layer {layer}"
+    bad = []
+    for path in files:
+        for module in imported_modules(path):
+            top = module.split(".")[0]
+            inner = module.split(".")[1] if module.startswith("dhlcs_edu.") else None
+            where = f"{path.relative_to(PACKAGE)}: {module}"
+            if (top in libraries or inner in our_layers or module.startswith(".")) \
+                    and where not in ALLOWED:
+                bad.append(where)
+    assert not bad, f"{layer} imports across its boundary: {bad}"
+
+
+def test_boundary_scan_sees_lazy_imports(tmp_path):
+    source = tmp_path / "lazy.py"
+    source.write_text("def plot():\n    import matplotlib.pyplot as plt\n    from tqdm import tqdm\n")
+    assert {"matplotlib.pyplot", "tqdm"} <= imported_modules(source)
+
+
+CORE = ["dhlcs_edu", "dhlcs_edu.engine.classifier_system", "dhlcs_edu.engine.batch",
+        "dhlcs_edu.environments.robot.hierarchy", "dhlcs_edu.environments.robot.world",
+        "dhlcs_edu.experiments.robot", "dhlcs_edu.experiments.compare",
+        "dhlcs_edu.experiments.experiment", "dhlcs_edu.experiments.cli"]
+
+
+def test_core_imports_no_ui_library_at_run_time():
     code = ("import sys\n" + "".join(f"import {m}\n" for m in CORE) +
             "print(sorted(m for m in ('textual', 'ipywidgets', 'matplotlib', 'rich', "
-            "'IPython') if m in sys.modules))")
+            "'IPython', 'tqdm') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
