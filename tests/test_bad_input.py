@@ -36,8 +36,31 @@ def test_unknown_config_key_suggests_nearest():
 
 
 def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", *args], capture_output=True,
-                          text=True, cwd=cwd)
+    return subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", *args],
+                          capture_output=True, text=True, cwd=cwd)
+
+
+def test_cli_without_a_command_says_what_to_type(capsys):
+    assert main([]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "give a command: 'run FILE'" in err[0]
+
+
+def test_run_help_explains_every_argument(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    text = capsys.readouterr().out
+    for fragment in ("an experiment TOML file", "--seed N", "the seed", "cycles per run",
+                     "worker processes"):
+        assert fragment in text
+
+
+def test_sweep_over_one_seed_says_an_interval_needs_two(capsys):
+    assert main(["run", "experiments/goldberg_perfect.toml", "--seeds", "1",
+                 "--steps", "50"]) == 0
+    out = capsys.readouterr().out
+    assert "1 seed in batched mode" in out
+    assert "needs two or more seeds" in out and "CI [" not in out
 
 
 PERFECT = "experiments/goldberg_perfect.toml"
@@ -50,6 +73,10 @@ PERFECT = "experiments/goldberg_perfect.toml"
     ([PERFECT, "--steps", "0"], "steps = 0"),
     ([PERFECT, "--seed", "x"], "--seed"),
     (["missing.toml"], "cannot be read"),
+    ([PERFECT, "--set", "c_bid=abc"], "must be a number, not str"),
+    ([PERFECT, "--workers", "4"], "--workers = 4: applies to robot experiments only"),
+    ([PERFECT, "--executor", "dask"], "--executor = 'dask': applies to robot experiments only"),
+    ([PERFECT, "--no-progress"], "--no-progress"),
 ])
 def test_cli_bad_input_is_one_line_and_status_2(args, fragment):
     out = run_cli("run", *args)

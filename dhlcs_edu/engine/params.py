@@ -103,8 +103,10 @@ PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Params))
 
 def _check_number(name: str, value, lo: float, hi: float = math.inf, lo_open: bool = False,
                   allowed: str = "") -> None:
-    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    ok = ok and (value > lo if lo_open else value >= lo) and value <= hi
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        raise ParameterError(name, value, f"must be a number, not {type(value).__name__}"
+                             + (f" ({allowed})" if allowed else ""))
+    ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
     if not ok:
         raise ParameterError(name, value, allowed)
 

@@ -2,6 +2,8 @@
 
     dhlcs run FILE [--seed N | --seeds N|LIST] [--steps N] [--set key=value ...]
                    [--json] [--out DIR]
+                   [--executor process|dask] [--dask-address ADDR] [--workers N]
+                   [--no-progress]                       (the last four: robot files only)
 
 Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
 """
@@ -44,15 +46,23 @@ def parse_assignment(text: str) -> tuple[str, object]:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog="dhlcs", description="Run dhlcs-edu experiments.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
-    run = sub.add_parser("run", help="run an experiment TOML file")
-    run.add_argument("file", metavar="FILE")
-    run.add_argument("--seed", type=int)
+    parser = OneLineParser(prog="dhlcs", description="Run dhlcs-edu experiments.",
+                           epilog="Example: dhlcs run experiments/goldberg_perfect.toml")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
+    run = sub.add_parser("run", help="run an experiment TOML file",
+                         description="Run an experiment file: a multiplexer experiment "
+                                     "(experiments/goldberg_*.toml) or a robot experiment "
+                                     "(experiments/paper.toml).")
+    run.add_argument("file", metavar="FILE",
+                     help="an experiment TOML file, e.g. experiments/goldberg_perfect.toml")
+    run.add_argument("--seed", type=int, metavar="N",
+                     help="the seed (overrides the file's seed); a robot file then runs "
+                          "this one seed")
     run.add_argument("--seeds", metavar="N|LIST",
                      help="many seeds: a count N (seeds 0..N-1) or a list like 3,5,8; "
                           "multiplexer experiments then run in batched mode")
-    run.add_argument("--steps", type=int)
+    run.add_argument("--steps", type=int, metavar="N",
+                     help="cycles per run (overrides the file's steps)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="override any key of the file (repeatable)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
@@ -63,9 +73,23 @@ def _parser() -> argparse.ArgumentParser:
                      help="robot experiments: local processes (default) or dask.distributed")
     run.add_argument("--dask-address", metavar="ADDR",
                      help="scheduler address for --executor dask (default: a LocalCluster)")
-    run.add_argument("--workers", type=int, help="robot experiments: worker processes")
-    run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    run.add_argument("--workers", type=int, metavar="N",
+                     help="robot experiments: worker processes")
+    run.add_argument("--no-progress", action="store_true",
+                     help="robot experiments: hide the progress bar")
     return parser
+
+
+ROBOT_ONLY = ("--executor", "--dask-address", "--workers", "--no-progress")
+COMMANDS_HINT = ("give a command: 'run FILE' runs an experiment file "
+                 "(e.g. dhlcs run experiments/goldberg_perfect.toml); see dhlcs --help")
+
+
+def _robot_only_flags(args) -> list[str]:
+    """The robot-only flags given on the command line (the defaults don't count)."""
+    given = {"--executor": args.executor != "process", "--dask-address": args.dask_address,
+             "--workers": args.workers is not None, "--no-progress": args.no_progress}
+    return [flag for flag in ROBOT_ONLY if given[flag]]
 
 
 def _summary_text(s: dict, out: str | None) -> str:
@@ -90,15 +114,21 @@ def cmd_run(args) -> int:
     if args.seed is not None and args.seeds is not None:
         raise ParameterError("--seed/--seeds", f"{args.seed} and {args.seeds}",
                              "give one of them, not both")
-    if {**read_toml(args.file), **overrides}.get("environment") == "robot":
-        return cmd_robot(args, overrides)
+    data = read_toml(args.file)  # the file is read once; everything below uses ``data``
+    if {**data, **overrides}.get("environment") == "robot":
+        return cmd_robot(args, overrides, data)
+    flags = _robot_only_flags(args)
+    if flags:
+        raise ParameterError(flags[0], getattr(args, flags[0][2:].replace("-", "_")),
+                             f"applies to robot experiments only; {args.file} is a "
+                             f"{data.get('environment', 'multiplexer6')} experiment")
     if args.seeds is not None:
-        return cmd_sweep(args, overrides)
+        return cmd_sweep(args, overrides, data)
     if args.seed is not None:
         overrides["seed"] = args.seed
     if args.steps is not None:
         overrides["steps"] = args.steps
-    result = run_experiment(load_experiment(args.file, overrides))
+    result = run_experiment(load_experiment(args.file, overrides, data=data))
     summary = result.summary()
     out = str(result.write_csv(args.out)) if args.out else None
     if args.json:
@@ -127,7 +157,7 @@ def parse_seeds(text: str) -> list[int]:
                              "like 3,5,8") from None
 
 
-def cmd_sweep(args, overrides: dict) -> int:
+def cmd_sweep(args, overrides: dict, data: dict) -> int:
     """``dhlcs run FILE --seeds N`` on a multiplexer experiment: batched mode, where
     run k equals the single run with seed k."""
     from dhlcs_edu.engine.batch import run_batch
@@ -137,7 +167,7 @@ def cmd_sweep(args, overrides: dict) -> int:
     seeds = parse_seeds(args.seeds)
     if args.steps is not None:
         overrides["steps"] = args.steps
-    exp = load_experiment(args.file, overrides)
+    exp = load_experiment(args.file, overrides, data=data)
     result = run_batch(exp.params, seeds, exp.steps, rules=exp.rules,
                        address_bits=ENVIRONMENTS[exp.environment])
     final = result.correct.mean(axis=1)
@@ -153,9 +183,14 @@ def cmd_sweep(args, overrides: dict) -> int:
         print(json.dumps(summary))
         return 0
     print(f"environment {exp.environment}, approach {exp.params.approach}, "
-          f"{len(seeds)} seeds in batched mode, {exp.steps} steps each")
-    print(f"performance (eq. 1 at the end): mean {final.mean():.4f}, "
-          f"95% CI [{lo:.4f}, {hi:.4f}], min {final.min():.4f}, max {final.max():.4f}")
+          f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''} in batched mode, "
+          f"{exp.steps} steps each")
+    if len(seeds) < 2:
+        print(f"performance (eq. 1 at the end): {final.mean():.4f} "
+              "(one seed: a confidence interval needs two or more seeds)")
+    else:
+        print(f"performance (eq. 1 at the end): mean {final.mean():.4f}, "
+              f"95% CI [{lo:.4f}, {hi:.4f}], min {final.min():.4f}, max {final.max():.4f}")
     if out:
         print(f"wrote {out}")
     return 0
@@ -171,7 +206,7 @@ def _dask_executor(address: str | None):
     return client, client.get_executor()
 
 
-def cmd_robot(args, overrides: dict) -> int:
+def cmd_robot(args, overrides: dict, data: dict) -> int:
     """``dhlcs run`` on a robot experiment: every variant and seed, then the outputs."""
     from pathlib import Path
 
@@ -186,7 +221,7 @@ def cmd_robot(args, overrides: dict) -> int:
         overrides["steps"] = args.steps
     if args.workers is not None:
         overrides["workers"] = args.workers
-    exp = load_robot_experiment(args.file, overrides)
+    exp = load_robot_experiment(args.file, overrides, data=data)
     out = Path(args.out or Path("out") / Path(args.file).stem)
     client = None
     executor = None
@@ -213,6 +248,8 @@ def cmd_robot(args, overrides: dict) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    if args.command is None:
+        return fail(COMMANDS_HINT)
     try:
         return {"run": cmd_run}[args.command](args)
     except (ValueError, OSError) as err:

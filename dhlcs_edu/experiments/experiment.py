@@ -87,9 +87,11 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
                       _int_key("window", data.get("window", WINDOW), 1))
 
 
-def load_experiment(path: str | Path, overrides: dict | None = None) -> Experiment:
-    """Read a TOML experiment; ``overrides`` (e.g. from ``--set``) win."""
-    data = read_toml(path)
+def load_experiment(path: str | Path, overrides: dict | None = None,
+                    data: dict | None = None) -> Experiment:
+    """Read a TOML experiment; ``overrides`` (e.g. from ``--set``) win. ``data``: the file's
+    content when the caller has already read it (the file is then not read again)."""
+    data = dict(read_toml(path) if data is None else data)
     data.update(overrides or {})
     try:
         return experiment_from_dict(data, source=Path(path).name)

@@ -138,8 +138,10 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     return exp
 
 
-def load_robot_experiment(path: str | Path, overrides: dict | None = None) -> RobotExperiment:
-    """Read a robot experiment TOML; ``overrides`` win."""
-    data = read_toml(path)
+def load_robot_experiment(path: str | Path, overrides: dict | None = None,
+                          data: dict | None = None) -> RobotExperiment:
+    """Read a robot experiment TOML; ``overrides`` win. ``data``: the file's content when
+    the caller has already read it (the file is then not read again)."""
+    data = dict(read_toml(path) if data is None else data)
     data.update(overrides or {})
     return robot_experiment_from_dict(data, Path(path).name, str(Path(path).parent))
