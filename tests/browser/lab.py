@@ -75,7 +75,8 @@ def shut_down_kernels(page: Page, base_url: str) -> None:
     xsrf = next((c["value"] for c in page.context.cookies() if c["name"] == "_xsrf"), "")
     api = page.context.request
     for kernel in api.get(f"{base_url}api/kernels").json():
-        api.delete(f"{base_url}api/kernels/{kernel['id']}", headers={"X-XSRFToken": xsrf})
+        response = api.delete(f"{base_url}api/kernels/{kernel['id']}", headers={"X-XSRFToken": xsrf})
+        assert response.ok, f"could not shut down kernel {kernel['id']}: {response.status}"
 
 
 def notebook_panel(page: Page) -> Locator:
