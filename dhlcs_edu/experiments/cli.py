@@ -2,6 +2,7 @@
 
     dhlcs run FILE [--seed N | --seeds N|LIST] [--steps N] [--set key=value ...]
                    [--json] [--out DIR]
+    dhlcs check PATH... [--csv] [--timeout S]   (dhlcs_edu/teaching/checking.py)
 
 Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
 """
@@ -65,6 +66,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="scheduler address for --executor dask (default: a LocalCluster)")
     run.add_argument("--workers", type=int, help="robot experiments: worker processes")
     run.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    from dhlcs_edu.teaching.checking import add_check_command  # stdlib-only at import
+    add_check_command(sub)
     return parser
 
 
@@ -211,10 +214,15 @@ def cmd_robot(args, overrides: dict) -> int:
     return 0
 
 
+def cmd_check(args) -> int:
+    from dhlcs_edu.teaching.checking import cmd_check as check
+    return check(args)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"run": cmd_run}[args.command](args)
+        return {"run": cmd_run, "check": cmd_check}[args.command](args)
     except (ValueError, OSError) as err:
         return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
     except MemoryError:

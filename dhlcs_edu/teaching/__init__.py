@@ -1,0 +1,77 @@
+'''The teaching layer: exercises that check themselves, widget builders, plots
+and ``dhlcs check``. It may import ipywidgets and matplotlib; the engine and
+the environments never import it.
+
+::
+
+    teaching/
+      exercises/        the exercise kinds (core.py) and one module per notebook
+        core.py         ValueExercise, RuleExercise, ChoiceExercise, FunctionExercise,
+                        ExplainExercise; Result (correct / incorrect / not attempted)
+        __init__.py     the registry: exercise("03.2"), bind(globals())
+        nb01.py ...     EXERCISES = [...] of notebooks/01_*.ipynb
+      widgets/          widget builders, one module per mechanism (matching, auction, ...)
+        __init__.py     demo(controls, render): controls + HTML view + PNG image
+      plots.py          matplotlib helpers (object-oriented API, return a Figure)
+      checking.py       dhlcs check: run notebooks headless, grade, table or CSV
+
+Authoring guide: adding notebook NN
+===================================
+
+1. **The exercises.** Create ``dhlcs_edu/teaching/exercises/nbNN.py`` with a
+   list ``EXERCISES`` (copy ``nb01.py`` as a template). Ids are ``"NN.1"``,
+   ``"NN.2"``, ... The registry finds the file by its name; do not edit
+   ``exercises/__init__.py``. For each exercise give:
+
+   - ``var``: the notebook variable holding the answer; ``starter``: the
+     answer cell's starter source, with ``...`` as the placeholder;
+   - the checking data of its kind: ``expected`` (a function computing the
+     value *with the library*), ``target`` (what a rule set must answer),
+     ``reference`` and ``cases`` (a library function and test inputs),
+     ``options``/``answer``/``feedback``, or ``points`` (what a good
+     explanation mentions) and ``explanation`` (the model answer);
+   - ``hints``: two or three, gentlest first, the last close to the answer;
+   - ``solution_code``: source that sets ``var`` correctly;
+   - ``wrong_answers``: at least two typical wrong answers (source). The
+     tests check that each is graded "incorrect" and that its message does
+     not contain the answer. Messages say *what* is wrong (type, length,
+     factor, matches too much), never the expected value.
+
+   Choose the kind by what the student does: ``ValueExercise`` (compute a
+   number or a list of numbers; add ``mistakes`` for typical slips),
+   ``RuleExercise`` (write a rule or a rule set, judged by behaviour on
+   every message), ``ChoiceExercise`` (predict before running, or choose),
+   ``FunctionExercise`` (implement a function; compared with the library on
+   cases), ``ExplainExercise`` (in words, with a model answer).
+
+2. **Widgets and plots.** Put builders in ``dhlcs_edu/teaching/widgets/<mechanism>.py``
+   (e.g. ``ga.py``) and build them with :func:`dhlcs_edu.teaching.widgets.demo`:
+   a dict of controls and a ``render(**values)`` that returns HTML, or
+   ``(html, figure)``. The engine does the computing; the render only lays
+   it out, must take well under a second, and shows bad input as one line.
+   Plot helpers go in ``plots.py`` (or ``plots_<topic>.py``) and return a
+   ``Figure``; use ``widgets.link``, not ``jslink``, where Python sets a value.
+
+3. **The notebook** ``notebooks/NN_topic.ipynb`` (commit it without outputs:
+   ``uv run jupyter nbconvert --clear-output --inplace notebooks/NN_*.ipynb``,
+   or let ``tests/test_notebooks.py`` tell you):
+
+   - first a markdown cell: title, learning objectives, prerequisites, time;
+   - a code cell tagged ``parameters`` with the sizes of long runs
+     (``STEPS = 2000``); the tests replace it with small values from
+     ``TEST_PARAMETERS`` in ``tests/test_notebooks.py``, keyed by file name;
+   - a setup cell: ``from dhlcs_edu.teaching.exercises import bind, exercise``
+     and ``bind(globals())``;
+   - per exercise: a markdown cell with the task, the **answer cell** tagged
+     ``exercise`` and the id (``NN.2``) holding exactly ``starter``, then a
+     cell ``exercise("NN.2").check()`` and commented hint/solution lines;
+   - last a markdown cell: summary and the course note that goes deeper
+     (``course_notes/nbNN_topic.md``).
+
+4. **Tests.** Nothing to add for the basics: ``tests/test_notebooks.py`` runs
+   every ``notebooks/*.ipynb`` (as is, and with every reference solution
+   injected, expecting all correct), ``tests/test_exercises.py`` runs every
+   registered exercise's starter, solution and wrong answers. Add a widget
+   test to ``tests/test_teaching_widgets.py`` (build, set a control, assert
+   the view changed). Keep a notebook's test execution to a few seconds.
+'''

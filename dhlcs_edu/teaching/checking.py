@@ -1,0 +1,227 @@
+"""``dhlcs check PATH...``: run student notebooks headless and grade their exercises.
+
+Each notebook is executed top to bottom in a fresh kernel (nbclient), with
+errors allowed so that one broken cell does not hide the other answers. One
+extra cell at the end evaluates every exercise of the notebook against the
+kernel's variables and prints the results as one JSON line, which this module
+reads back. An answer cell that raised is graded "incorrect" with the error's
+first line; an error in any other cell, a timeout or a dead kernel marks the
+*notebook* as errored, and the other notebooks are still checked.
+
+Exit status: 0 when every notebook ran, 1 when one or more errored, 2 for bad
+input (a path that does not exist, a file that is not ``.ipynb``, a folder
+with no notebooks), reported in one line by ``dhlcs``.
+
+This module imports only the standard library at import time, so the ``dhlcs``
+command line stays light; nbclient is imported when a notebook runs.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+import sys
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from dhlcs_edu.errors import ParameterError
+
+MARKER = "DHLCS-CHECK-RESULTS "
+EXERCISE_TAG = "exercise"
+ID_TAG = re.compile(r"^\d\d\.\d+$")
+STATUSES = ("correct", "incorrect", "not attempted")
+DEFAULT_TIMEOUT = 120
+"""Seconds a single cell may run before the notebook counts as errored."""
+
+_REPORT_CELL = """\
+from dhlcs_edu.teaching.checking import report_line as _dhlcs_report_line
+print(_dhlcs_report_line(globals(), {ids!r}))
+"""
+
+
+@dataclass
+class ExerciseRow:
+    exercise: str
+    status: str
+    message: str
+
+
+@dataclass
+class NotebookReport:
+    """The outcome for one notebook: ``error`` is None when it ran to the end."""
+
+    path: Path
+    rows: list[ExerciseRow] = field(default_factory=list)
+    error: str | None = None
+
+    def count(self, status: str) -> int:
+        return sum(r.status == status for r in self.rows)
+
+
+def exercise_cells(nb) -> dict[int, str]:
+    """Cell index -> exercise id, for cells tagged ``exercise`` and an id like ``03.2``."""
+    found = {}
+    for i, cell in enumerate(nb.cells):
+        tags = cell.get("metadata", {}).get("tags", [])
+        if EXERCISE_TAG in tags:
+            ids = [t for t in tags if ID_TAG.match(t)]
+            if ids:
+                found[i] = ids[0]
+    return found
+
+
+def report_line(namespace: dict, ids: list[str]) -> str:
+    """Run inside the kernel: grade every exercise id against ``namespace``."""
+    from dhlcs_edu.teaching.exercises import exercise, notebook_exercises
+
+    wanted = list(dict.fromkeys(ids))
+    for number in sorted({i.split(".")[0] for i in ids}):
+        wanted += [e.id for e in notebook_exercises(number) if e.id not in wanted]
+    results = []
+    for exercise_id in wanted:
+        try:
+            r = exercise(exercise_id).evaluate(namespace)
+            results.append([exercise_id, r.status, r.message])
+        except LookupError as err:
+            results.append([exercise_id, "incorrect", str(err)])
+    return MARKER + json.dumps(results)
+
+
+def _first_error(cell) -> str | None:
+    for out in cell.get("outputs", []):
+        if out.get("output_type") == "error":
+            value = str(out.get("evalue", "")).strip().splitlines()
+            return f"{out.get('ename', 'Error')}: {value[0]}" if value else out.get("ename")
+    return None
+
+
+def _read_results(cell) -> list[list[str]] | None:
+    for out in cell.get("outputs", []):
+        if out.get("output_type") == "stream":
+            for line in out.get("text", "").splitlines():
+                if line.startswith(MARKER):
+                    return json.loads(line[len(MARKER):])
+    return None
+
+
+def check_notebook(path: str | Path, timeout: int = DEFAULT_TIMEOUT) -> NotebookReport:
+    """Execute one notebook and grade its exercises (never raises for a bad notebook)."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    path = Path(path)
+    report = NotebookReport(path)
+    try:
+        nb = nbformat.read(path, as_version=4)
+    except Exception as err:
+        report.error = f"not a readable notebook ({type(err).__name__}: "\
+                       f"{str(err).strip().splitlines()[0] if str(err).strip() else ''})"
+        return report
+    cells = exercise_cells(nb)
+    nb.cells.append(nbformat.v4.new_code_cell(_REPORT_CELL.format(ids=list(cells.values()))))
+    client = NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=True,
+                            resources={"metadata": {"path": str(path.parent.resolve())}})
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            client.execute()
+    except Exception as err:
+        text = str(err).strip().splitlines()
+        report.error = f"did not finish: {type(err).__name__}" + (f": {text[0]}" if text else "")
+        return report
+    results = _read_results(nb.cells[-1])
+    if results is None:
+        report.error = "the grading cell produced no results: " + (
+            _first_error(nb.cells[-1]) or "no output")
+        return report
+    raised = {cells[i]: _first_error(nb.cells[i]) for i in cells if _first_error(nb.cells[i])}
+    for exercise_id, status, message in results:
+        if exercise_id in raised:
+            status, message = "incorrect", f"the answer cell raised {raised[exercise_id]}"
+        report.rows.append(ExerciseRow(exercise_id, status, message))
+    for i, cell in enumerate(nb.cells[:-1]):
+        if i not in cells and cell.get("cell_type") == "code" and _first_error(cell):
+            report.error = f"cell {i + 1} raised {_first_error(cell)}"
+            break
+    return report
+
+
+def notebook_paths(paths: list[str]) -> list[Path]:
+    """Files and folders (their ``*.ipynb``, sorted) -> notebooks; ParameterError if bad."""
+    if not paths:
+        raise ParameterError("PATH", None, "give at least one notebook or folder")
+    found: list[Path] = []
+    for text in paths:
+        p = Path(text)
+        if p.is_dir():
+            inside = sorted(q for q in p.glob("*.ipynb") if q.is_file())
+            if not inside:
+                raise ParameterError("PATH", text, "this folder holds no .ipynb notebooks")
+            found += inside
+        elif p.is_file():
+            if p.suffix != ".ipynb":
+                raise ParameterError("PATH", text, "not a notebook: expected a .ipynb file "
+                                     "or a folder of them")
+            found.append(p)
+        else:
+            raise ParameterError("PATH", text, "no such file or folder")
+    return list(dict.fromkeys(found))
+
+
+def table(reports: list[NotebookReport]) -> str:
+    """A plain-text table: one row per exercise, one summary line per notebook."""
+    lines = []
+    for rep in reports:
+        name = rep.path.name
+        counts = ", ".join(f"{rep.count(s)} {s}" for s in STATUSES)
+        status = f"ERROR: {rep.error}" if rep.error else "ran to the end"
+        lines.append(f"{name}: {status}; {counts}")
+        for r in rep.rows:
+            lines.append(f"  {r.exercise:<6} {r.status:<14} {r.message}")
+    total = [r for rep in reports for r in rep.rows]
+    lines.append(f"total: {len(reports)} notebooks, "
+                 + ", ".join(f"{sum(r.status == s for r in total)} {s}" for s in STATUSES)
+                 + f", {sum(rep.error is not None for rep in reports)} notebooks with errors")
+    return "\n".join(lines)
+
+
+def csv_text(reports: list[NotebookReport]) -> str:
+    """A gradebook: ``notebook,exercise,status,message``; a notebook that errored gets
+    a row with exercise ``-`` and status ``error``."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(["notebook", "exercise", "status", "message"])
+    for rep in reports:
+        if rep.error:
+            writer.writerow([str(rep.path), "-", "error", rep.error])
+        for r in rep.rows:
+            writer.writerow([str(rep.path), r.exercise, r.status, r.message])
+    return buf.getvalue()
+
+
+def add_check_command(subparsers) -> None:
+    """Add ``dhlcs check`` to the ``dhlcs`` command line (cli.py calls this)."""
+    check = subparsers.add_parser("check", help="execute notebooks headless and grade "
+                                  "their exercises")
+    check.add_argument("paths", nargs="+", metavar="PATH", help="notebooks or folders")
+    check.add_argument("--csv", action="store_true", help="print a CSV gradebook instead")
+    check.add_argument("--timeout", type=int, default=DEFAULT_TIMEOUT,
+                       help=f"seconds per cell (default {DEFAULT_TIMEOUT})")
+
+
+def cmd_check(args) -> int:
+    """``dhlcs check``: 0 when every notebook ran, 1 when one errored (bad input: 2,
+    through ParameterError)."""
+    if args.timeout < 1:
+        raise ParameterError("--timeout", args.timeout, "must be an integer >= 1 (seconds)")
+    paths = notebook_paths(args.paths)
+    reports = []
+    for p in paths:
+        if not args.csv:
+            print(f"checking {p} ...", file=sys.stderr, flush=True)
+        reports.append(check_notebook(p, args.timeout))
+    print(csv_text(reports) if args.csv else table(reports), end="" if args.csv else "\n")
+    return 1 if any(r.error for r in reports) else 0

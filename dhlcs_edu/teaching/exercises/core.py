@@ -1,0 +1,474 @@
+"""The exercise kinds: compute a value, write a rule (set), choose / predict,
+implement a function, explain in words.
+
+Every exercise reads the student's answer from one variable (``var``) of the
+notebook's namespace and returns a :class:`Result` with one of three outcomes:
+
+- ``correct``;
+- ``not attempted``: the variable is undefined or still the starter
+  placeholder (``...``, ``"..."``, or a function whose body is only ``...``);
+- ``incorrect``: a one-line message saying *what* is wrong (wrong type, wrong
+  length, off by a factor, matches too much) without printing the answer.
+
+A student's mistake never raises: a bad rule symbol, a wrong type, a function
+that raises, all become one-line ``incorrect`` messages. Each exercise also
+carries its reference solution (``solution_code``, source that sets ``var``)
+and at least two typical wrong answers (``wrong_answers``, source too); the
+tests inject both into the notebook and into :meth:`Exercise.check_source`.
+"""
+
+from __future__ import annotations
+
+import dis
+import math
+import numbers
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+CORRECT = "correct"
+INCORRECT = "incorrect"
+NOT_ATTEMPTED = "not attempted"
+OUTCOMES = (CORRECT, INCORRECT, NOT_ATTEMPTED)
+
+_MISSING = object()
+
+
+class Wrong(Exception):
+    """Raised inside a checker to report an incorrect answer (one line)."""
+
+
+@dataclass(frozen=True)
+class Result:
+    """The outcome of one check: ``status`` (one of :data:`OUTCOMES`) and a one-line
+    ``message``. Shows itself as one coloured line in a notebook."""
+
+    exercise_id: str
+    status: str
+    message: str = ""
+
+    @property
+    def correct(self) -> bool:
+        return self.status == CORRECT
+
+    def __str__(self) -> str:
+        label = {CORRECT: "Correct", INCORRECT: "Not yet",
+                 NOT_ATTEMPTED: "Not attempted"}[self.status]
+        return f"[{self.exercise_id}] {label}: {self.message}" if self.message else \
+            f"[{self.exercise_id}] {label}"
+
+    __repr__ = __str__
+
+    def _repr_html_(self) -> str:
+        import html
+        colour = {CORRECT: "#1a7f37", INCORRECT: "#b35900", NOT_ATTEMPTED: "#57606a"}
+        mark = {CORRECT: "&#10004;", INCORRECT: "&#10008;", NOT_ATTEMPTED: "&#9711;"}
+        return (f'<div style="color:{colour[self.status]}; font-weight:600">'
+                f"{mark[self.status]} {html.escape(str(self))}</div>")
+
+
+def is_placeholder(value: Any) -> bool:
+    """The untouched starter: ``...``, an empty or ``"..."`` string, or a stub function."""
+    if value is Ellipsis or value is None:
+        return True
+    if isinstance(value, str):
+        return value.strip() in ("", "...", "…")
+    if isinstance(value, list | tuple) and value and all(v is Ellipsis for v in value):
+        return True
+    if callable(value) and hasattr(value, "__code__"):
+        return is_stub(value)
+    return False
+
+
+_TRIVIAL = {"RESUME", "NOP", "LOAD_CONST", "RETURN_VALUE", "RETURN_CONST", "POP_TOP",
+            "CACHE", "PRECALL", "COPY_FREE_VARS", "MAKE_CELL"}
+
+
+def is_stub(func: Callable) -> bool:
+    """A function whose body does nothing (``...``, ``pass``, a docstring)."""
+    try:
+        instructions = list(dis.get_instructions(func))
+    except TypeError:
+        return False
+    return all(ins.opname in _TRIVIAL for ins in instructions) and all(
+        ins.argval is None or ins.argval is Ellipsis
+        for ins in instructions if ins.opname in ("LOAD_CONST", "RETURN_CONST"))
+
+
+def describe(value: Any) -> str:
+    """A short type name for messages: 'a str', 'a list of 3 items', 'None'."""
+    if value is None:
+        return "None"
+    if isinstance(value, bool):
+        return "a bool"
+    if isinstance(value, str):
+        return "a str"
+    if isinstance(value, list | tuple | set):
+        return f"a {type(value).__name__} of {len(value)} items"
+    if isinstance(value, numbers.Number):
+        return "a number"
+    return f"a {type(value).__name__}"
+
+
+def one_line(err: BaseException) -> str:
+    """An exception as ``Name: first line of the message``."""
+    text = str(err).strip().splitlines()
+    return f"{type(err).__name__}: {text[0]}" if text else type(err).__name__
+
+
+@dataclass
+class Exercise:
+    """Base class: an id ("03.2"), a title, the variable it reads, hints, the
+    reference solution and typical wrong answers. Subclasses implement
+    :meth:`judge`, which raises :class:`Wrong` with a one-line message or
+    returns a praise line."""
+
+    id: str
+    title: str
+    var: str
+    hints: Sequence[str]
+    solution_code: str
+    wrong_answers: Sequence[str]
+    starter: str = ""
+    explanation: str = ""
+    kind: str = field(default="value", init=False)
+
+    # -- the student-facing API -------------------------------------------------
+    def check(self, value: Any = _MISSING) -> Result:
+        """Check the answer: ``value`` if given, else the bound notebook variable."""
+        from dhlcs_edu.teaching.exercises import bound_namespace
+
+        if value is _MISSING:
+            namespace = bound_namespace()
+            if namespace is None:
+                return Result(self.id, NOT_ATTEMPTED, "run the notebook's setup cell first "
+                              "(it calls bind(globals()))")
+            return self.evaluate(namespace)
+        return self.evaluate({self.var: value})
+
+    def hint(self, level: int = 1) -> None:
+        """Print hint ``level`` (1 = gentlest); the last one is close to the answer."""
+        print(self.hint_text(level))
+
+    def hint_text(self, level: int = 1) -> str:
+        if not isinstance(level, int) or isinstance(level, bool) or level < 1:
+            return f"hint level = {level!r}: use 1..{len(self.hints)}"
+        level = min(level, len(self.hints))
+        more = (f" (more: hint({level + 1}))" if level < len(self.hints) else
+                " (that was the last hint; solution() shows the answer)")
+        return f"Hint {level}/{len(self.hints)} for {self.id}: {self.hints[level - 1]}{more}"
+
+    def solution(self) -> None:
+        """Print the reference solution (and why it is right)."""
+        print(self.solution_text())
+
+    def solution_text(self) -> str:
+        text = f"Solution to {self.id} ({self.title}):\n{self.solution_code.strip()}"
+        return text + (f"\n\nWhy: {self.explanation}" if self.explanation else "")
+
+    # -- for the checker and the tests --------------------------------------------
+    def evaluate(self, namespace: dict) -> Result:
+        """Check ``namespace[var]``; never raises for a student's mistake."""
+        value = namespace.get(self.var, _MISSING)
+        if value is _MISSING:
+            return Result(self.id, NOT_ATTEMPTED,
+                          f"`{self.var}` is not defined yet: fill in and run the exercise cell")
+        if is_placeholder(value):
+            return Result(self.id, NOT_ATTEMPTED,
+                          f"`{self.var}` is still the starter placeholder: replace the ...")
+        try:
+            praise = self.judge(value)
+        except Wrong as wrong:
+            return Result(self.id, INCORRECT, str(wrong))
+        except Exception as err:  # a bug in the checker, not the student's fault
+            return Result(self.id, INCORRECT, f"the checker could not judge this answer "
+                          f"({one_line(err)}); check its type and shape")
+        return Result(self.id, CORRECT, praise or "well done")
+
+    def check_source(self, source: str, namespace: dict | None = None) -> Result:
+        """Run an answer cell's ``source`` in a fresh namespace, then check it. A cell
+        that raises is reported in one line, as ``dhlcs check`` does."""
+        ns: dict = dict(namespace or {})
+        try:
+            exec(compile(source, f"<exercise {self.id}>", "exec"), ns)
+        except Exception as err:
+            return Result(self.id, INCORRECT, f"the answer cell raised {one_line(err)}")
+        return self.evaluate(ns)
+
+    def judge(self, value: Any) -> str:
+        raise NotImplementedError
+
+
+# -- compute a value ----------------------------------------------------------------
+@dataclass
+class ValueExercise(Exercise):
+    """A number (or a list of numbers) computed by hand or by a formula.
+
+    ``expected`` is a zero-argument function that computes the answer *with
+    the library*, so the exercise and the engine cannot drift apart.
+    ``mistakes`` maps a typical wrong value (a function of the expected one)
+    to the message that explains it, e.g. ``(lambda e: e / 0.45, "you forgot
+    C_bid")``. Off-by-a-factor-of-10/100 and wrong sign are recognised for you.
+    """
+
+    expected: Callable[[], Any] = None
+    rel_tol: float = 1e-3
+    abs_tol: float = 1e-6
+    mistakes: Sequence[tuple[Callable[[Any], Any], str]] = ()
+    integer: bool = False
+    kind: str = field(default="value", init=False)
+
+    def _close(self, a: float, b: float) -> bool:
+        return math.isclose(a, b, rel_tol=self.rel_tol, abs_tol=self.abs_tol)
+
+    def judge(self, value: Any) -> str:
+        expected = self.expected()
+        if isinstance(expected, list | tuple | np.ndarray):
+            return self._judge_sequence(value, list(np.asarray(expected, dtype=float)))
+        number = self._number(value)
+        if self._close(number, float(expected)):
+            return "that is the value the library computes"
+        for wrong, message in self.mistakes:
+            try:
+                if self._close(number, float(wrong(expected))):
+                    raise Wrong(message)
+            except (ArithmeticError, TypeError, ValueError):
+                continue
+        if expected != 0:
+            ratio = number / expected
+            for factor in (10, 100, 1000):
+                if math.isclose(ratio, factor, rel_tol=1e-3) or \
+                        math.isclose(ratio, 1 / factor, rel_tol=1e-3):
+                    raise Wrong(f"off by a factor of {factor}: check the units or a "
+                                "missing percent")
+            if math.isclose(ratio, -1, rel_tol=1e-3):
+                raise Wrong("right size, wrong sign")
+            if ratio > 1:
+                raise Wrong("too large")
+            raise Wrong("too small")
+        raise Wrong("not the right value")
+
+    def _number(self, value: Any) -> float:
+        if isinstance(value, bool) or not isinstance(value, numbers.Real | np.number):
+            raise Wrong(f"expected a number, got {describe(value)}")
+        number = float(value)
+        if not math.isfinite(number):
+            raise Wrong(f"expected a finite number, got {number}")
+        if self.integer and number != int(number):
+            raise Wrong("expected a whole number (a count), got a fraction")
+        return number
+
+    def _judge_sequence(self, value: Any, expected: list[float]) -> str:
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if not isinstance(value, list | tuple):
+            raise Wrong(f"expected a list of {len(expected)} numbers, got {describe(value)}")
+        if len(value) != len(expected):
+            raise Wrong(f"wrong length: expected {len(expected)} numbers, got {len(value)}")
+        numbers_ = [self._number(v) for v in value]
+        bad = [i for i, (a, b) in enumerate(zip(numbers_, expected, strict=True))
+               if not self._close(a, b)]
+        if bad:
+            where = ", ".join(str(i) for i in bad[:4])
+            raise Wrong(f"{len(bad)} of {len(expected)} values are wrong (positions {where})")
+        return "every value is right"
+
+
+# -- choose or predict ------------------------------------------------------------------
+@dataclass
+class ChoiceExercise(Exercise):
+    """Pick one of ``options`` (a prediction before running, or a multiple choice).
+
+    ``answer`` is the right option; ``feedback`` maps each wrong option to the
+    message that says what that choice misunderstands. ``normalise`` makes
+    answers such as ``"b"`` and ``"B "`` equal.
+    """
+
+    options: Sequence[Any] = ()
+    answer: Any = None
+    feedback: dict = field(default_factory=dict)
+    kind: str = field(default="choice", init=False)
+
+    def _norm(self, value: Any) -> Any:
+        return value.strip().upper() if isinstance(value, str) else value
+
+    def judge(self, value: Any) -> str:
+        options = {self._norm(o): o for o in self.options}
+        key = self._norm(value)
+        if isinstance(key, bool) or key not in options:
+            raise Wrong(f"{value!r} is not one of the options "
+                        f"{', '.join(repr(o) for o in self.options)}")
+        if key == self._norm(self.answer):
+            return "right: now run the next cell and watch it happen"
+        raise Wrong(self.feedback.get(options[key], "not this one; try hint()"))
+
+
+# -- write a rule or a rule set -----------------------------------------------------------
+@dataclass
+class RuleExercise(Exercise):
+    """A rule text (``"1#0:1"``) or a list of rule texts, judged by behaviour.
+
+    ``target(message) -> action | None`` says, for every message of
+    ``message_length`` bits (or of ``condition_lengths``), which action the
+    rule set must produce (None: it must not match). The rule set answers a
+    message the way the engine's auction does (``decide``), with the
+    parameters ``params``. ``max_rules`` limits the set's size (a default
+    hierarchy must be small); ``condition_only`` judges bare conditions
+    (``"1#0"``) by which messages they match.
+    """
+
+    target: Callable[[str], str | None] = None
+    condition_lengths: tuple[int, ...] = (3,)
+    max_rules: int | None = None
+    min_rules: int = 1
+    condition_only: bool = False
+    params: dict = field(default_factory=dict)
+    kind: str = field(default="rule", init=False)
+
+    def judge(self, value: Any) -> str:
+        from dhlcs_edu.engine.rules import parse_rules
+        from dhlcs_edu.errors import RuleSyntaxError
+
+        texts = [value] if isinstance(value, str) else value
+        if not isinstance(texts, list | tuple) or not all(isinstance(t, str) for t in texts):
+            raise Wrong(f"expected a rule as a str (or a list of str), got {describe(value)}")
+        if self.max_rules is not None and len(texts) > self.max_rules:
+            raise Wrong(f"too many rules: {len(texts)}; use at most {self.max_rules}")
+        if len(texts) < self.min_rules:
+            raise Wrong(f"too few rules: {len(texts)}; this needs at least {self.min_rules}")
+        action_length = 1
+        if self.condition_only:
+            texts = [t if ":" in t else t + ":0" for t in texts]
+        try:
+            rules = parse_rules(list(texts))
+        except RuleSyntaxError as err:
+            raise Wrong(f"not a valid rule: {err.reason}") from None
+        lengths = tuple(len(c) for c in rules[0].conditions)
+        if lengths != tuple(self.condition_lengths):
+            raise Wrong(self._length_message(lengths))
+        action_length = len(rules[0].action)
+        return self._judge_behaviour([str(r) for r in rules], action_length)
+
+    def _length_message(self, lengths: tuple[int, ...]) -> str:
+        want = self.condition_lengths
+        if len(lengths) != len(want):
+            return (f"wrong number of conditions: {len(lengths)}; this needs {len(want)} "
+                    "(separate conditions with ';')")
+        return (f"wrong length: the condition has {'+'.join(map(str, lengths))} symbols, "
+                f"the messages have {'+'.join(map(str, want))} bits")
+
+    def messages(self) -> list[str]:
+        n = sum(self.condition_lengths)
+        return [format(m, f"0{n}b") for m in range(2 ** n)]
+
+    def _split(self, bits: str) -> str:
+        out, start = [], 0
+        for n in self.condition_lengths:
+            out.append(bits[start:start + n])
+            start += n
+        return ";".join(out)
+
+    def _judge_behaviour(self, texts: list[str], action_length: int) -> str:
+        from dhlcs_edu.engine.classifier_system import ClassifierSystem
+        from dhlcs_edu.engine.params import Params
+
+        params = Params(**{"ga_period": 0, **self.params})
+        cs = ClassifierSystem(params, rules=texts, seed=0)
+        too_much, too_little, wrong_action = [], [], []
+        for bits in self.messages():
+            want = self.target(bits)
+            action = cs.decide(bits)
+            got = None if action is None else format(action, f"0{action_length}b")
+            if self.condition_only:
+                got = None if action is None else "match"
+                want = None if want is None else "match"
+            if got is None and want is not None:
+                too_little.append(bits)
+            elif got is not None and want is None:
+                too_much.append(bits)
+            elif got != want:
+                wrong_action.append(bits)
+        n = len(self.messages())
+        if too_much:
+            raise Wrong(f"matches too much: it also matches {len(too_much)} of the {n} "
+                        f"messages it should not (e.g. {self._split(too_much[0])})")
+        if too_little:
+            raise Wrong(f"matches too little: it misses {len(too_little)} of the {n} "
+                        f"messages it should match (e.g. {self._split(too_little[0])})")
+        if wrong_action:
+            raise Wrong(f"wrong action on {len(wrong_action)} of the {n} messages "
+                        f"(e.g. {self._split(wrong_action[0])})")
+        return f"it gives the right answer on all {n} messages"
+
+
+# -- implement a small function --------------------------------------------------------------
+@dataclass
+class FunctionExercise(Exercise):
+    """A function the student writes, compared with a library reference on cases.
+
+    ``reference`` is the library function (or a thin wrapper of it); ``cases``
+    is a zero-argument function returning argument tuples. The first failing
+    case is named (its arguments and what the function returned), so the
+    student can debug it, but the reference's output is not printed.
+    """
+
+    reference: Callable = None
+    cases: Callable[[], list[tuple]] = None
+    equal: Callable[[Any, Any], bool] = None
+    kind: str = field(default="function", init=False)
+
+    def judge(self, value: Any) -> str:
+        if not callable(value):
+            raise Wrong(f"expected a function, got {describe(value)}")
+        cases = self.cases()
+        for args in cases:
+            want = self.reference(*args)
+            try:
+                got = value(*args)
+            except Exception as err:
+                raise Wrong(f"{self._call(args)} raised {one_line(err)}") from None
+            if got is None and want is not None:
+                raise Wrong(f"{self._call(args)} returned None: did you forget `return`?")
+            if type(want) is bool and not isinstance(got, bool | np.bool_):
+                raise Wrong(f"{self._call(args)} returned {describe(got)}; expected True or "
+                            "False")
+            same = self.equal(got, want) if self.equal else got == want
+            if not same:
+                raise Wrong(f"{self._call(args)} returned {got!r}, which is not right")
+        return f"it agrees with the library on all {len(cases)} test cases"
+
+    def _call(self, args: tuple) -> str:
+        return f"{self.var}({', '.join(repr(a) for a in args)})"
+
+
+# -- explain in words ---------------------------------------------------------------------
+@dataclass
+class ExplainExercise(Exercise):
+    """A short answer in words, with a model answer (``solution()``).
+
+    ``points`` lists what a good answer mentions: each is a tuple of accepted
+    words (any of them counts, case-insensitive) and the message shown when
+    the answer mentions none of them, phrased as a question so it does not
+    give the point away. ``min_words`` guards against one-word answers.
+    """
+
+    points: Sequence[tuple[tuple[str, ...], str]] = ()
+    min_words: int = 8
+    kind: str = field(default="explain", init=False)
+
+    def judge(self, value: Any) -> str:
+        if not isinstance(value, str):
+            raise Wrong(f"expected your explanation as a str, got {describe(value)}")
+        words = value.split()
+        if len(words) < self.min_words:
+            raise Wrong(f"too short ({len(words)} words): explain in a sentence or two")
+        text = value.lower()
+        for accepted, question in self.points:
+            if not any(word.lower() in text for word in accepted):
+                raise Wrong(question)
+        return "you covered the key points; compare with the model answer: solution()"
+
+    def solution_text(self) -> str:
+        return f"Model answer to {self.id} ({self.title}):\n{self.explanation.strip()}"

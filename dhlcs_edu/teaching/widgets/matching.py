@@ -1,0 +1,162 @@
+"""Widgets for notebook 01: ternary conditions, matching and specificity σ.
+
+All matching is done by the engine (:mod:`dhlcs_edu.engine.rules`,
+:class:`~dhlcs_edu.engine.classifier_system.ClassifierSystem`); these
+functions only lay it out.
+"""
+
+from __future__ import annotations
+
+import html
+
+import ipywidgets as widgets
+
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.engine.rules import encode_conditions, match, parse_rule, parse_rules
+from dhlcs_edu.engine.store import store_from_rules
+from dhlcs_edu.errors import RuleSyntaxError
+from dhlcs_edu.teaching.widgets import demo, error_html, table_html
+
+FIG2_HOMOMORPHIC = ["00;00:00", "01;01:11", "10;10:11", "11;11:11"]
+"""The paper's Fig. 2, non-hierarchical (homomorphic) set."""
+FIG2_QUASI = ["00;00:00", "##;##:11"]
+"""The paper's Fig. 2, hierarchical (quasi-homomorphic) set (the paper prints * for #)."""
+SPECIFICITY_BIDS = {"bid_b1": 0.25, "bid_b2": 0.75}
+"""Goldberg's specificity-weighted bid on σ (notebook 02 explains it)."""
+
+
+def condition_matches(condition: str, message: str) -> bool:
+    """Does the ternary ``condition`` match the bit string ``message``? (the engine's
+    ``rules.match`` on a one-rule store). Raises ValueError for bad input."""
+    rule = parse_rule(condition + ":0") if ":" not in condition else parse_rule(condition)
+    if set(message) - {"0", "1"} or not message:
+        raise ValueError(f"message = {message!r}: must be a non-empty string of 0 and 1")
+    if len(message) != len(rule.condition):
+        raise ValueError(f"message = {message!r}: has {len(message)} bits, the condition "
+                         f"{rule.condition!r} has {len(rule.condition)} symbols")
+    store = store_from_rules([rule], 1.0)
+    return bool(match(store.care, store.value, int(message, 2))[0])
+
+
+def _position_rows(condition: str, message: str) -> list[list[str]]:
+    rows = []
+    for i, (c, m) in enumerate(zip(condition, message, strict=True)):
+        verdict = "any bit" if c == "#" else ("same" if c == m else "DIFFERENT")
+        rows.append([str(i), c, m, verdict])
+    return rows
+
+
+def render_matching(condition: str, message: str) -> str:
+    """The view of :func:`matching_explorer`: position by position, then the verdict."""
+    try:
+        rule = parse_rule(condition.strip() + ":0")
+    except RuleSyntaxError as err:
+        return error_html(f"condition {condition!r}: {err.reason}")
+    cond = rule.condition
+    if len(cond) != len(message):
+        return error_html(f"the condition has {len(cond)} symbols but the message has "
+                          f"{len(message)} bits: make them the same length")
+    store = store_from_rules([rule], 1.0)
+    care, value = encode_conditions(store.symbols)
+    ok = bool(match(care, value, int(message, 2))[0])
+    sigma = rule.specificity
+    verdict = ("<b style='color:#1a7f37'>matches</b>" if ok
+               else "<b style='color:#cf222e'>does not match</b>")
+    n_specified = len(cond) - cond.count("#")
+    return (table_html(["position", "condition", "message", "check"],
+                       _position_rows(cond, message))
+            + f"<p>condition <code>{html.escape(cond)}</code> {verdict} message "
+              f"<code>{message}</code>. Specificity σ = {n_specified}/{len(cond)} = "
+              f"{sigma:.3f}; it matches {2 ** cond.count('#')} of the {2 ** len(cond)} "
+              f"possible messages.</p>")
+
+
+def matching_explorer(condition: str = "1#0", message: str = "100") -> widgets.VBox:
+    """Edit a condition, toggle the message bits, watch the match and σ.
+
+    Controls: ``condition`` (text) and ``bit0``, ``bit1``, ... (toggle buttons,
+    position 0 is the leftmost bit).
+    """
+    controls: dict[str, widgets.Widget] = {
+        "condition": widgets.Text(value=condition, description="condition",
+                                  continuous_update=True)}
+    for i, b in enumerate(message):
+        controls[f"bit{i}"] = widgets.ToggleButton(value=b == "1", description=f"bit {i}: {b}",
+                                                   layout=widgets.Layout(width="80px"))
+
+    def render(condition: str, **bits: bool) -> str:
+        msg = "".join("1" if bits[f"bit{i}"] else "0" for i in range(len(bits)))
+        for i, b in enumerate(msg):
+            controls[f"bit{i}"].description = f"bit {i}: {b}"
+        return render_matching(condition, msg)
+
+    box = demo(controls, render)
+    bits = widgets.HBox([controls[f"bit{i}"] for i in range(len(message))])
+    box.children = (widgets.VBox([controls["condition"], bits]),) + box.children[1:]
+    return box
+
+
+def coverage(rules: list[str], bid_weights: bool = True) -> list[list[str]]:
+    """For a two-condition rule set over 2-bit messages: the answer of the system
+    (the auction's winner's action, or "-" when nothing matches) for each pair of
+    messages, as a 4 x 4 grid (rows: message 1, columns: message 2)."""
+    params = Params(ga_period=0, **(SPECIFICITY_BIDS if bid_weights else {}))
+    cs = ClassifierSystem(params, rules=rules, seed=0)
+    grid = []
+    for a in ("00", "01", "10", "11"):
+        row = []
+        for b in ("00", "01", "10", "11"):
+            action = cs.decide([a, b])
+            row.append("-" if action is None else format(action, f"0{cs.store.action_length}b"))
+        grid.append(row)
+    return grid
+
+
+def render_rule_set(rules_text: str, message1: str, message2: str,
+                    specificity_bids: bool = True) -> str:
+    """The view of :func:`rule_set_explorer`."""
+    try:
+        rules = [str(r) for r in parse_rules(rules_text)]
+    except RuleSyntaxError as err:
+        return error_html(str(err))
+    lengths = tuple(map(len, parse_rule(rules[0]).conditions))
+    if lengths != (2, 2):
+        return error_html(f"these rules have conditions of lengths {lengths}; this explorer "
+                          "needs two 2-bit conditions such as 00;00:00")
+    params = Params(ga_period=0, **(SPECIFICITY_BIDS if specificity_bids else {}))
+    cs = ClassifierSystem(params, rules=rules, seed=0)
+    trace = cs.step([message1, message2])
+    matched = set(trace.matched.tolist())
+    bids = dict(zip(trace.admitted.tolist(), trace.bids.tolist(), strict=True))
+    rows = [[i, r, f"{parse_rule(r).specificity:.2f}", "yes" if i in matched else "no",
+             f"{bids[i]:.2f}" if i in bids else ""] for i, r in enumerate(rules)]
+    winner = trace.winner if trace.winner >= 0 else None
+    answer = (f"winner: rule {trace.winner} <code>{html.escape(trace.winner_rule)}</code>, "
+              f"action <b>{trace.action}</b>" if winner is not None else "no rule matches")
+    grid = coverage(rules, specificity_bids)
+    grid_rows = [[m1] + row for m1, row in zip(("00", "01", "10", "11"), grid, strict=True)]
+    return (f"<p>message list: <code>{message1};{message2}</code></p>"
+            + table_html(["rule", "text", "σ", "matches", "bid"], rows, highlight=winner)
+            + f"<p>{answer}</p><p>The system's answer for every message pair "
+              "(rows: message 1, columns: message 2; - = nothing matches):</p>"
+            + table_html(["m1 \\ m2", "00", "01", "10", "11"], grid_rows))
+
+
+def rule_set_explorer(rules: list[str] | None = None, message1: str = "00",
+                      message2: str = "00") -> widgets.VBox:
+    """Edit a two-condition rule set (Fig. 2), pick the two messages, watch which
+    rules match, who wins the auction and what the set answers on all 16 pairs.
+
+    Controls: ``rules_text`` (one rule per line), ``message1``, ``message2``
+    (dropdowns) and ``specificity_bids`` (checkbox).
+    """
+    pairs = ["00", "01", "10", "11"]
+    controls = {
+        "rules_text": widgets.Textarea(value="\n".join(rules or FIG2_QUASI),
+                                       description="rules", rows=5),
+        "message1": widgets.Dropdown(options=pairs, value=message1, description="message 1"),
+        "message2": widgets.Dropdown(options=pairs, value=message2, description="message 2"),
+        "specificity_bids": widgets.Checkbox(value=True, description="specificity-weighted bids"),
+    }
+    return demo(controls, render_rule_set)
