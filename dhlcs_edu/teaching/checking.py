@@ -108,35 +108,70 @@ def _read_results(cell) -> list[list[str]] | None:
 
 
 def check_notebook(path: str | Path, timeout: int = DEFAULT_TIMEOUT) -> NotebookReport:
-    """Execute one notebook and grade its exercises (never raises for a bad notebook)."""
+    """Execute one notebook file and grade its exercises (never raises for a bad notebook)."""
     import nbformat
-    from nbclient import NotebookClient
 
     path = Path(path)
-    report = NotebookReport(path)
     try:
         nb = nbformat.read(path, as_version=4)
     except Exception as err:
-        report.error = f"not a readable notebook ({type(err).__name__}: "\
-                       f"{str(err).strip().splitlines()[0] if str(err).strip() else ''})"
-        return report
-    cells = exercise_cells(nb)
-    nb.cells.append(nbformat.v4.new_code_cell(_REPORT_CELL.format(ids=list(cells.values()))))
-    client = NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=True,
-                            resources={"metadata": {"path": str(path.parent.resolve())}})
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            client.execute()
-    except Exception as err:
         text = str(err).strip().splitlines()
-        report.error = f"did not finish: {type(err).__name__}" + (f": {text[0]}" if text else "")
-        return report
+        return NotebookReport(path, error=f"not a readable notebook ({type(err).__name__}"
+                              + (f": {text[0]})" if text else ")"))
+    return grade(nb, path, timeout)
+
+
+def grade(nb, path: Path, timeout: int = DEFAULT_TIMEOUT) -> NotebookReport:
+    """Execute the notebook object ``nb`` (in ``path``'s folder) in a fresh kernel and
+    grade it; ``nb`` keeps its outputs afterwards."""
+    return grade_variants([nb], path, timeout)[0]
+
+
+def grade_variants(nbs: list, path: Path, timeout: int = DEFAULT_TIMEOUT
+                   ) -> list[NotebookReport]:
+    """Execute several versions of one notebook (e.g. untouched, and with answers
+    injected) one after the other in *one* kernel, clearing its namespace between
+    them (``%reset -f``), and grade each. Saves a kernel start per version; the
+    tests use it, ``dhlcs check`` gives every student notebook its own kernel."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    directory = str(Path(path).parent.resolve())
+    client = NotebookClient(nbs[0], timeout=timeout, kernel_name="python3", allow_errors=True,
+                            resources={"metadata": {"path": directory}})
+    reports = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            with client.setup_kernel():
+                for k, nb in enumerate(nbs):
+                    report = NotebookReport(Path(path))
+                    reports.append(report)
+                    cells = exercise_cells(nb)
+                    nb.cells.append(nbformat.v4.new_code_cell(
+                        _REPORT_CELL.format(ids=list(cells.values()))))
+                    client.nb = nb
+                    if k:
+                        client.execute_cell(nbformat.v4.new_code_cell("%reset -f"), 0)
+                    for i, cell in enumerate(nb.cells):
+                        client.execute_cell(cell, i)
+                    _collect(nb, cells, report)
+        except Exception as err:
+            text = str(err).strip().splitlines()
+            error = f"did not finish: {type(err).__name__}" + (f": {text[0]}" if text else "")
+            reports += [NotebookReport(Path(path)) for _ in range(len(nbs) - len(reports))]
+            for report in reports:
+                if not report.rows and report.error is None:
+                    report.error = error
+    return reports
+
+
+def _collect(nb, cells: dict[int, str], report: NotebookReport) -> None:
     results = _read_results(nb.cells[-1])
     if results is None:
         report.error = "the grading cell produced no results: " + (
             _first_error(nb.cells[-1]) or "no output")
-        return report
+        return
     raised = {cells[i]: _first_error(nb.cells[i]) for i in cells if _first_error(nb.cells[i])}
     for exercise_id, status, message in results:
         if exercise_id in raised:
@@ -146,7 +181,6 @@ def check_notebook(path: str | Path, timeout: int = DEFAULT_TIMEOUT) -> Notebook
         if i not in cells and cell.get("cell_type") == "code" and _first_error(cell):
             report.error = f"cell {i + 1} raised {_first_error(cell)}"
             break
-    return report
 
 
 def notebook_paths(paths: list[str]) -> list[Path]:

@@ -32,7 +32,7 @@ def _matching_cases() -> list[tuple[str, str]]:
 
 EXERCISES = [
     ValueExercise(
-        id="01.1", title="the specificity of a condition", var="sigma",
+        id="01.4", title="the specificity of a condition", var="sigma",
         starter="sigma = ...  # σ of the condition 1#0#11, a number between 0 and 1",
         expected=lambda: parse_rule("1#0#11:0").specificity,
         mistakes=[(lambda e: 1 - e, "that is the fraction of '#' positions; σ counts the "
@@ -48,7 +48,7 @@ EXERCISES = [
         wrong_answers=["sigma = 2 / 6", "sigma = 4", "sigma = '4/6'"],
         explanation="1#0#11 has four specified positions (1, 0, 1, 1) out of six."),
     ValueExercise(
-        id="01.2", title="how many messages a condition matches", var="n_messages",
+        id="01.1", title="how many messages a condition matches", var="n_messages",
         starter="n_messages = ...  # how many 6-bit messages does 1##0#1 match?",
         expected=lambda: _n_matching("1##0#1"), integer=True,
         mistakes=[(lambda e: 3, "that is the number of '#' symbols; each '#' doubles the "
@@ -62,7 +62,7 @@ EXERCISES = [
         wrong_answers=["n_messages = 3", "n_messages = 64", "n_messages = 6.5"],
         explanation="Three '#' positions, each free: 2·2·2 = 8 messages."),
     RuleExercise(
-        id="01.3", title="write a condition", var="condition",
+        id="01.2", title="write a condition", var="condition",
         starter="condition = ...  # a 4-symbol condition, e.g. '1#0#'",
         target=lambda m: "match" if m[0] == "1" and m[3] == "0" else None,
         condition_lengths=(4,), condition_only=True,
@@ -73,7 +73,7 @@ EXERCISES = [
                        "condition = '1xx0'", "condition = 1100"],
         explanation="1##0 fixes bit 0 to 1 and bit 3 to 0 and leaves bits 1 and 2 free."),
     FunctionExercise(
-        id="01.4", title="implement matching", var="matches",
+        id="01.3", title="implement matching", var="matches",
         starter=("def matches(condition, message):\n"
                  "    \"\"\"True when the ternary condition matches the bit string.\"\"\"\n"
                  "    ...  # your code here"),

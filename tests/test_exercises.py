@@ -1,0 +1,174 @@
+"""Every registered exercise, through the package (no notebook): the starter is
+"not attempted", the reference solution "correct", every typical wrong answer
+"incorrect" with a one-line message that does not give the answer away."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from dhlcs_edu.teaching.exercises import (
+    ChoiceExercise,
+    ExplainExercise,
+    FunctionExercise,
+    RuleExercise,
+    UnknownExercise,
+    ValueExercise,
+    all_exercises,
+    bind,
+    exercise,
+)
+from dhlcs_edu.teaching.exercises.core import Result, is_stub
+
+EXERCISES = all_exercises()
+IDS = [e.id for e in EXERCISES]
+
+
+def answer_words(ex) -> list[str]:
+    """Strings that would give ``ex``'s answer away if a message contained them."""
+    ns: dict = {}
+    exec(ex.solution_code, ns)
+    value = ns[ex.var]
+    if isinstance(ex, ValueExercise):
+        v = ex.expected()
+        values = v if isinstance(v, list | tuple) else [v]
+        out = []
+        for x in values:
+            out += [f"{float(x):g}", f"{float(x):.2f}", f"{float(x):.3f}"]
+        return [w for w in out if w not in ("0", "1", "0.00", "1.00", "0.000", "1.000")]
+    if isinstance(ex, RuleExercise):
+        rules = [value] if isinstance(value, str) else list(value)
+        return [r.split(":")[0] for r in rules if "#" in r] + list(rules)
+    if isinstance(ex, ChoiceExercise):
+        return [str(ex.answer)]
+    if isinstance(ex, FunctionExercise):
+        return [ex.solution_code.strip().splitlines()[-1].strip()]
+    if isinstance(ex, ExplainExercise):
+        return [ex.explanation.strip()[:60]]
+    return []
+
+
+def test_enough_exercises_and_every_kind():
+    assert len(EXERCISES) >= 15
+    kinds = {e.kind for e in EXERCISES}
+    assert kinds >= {"value", "rule", "choice", "function", "explain"}, kinds
+
+
+def test_every_notebook_from_01_has_two_exercises():
+    numbers = {e.id[:2] for e in EXERCISES}
+    for number in numbers - {"00"}:
+        assert sum(e.id.startswith(number + ".") for e in EXERCISES) >= 2, number
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
+def test_starter_is_not_attempted(ex):
+    assert ex.starter, "every exercise needs a starter (the answer cell's source)"
+    assert ex.check_source(ex.starter).status == "not attempted"
+    assert ex.evaluate({}).status == "not attempted"
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
+def test_solution_is_correct(ex):
+    result = ex.check_source(ex.solution_code)
+    assert result.status == "correct", result
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
+def test_wrong_answers_are_incorrect_without_the_answer(ex):
+    assert len(ex.wrong_answers) >= 2, "give at least two typical wrong answers"
+    words = answer_words(ex)
+    for source in ex.wrong_answers:
+        result = ex.check_source(source)
+        assert result.status == "incorrect", (source, result)
+        assert result.message and "\n" not in result.message
+        assert "Traceback" not in result.message
+        for word in words:
+            assert word not in result.message, (source, result.message, word)
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
+def test_hints_and_solution(ex, capsys):
+    assert len(ex.hints) >= 2
+    ex.hint()
+    ex.hint(2)
+    ex.hint(99)
+    ex.hint(0)
+    out = capsys.readouterr().out
+    assert f"Hint 1/{len(ex.hints)}" in out and "use 1.." in out
+    ex.solution()
+    assert ex.id in capsys.readouterr().out
+
+
+def test_lookup_by_id_and_unknown_ids():
+    assert exercise("01.1").id == "01.1"
+    assert exercise(" 01.1 ").id == "01.1"
+    with pytest.raises(UnknownExercise, match="known: 00.1"):
+        exercise("99.9")
+
+
+def test_check_reads_the_bound_namespace():
+    ns = {"sigma": ...}
+    bind(ns)
+    assert exercise("01.4").check().status == "not attempted"
+    ns["sigma"] = 4 / 6
+    assert exercise("01.4").check().status == "correct"
+    ns["sigma"] = 0.6
+    assert exercise("01.4").check().status == "incorrect"
+    assert exercise("01.4").check(4 / 6).status == "correct"  # an explicit value wins
+
+
+def test_a_student_function_that_raises_or_loops_over_wrong_types_is_one_line():
+    ex = exercise("01.3")
+    for source in ("def matches(c, m):\n    raise RuntimeError('oops')\n",
+                   "def matches(c, m):\n    return int(c) > 1\n",
+                   "matches = 3", "matches = None", "1/0"):
+        result = ex.check_source(source)
+        assert result.status in ("incorrect", "not attempted"), result
+        assert "\n" not in result.message
+
+
+def test_bad_rule_symbols_and_lengths_are_explained():
+    ex = exercise("01.2")
+    assert "invalid condition symbol 'x'" in ex.check("1x#0").message
+    assert "wrong length" in ex.check("1#0").message
+    assert "matches too much" in ex.check("####").message
+    assert "expected a rule" in ex.check(["1##0", 3]).message
+
+
+def test_value_checks_name_the_kind_of_mistake():
+    ex = ValueExercise(id="99.1", title="t", var="x", hints=["a", "b"], solution_code="x = 18",
+                       wrong_answers=[], expected=lambda: 18.0,
+                       mistakes=[(lambda e: e / 0.45, "you forgot C_bid")])
+    assert ex.check(18.0).status == "correct"
+    assert ex.check(40.0).message == "you forgot C_bid"
+    assert "factor of 10" in ex.check(180).message
+    assert "factor of 100" in ex.check(0.18).message
+    assert "wrong sign" in ex.check(-18).message
+    assert "expected a number, got a str" in ex.check("18").message
+    assert "a bool" in ex.check(True).message
+    assert "finite" in ex.check(float("nan")).message
+
+
+def test_stub_detection():
+    def stub(a):
+        """doc"""
+        ...
+
+    def passing(a):
+        pass
+
+    def constant(a):
+        return "yes"
+
+    def real(a):
+        return a
+
+    assert is_stub(stub) and is_stub(passing)
+    assert not is_stub(constant) and not is_stub(real)
+
+
+def test_results_show_as_one_line():
+    r = Result("01.1", "incorrect", "too large")
+    assert str(r) == "[01.1] Not yet: too large"
+    assert re.search(r"too large", r._repr_html_())

@@ -1,0 +1,67 @@
+"""Every notebook in notebooks/ runs top to bottom headless, as committed (every
+exercise "not attempted") and with every reference solution injected into its
+answer cell (every exercise "correct"). Generic over notebooks/*.ipynb, so a new
+notebook is covered by adding the file."""
+
+from __future__ import annotations
+
+import pytest
+from notebook_helpers import NOTEBOOKS, inject, read, with_test_parameters
+
+from dhlcs_edu.teaching.checking import exercise_cells, grade_variants
+from dhlcs_edu.teaching.exercises import exercise, notebook_exercises
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+TIMEOUT = 60
+IDS = [p.name for p in NOTEBOOKS]
+
+
+def test_there_are_notebooks():
+    assert len(NOTEBOOKS) >= 5
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
+def test_committed_without_outputs(path):
+    nb = read(path)
+    dirty = [i for i, c in enumerate(nb.cells) if c.cell_type == "code"
+             and (c.get("outputs") or c.get("execution_count") is not None)]
+    assert dirty == [], f"cells {dirty} have outputs: clear them before committing"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
+def test_structure(path):
+    """Title, objectives, prerequisites, time first; a `parameters` cell; a summary and a
+    course note at the end; every answer cell holds exactly its exercise's starter."""
+    nb = read(path)
+    first, last = nb.cells[0].source, nb.cells[-1].source
+    assert first.startswith("# ") and path.name[:2] in first.splitlines()[0]
+    for word in ("Learning objectives", "Prerequisites", "Time"):
+        assert word in first, f"the first cell lacks {word!r}"
+    assert any("parameters" in c.metadata.get("tags", []) for c in nb.cells)
+    assert "Summary" in last and "course_notes/" in last
+    cells = exercise_cells(nb)
+    number = path.name[:2]
+    assert sorted(cells.values()) == sorted(e.id for e in notebook_exercises(number)), \
+        "the notebook's answer cells and the registered exercises differ"
+    for index, exercise_id in cells.items():
+        assert nb.cells[index].source.strip() == exercise(exercise_id).starter.strip(), \
+            f"{exercise_id}: the answer cell drifted from the exercise's starter"
+    if number != "00":
+        assert len(cells) >= 2, "every notebook from 01 on has at least two exercises"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
+def test_runs_untouched_and_with_solutions(path):
+    """Top to bottom twice in one kernel: as committed (every exercise "not attempted")
+    and with every reference solution in its answer cell (every exercise "correct")."""
+    untouched = with_test_parameters(read(path), path.name)
+    solved = with_test_parameters(read(path), path.name)
+    answers = {eid: exercise(eid).solution_code for eid in exercise_cells(solved).values()}
+    inject(solved, answers)
+    as_is, with_solutions = grade_variants([untouched, solved], path, TIMEOUT)
+    assert as_is.error is None, as_is.error
+    assert as_is.rows, "no exercise was graded"
+    assert {r.status for r in as_is.rows} == {"not attempted"}, as_is.rows
+    assert with_solutions.error is None, with_solutions.error
+    wrong = [r for r in with_solutions.rows if r.status != "correct"]
+    assert wrong == [], wrong
