@@ -4,6 +4,7 @@
                    [--json] [--out DIR]
                    [--executor process|dask] [--dask-address ADDR] [--workers N]
                    [--no-progress]                       (the last four: robot files only)
+    dhlcs check PATH... [--csv] [--timeout S]   (dhlcs_edu/teaching/checking.py)
 
 Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
 """
@@ -77,6 +78,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="robot experiments: worker processes")
     run.add_argument("--no-progress", action="store_true",
                      help="robot experiments: hide the progress bar")
+    from dhlcs_edu.teaching.checking import add_check_command  # stdlib-only at import
+    add_check_command(sub)
     return parser
 
 
@@ -246,12 +249,17 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     return 0
 
 
+def cmd_check(args) -> int:
+    from dhlcs_edu.teaching.checking import cmd_check as check
+    return check(args)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if args.command is None:
         return fail(COMMANDS_HINT)
     try:
-        return {"run": cmd_run}[args.command](args)
+        return {"run": cmd_run, "check": cmd_check}[args.command](args)
     except (ValueError, OSError) as err:
         return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
     except MemoryError:
