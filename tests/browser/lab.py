@@ -171,7 +171,28 @@ def widget_count(panel: Locator) -> int:
     return panel.locator(".jp-OutputArea-output > .jupyter-widgets").count()
 
 
-# Controls, found by their description label as a student finds them.
+# Finding things as a student does: the cell by its code, controls by their labels.
+
+
+def output_of(panel: Locator, code: str) -> Locator:
+    """The output area of the code cell whose source contains `code`."""
+    cell = panel.locator(".jp-CodeCell").filter(
+        has=panel.page.locator(".jp-InputArea", has_text=code)
+    )
+    expect(cell).to_have_count(1)
+    return cell.locator(".jp-Cell-outputArea")
+
+
+def highlighted_row(scope: Locator) -> Locator:
+    """The table row a widget view highlights (e.g. the auction's winner)."""
+    return scope.locator("tr[style*='background']")
+
+
+def type_into(field: Locator, text: str) -> None:
+    """Click a text box, select what is there and type `text` key by key."""
+    field.click()
+    field.press("ControlOrMeta+a")
+    field.press_sequentially(text)
 
 
 def slider(panel: Locator, description: str) -> Locator:
