@@ -59,10 +59,12 @@ def test_checks_catch_what_is_broken(page, lab_server, console):
     assert "code cell 1" not in problems  # the one working widget passes
     assert "code cell 2 shows a widget as text: IntSlider(value=2" in problems
     assert 'code cell 3 shows "Error displaying widget"' in problems
-    assert "code cell 5 shows an error" in problems and "ZeroDivisionError" in problems
-    assert "code cell 6 did not run" in problems
+    assert "code cell 6 shows an error" in problems and "ZeroDivisionError" in problems
+    assert "code cell 7 did not run" in problems
     # The Javascript output logged an error: the console log has it.
     expect(panel.locator(".jp-OutputArea-output")).not_to_have_count(0)
     assert any("broken_fixture: an error from the notebook" in e for e in console.errors)
+    # The image from example.com was never fetched, and the attempt was recorded.
+    assert set(console.external_requests) == {"http://example.com/tracker.png"}
     assert lab.WIDGET_REPR.search("interactive(children=(IntSlider(value=3),))")
     assert not lab.WIDGET_REPR.search("square: 9")
