@@ -7,6 +7,7 @@ not in the browser is caught.
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -88,61 +89,89 @@ def kernel_status(page: Page) -> Locator:
     return notebook_panel(page).locator(".jp-Notebook-ExecutionIndicator")
 
 
-def open_notebook(page: Page, base_url: str, path: str) -> Locator:
-    """Open `path` (relative to the server root) with a fresh workspace; wait for an idle kernel."""
+@dataclass
+class Notebook:
+    """An open notebook: its panel, and for each code cell whether it has code to run."""
+
+    page: Page
+    panel: Locator
+    runnable: list[bool]
+
+
+def code_cells_to_run(local_file: Path) -> list[bool]:
+    """For each code cell of the .ipynb file, whether it has code (JupyterLab skips empty ones)."""
+    cells = json.loads(local_file.read_text(encoding="utf-8"))["cells"]
+    return ["".join(c["source"]).strip() != "" for c in cells if c["cell_type"] == "code"]
+
+
+# The student's view of the kernel: the status bar says "Python 3 (ipykernel) | Idle" once the
+# kernel is connected (before that it says "No Kernel | Initializing", while the toolbar's
+# indicator already claims "idle"), and nothing is queued: no cell shows [*].
+KERNEL_READY_JS = """([runnable]) => {
+    const panel = [...document.querySelectorAll('.jp-NotebookPanel')]
+        .find(p => p.offsetParent !== null);
+    if (!panel) return false;
+    const bar = document.querySelector('#jp-main-statusbar')?.innerText ?? '';
+    if (!/Python[^\\n|]*\\| Idle/.test(bar)) return false;
+    if (panel.querySelector('.jp-Notebook-ExecutionIndicator')?.dataset.status !== 'idle') return false;
+    const cells = [...panel.querySelectorAll('.jp-CodeCell')];
+    if (cells.length !== runnable.length) return false;
+    return !cells.some(c => (c.querySelector('.jp-InputPrompt')?.textContent ?? '').includes('*'));
+}"""
+
+# After Run All Cells: the kernel is ready again and every cell with code has an execution
+# count, unless a cell failed (JupyterLab then does not run the cells after it).
+RUN_DONE_JS = """([runnable]) => {
+    if (!(""" + KERNEL_READY_JS + """)([runnable])) return false;
+    const panel = [...document.querySelectorAll('.jp-NotebookPanel')]
+        .find(p => p.offsetParent !== null);
+    const cells = [...panel.querySelectorAll('.jp-CodeCell')];
+    if (panel.querySelector('[data-mime-type="application/vnd.jupyter.stderr"]')) return true;
+    return cells.every((c, i) => !runnable[i]
+        || /\\[\\d+\\]/.test(c.querySelector('.jp-InputPrompt')?.textContent ?? ''));
+}"""
+
+
+def open_notebook(page: Page, base_url: str, path: str, local_file: Path) -> Notebook:
+    """Open `path` (relative to the server root; `local_file` is the same notebook on disk)
+    with a fresh workspace, and wait until all its cells are shown and the kernel is idle."""
+    runnable = code_cells_to_run(local_file)
     page.goto(f"{base_url}lab/tree/{path}?reset", timeout=OPEN_TIMEOUT_MS)
     panel = notebook_panel(page)
     panel.locator(".jp-Notebook").wait_for(timeout=OPEN_TIMEOUT_MS)
-    expect(panel.locator(".jp-KernelName")).to_have_text(
-        re.compile(r"Python"), timeout=OPEN_TIMEOUT_MS
-    )
-    expect(kernel_status(page)).to_have_attribute("data-status", "idle", timeout=OPEN_TIMEOUT_MS)
-    # More room for the notebook: hide the file browser, as one would on a small screen.
-    # Clicking the open sidebar tab closes it.
+    page.wait_for_function(KERNEL_READY_JS, arg=[runnable], timeout=OPEN_TIMEOUT_MS, polling=100)
+    # More room for the notebook: hide the file browser (clicking its open tab closes it).
     if page.locator("#jp-left-stack:visible").count():
         page.locator(".jp-SideBar.jp-mod-left .lm-TabBar-tab.lm-mod-current").click()
         expect(page.locator("#jp-left-stack")).to_be_hidden()
-    return panel
+    return Notebook(page, panel, runnable)
 
 
-def run_all_cells(page: Page) -> None:
-    """Run → Run All Cells, then wait until nothing is queued and the kernel is idle."""
+def run_all_cells(notebook: Notebook) -> None:
+    """Run → Run All Cells, then wait until every cell ran (or one failed) and the kernel is idle."""
+    page = notebook.page
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
-    page.wait_for_function(
-        """() => {
-            const panel = [...document.querySelectorAll('.jp-NotebookPanel')]
-                .find(p => p.offsetParent !== null);
-            if (!panel) return false;
-            const status = panel.querySelector('.jp-Notebook-ExecutionIndicator');
-            if (!status || status.dataset.status !== 'idle') return false;
-            const prompts = [...panel.querySelectorAll('.jp-CodeCell')]
-                .filter(c => (c.querySelector('.cm-content')?.textContent ?? '').trim())
-                .map(c => c.querySelector('.jp-InputPrompt')?.textContent ?? '');
-            if (prompts.some(t => t.includes('*'))) return false;
-            const errors = panel.querySelectorAll('[data-mime-type="application/vnd.jupyter.stderr"]');
-            return errors.length > 0 || prompts.every(t => /\\[\\d+\\]/.test(t));
-        }""",
-        timeout=RUN_TIMEOUT_MS,
-        polling=250,
-    )
+    page.wait_for_function(RUN_DONE_JS, arg=[notebook.runnable], timeout=RUN_TIMEOUT_MS, polling=250)
     # Let the widget views that the last messages created finish rendering.
-    expect(notebook_panel(page).get_by_text("Loading widget...")).to_have_count(0)
+    expect(notebook.panel.get_by_text("Loading widget...")).to_have_count(0)
 
 
-def output_problems(panel: Locator) -> list[str]:
+def output_problems(notebook: Notebook) -> list[str]:
     """What a student would see as broken: tracebacks and stderr, cells that did not run,
     widgets that did not render (an error message or the widget's text repr instead)."""
-    return panel.evaluate(
-        """(panel, [failures, reprSource]) => {
+    return notebook.panel.evaluate(
+        """(panel, [failures, reprSource, runnable]) => {
             const repr = new RegExp(reprSource);
             const problems = [];
             const cells = [...panel.querySelectorAll('.jp-CodeCell')];
+            if (cells.length !== runnable.length) {
+                problems.push(`${cells.length} code cells on screen, ${runnable.length} in the file`);
+            }
             cells.forEach((cell, i) => {
                 const where = `code cell ${i + 1}`;
-                const source = cell.querySelector('.cm-content')?.textContent ?? '';
                 const prompt = cell.querySelector('.jp-InputPrompt')?.textContent ?? '';
-                if (source.trim() && !/\\[\\d+\\]/.test(prompt)) {
+                if (runnable[i] && !/\\[\\d+\\]/.test(prompt)) {
                     problems.push(`${where} did not run (prompt ${prompt.trim()})`);
                 }
                 for (const out of cell.querySelectorAll('.jp-OutputArea-output')) {
@@ -162,13 +191,13 @@ def output_problems(panel: Locator) -> list[str]:
             });
             return [...new Set(problems)];
         }""",
-        [list(WIDGET_FAILURES), WIDGET_REPR.pattern],
+        [list(WIDGET_FAILURES), WIDGET_REPR.pattern, notebook.runnable],
     )
 
 
-def widget_count(panel: Locator) -> int:
+def widget_count(notebook: Notebook) -> int:
     """How many widget views JupyterLab rendered as outputs."""
-    return panel.locator(".jp-OutputArea-output > .jupyter-widgets").count()
+    return notebook.panel.locator(".jp-OutputArea-output > .jupyter-widgets").count()
 
 
 # Finding things as a student does: the cell by its code, controls by their labels.

@@ -10,15 +10,19 @@ import pytest
 from playwright.sync_api import expect
 
 from . import lab
+from .conftest import FIXTURES
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]
 
 
 def test_fixture_widgets_render_and_respond(page, lab_server, console, screenshot_dir):
-    panel = lab.open_notebook(page, lab_server, "fixtures/widgets_fixture.ipynb")
-    lab.run_all_cells(page)
-    assert lab.output_problems(panel) == []
-    assert lab.widget_count(panel) == 4  # VBox, HBox, HBox, Output
+    notebook = lab.open_notebook(
+        page, lab_server, "fixtures/widgets_fixture.ipynb", FIXTURES / "widgets_fixture.ipynb"
+    )
+    lab.run_all_cells(notebook)
+    assert lab.output_problems(notebook) == []
+    assert lab.widget_count(notebook) == 4  # VBox, HBox, HBox, Output
+    panel = notebook.panel
 
     # Slider: two key presses move it from 3 to 5, and the interactive output follows.
     n = lab.slider(panel, "n")
@@ -48,21 +52,22 @@ def test_fixture_widgets_render_and_respond(page, lab_server, console, screensho
         timeout=lab.CHANGE_TIMEOUT_MS
     )
     lab.screenshot(page, screenshot_dir / "fixture_widgets.png", focus=step)
-    assert lab.output_problems(panel) == []
+    assert lab.output_problems(notebook) == []
     assert console.problems() == []
 
 
 def test_checks_catch_what_is_broken(page, lab_server, console):
-    panel = lab.open_notebook(page, lab_server, "fixtures/broken_fixture.ipynb")
-    lab.run_all_cells(page)
-    problems = "\n".join(lab.output_problems(panel))
+    notebook = lab.open_notebook(
+        page, lab_server, "fixtures/broken_fixture.ipynb", FIXTURES / "broken_fixture.ipynb"
+    )
+    lab.run_all_cells(notebook)
+    problems = "\n".join(lab.output_problems(notebook))
     assert "code cell 1" not in problems  # the one working widget passes
     assert "code cell 2 shows a widget as text: IntSlider(value=2" in problems
     assert 'code cell 3 shows "Error displaying widget"' in problems
     assert "code cell 6 shows an error" in problems and "ZeroDivisionError" in problems
     assert "code cell 7 did not run" in problems
     # The Javascript output logged an error: the console log has it.
-    expect(panel.locator(".jp-OutputArea-output")).not_to_have_count(0)
     assert any("broken_fixture: an error from the notebook" in e for e in console.errors)
     # The image from example.com was never fetched, and the attempt was recorded.
     assert set(console.external_requests) == {"http://example.com/tracker.png"}

@@ -21,16 +21,18 @@ NOTEBOOK_NAMES = sorted(path.stem for path in NOTEBOOKS.glob("*.ipynb"))
 @pytest.mark.skipif(not NOTEBOOK_NAMES, reason="no notebooks in notebooks/ yet")
 @pytest.mark.parametrize("name", NOTEBOOK_NAMES)
 def test_notebook_in_browser(name, page, lab_server, console, screenshot_dir):
-    panel = lab.open_notebook(page, lab_server, f"notebooks/{name}.ipynb")
-    lab.run_all_cells(page)
-    assert lab.output_problems(panel) == [], f"{name} after Run All Cells"
+    notebook = lab.open_notebook(
+        page, lab_server, f"notebooks/{name}.ipynb", NOTEBOOKS / f"{name}.ipynb"
+    )
+    lab.run_all_cells(notebook)
+    assert lab.output_problems(notebook) == [], f"{name} after Run All Cells"
     assert console.problems() == [], f"{name} after Run All Cells"
 
     focus = None
     interact = interactions.INTERACTIONS.get(name)
     if interact is not None:
-        focus = interact(page, panel)
-        assert lab.output_problems(panel) == [], f"{name} after operating its widgets"
+        focus = interact(page, notebook.panel)
+        assert lab.output_problems(notebook) == [], f"{name} after operating its widgets"
         assert console.problems() == [], f"{name} after operating its widgets"
     lab.screenshot(page, screenshot_dir / f"{name}.png", focus=focus)
 
