@@ -66,8 +66,8 @@ def in_ci() -> bool:
     return os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
-@pytest.fixture(scope="session")
-def chromium_path() -> str:
+def require_chromium() -> str:
+    """The Chromium binary; without one, skip (saying how to install it), or fail in CI."""
     path = find_chromium()
     if path is None:
         message = f"no Chromium found ({', '.join(CHROMIUM_CANDIDATES)}); {INSTALL_HINT}"
@@ -75,6 +75,11 @@ def chromium_path() -> str:
             pytest.fail(f"CI=true and {message}", pytrace=False)
         pytest.skip(message)
     return path
+
+
+@pytest.fixture(scope="session")
+def chromium_path() -> str:
+    return require_chromium()
 
 
 # pytest-playwright's fixtures take their launch options from these two.

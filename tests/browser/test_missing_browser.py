@@ -1,35 +1,37 @@
-"""Without Chromium the browser tests skip locally (saying how to install it) and fail in CI."""
+"""Without Chromium the browser tests skip locally (saying how to install it) and fail in CI.
 
-import os
-import subprocess
-import sys
-from pathlib import Path
+`require_chromium` is what the `chromium_path` fixture, and so every browser test, calls first.
+"""
 
 import pytest
 
-HERE = Path(__file__).resolve().parent
+from .conftest import require_chromium
 
 
-def run_harness_without_browser(ci: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "DHLCS_CHROMIUM": "/nonexistent/chromium", "CI": ci}
-    return subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-rs", "-p", "no:cacheprovider",
-         str(HERE / "test_harness.py")],
-        cwd=HERE.parents[1], env=env, capture_output=True, text=True, timeout=120,
-    )
+@pytest.fixture
+def no_browser(monkeypatch):
+    monkeypatch.setenv("DHLCS_CHROMIUM", "/nonexistent/chromium")
 
 
-@pytest.mark.timeout(150)
-def test_missing_browser_is_a_skip_locally():
-    result = run_harness_without_browser(ci="")
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert "2 skipped" in result.stdout
-    assert "apt-get install -y --no-install-recommends chromium-headless-shell" in result.stdout
+def test_missing_browser_is_a_skip_locally(no_browser, monkeypatch):
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception) as skipped:
+        require_chromium()
+    assert "apt-get install -y --no-install-recommends chromium-headless-shell" in str(skipped.value)
 
 
-@pytest.mark.timeout(150)
-def test_missing_browser_is_a_failure_in_ci():
-    result = run_harness_without_browser(ci="true")
-    assert result.returncode != 0
-    assert "CI=true and no Chromium found" in result.stdout
-    assert "skipped" not in result.stdout
+@pytest.mark.parametrize("ci", ["true", "1"])
+def test_missing_browser_is_a_failure_in_ci(no_browser, monkeypatch, ci):
+    monkeypatch.setenv("CI", ci)
+    with pytest.raises(pytest.fail.Exception) as failed:
+        require_chromium()
+    assert "CI=true and no Chromium found" in str(failed.value)
+    assert "chromium-headless-shell" in str(failed.value)
+
+
+def test_a_named_browser_is_used(monkeypatch, tmp_path):
+    fake = tmp_path / "chromium"
+    fake.write_text("#!/bin/sh\n")
+    fake.chmod(0o755)
+    monkeypatch.setenv("DHLCS_CHROMIUM", str(fake))
+    assert require_chromium() == str(fake)
