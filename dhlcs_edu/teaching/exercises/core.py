@@ -272,7 +272,8 @@ class ValueExercise(Exercise):
                if not self._close(a, b)]
         if bad:
             where = ", ".join(str(i) for i in bad[:4])
-            raise Wrong(f"{len(bad)} of {len(expected)} values are wrong (positions {where})")
+            raise Wrong(f"{len(bad)} of {len(expected)} values are wrong "
+                        f"(position{'s' if len(bad) > 1 else ''} {where}, counting from 0)")
         return "every value is right"
 
 
