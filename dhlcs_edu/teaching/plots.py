@@ -29,6 +29,25 @@ def figure_png(fig: Figure) -> bytes:
     return buf.getvalue()
 
 
+class PNG:
+    """A figure drawn once to PNG; a notebook displays it (``_repr_png_``) without
+    pyplot or a matplotlib backend being set up in the kernel."""
+
+    def __init__(self, fig: Figure):
+        self.data = figure_png(fig)
+
+    def _repr_png_(self) -> bytes:
+        return self.data
+
+    def __repr__(self) -> str:
+        return f"<PNG figure, {len(self.data)} bytes>"
+
+
+def show(fig: Figure) -> PNG:
+    """Display a figure in a notebook: end a cell with ``show(fig)``."""
+    return PNG(fig)
+
+
 def bars(labels: Sequence[str], values: Sequence[float], title: str = "", ylabel: str = "",
          highlight: int | None = None, ylim: tuple[float, float] | None = None) -> Figure:
     """A bar chart; ``highlight`` colours one bar (e.g. the winner)."""
