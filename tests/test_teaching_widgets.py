@@ -1,0 +1,137 @@
+"""Every widget builder, headless: build it, set a control, assert the view changed the
+way the engine says it should; bad input shows one line, never raises."""
+
+from __future__ import annotations
+
+import ipywidgets as widgets
+import numpy as np
+import pytest
+
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.teaching.widgets import demo
+from dhlcs_edu.teaching.widgets.auction import (
+    auction_explorer,
+    two_rule_win_probability,
+    win_probabilities,
+)
+from dhlcs_edu.teaching.widgets.matching import (
+    FIG2_HOMOMORPHIC,
+    FIG2_QUASI,
+    condition_matches,
+    coverage,
+    matching_explorer,
+    rule_set_explorer,
+)
+from dhlcs_edu.teaching.widgets.taxes import steady_state, strength_history, tax_explorer
+
+
+def test_demo_renders_once_and_on_every_change_and_hides_errors():
+    calls = []
+
+    def render(x):
+        calls.append(x)
+        if x == 3:
+            raise ValueError("x = 3: not allowed\nsecond line")
+        return f"<b>{x * 2}</b>"
+
+    box = demo({"x": widgets.IntSlider(value=1)}, render)
+    assert box.html.value == "<b>2</b>" and calls == [1]
+    box.controls["x"].value = 5
+    assert box.html.value == "<b>10</b>"
+    box.controls["x"].value = 3
+    assert "x = 3: not allowed" in box.html.value and "second line" not in box.html.value
+
+
+def test_matching_explorer_follows_the_condition_and_the_bits():
+    box = matching_explorer("1#0", "100")
+    assert ">matches</b>" in box.html.value and "σ = 2/3" in box.html.value
+    box.controls["bit2"].value = True                      # message 101
+    assert "does not match" in box.html.value
+    assert box.controls["bit2"].description == "bit 2: 1"
+    box.controls["condition"].value = "1##"
+    assert ">matches</b>" in box.html.value and "σ = 1/3" in box.html.value
+    assert "4 of the 8" in box.html.value
+    box.controls["condition"].value = "1#"
+    assert "same length" in box.html.value
+    box.controls["condition"].value = "1x1"
+    assert "invalid condition symbol" in box.html.value
+
+
+def test_condition_matches_is_the_engine():
+    assert condition_matches("1#0", "110") and not condition_matches("1#0", "111")
+    with pytest.raises(ValueError, match="has 2 bits"):
+        condition_matches("1#0", "11")
+
+
+def test_rule_set_explorer_shows_winner_and_coverage():
+    box = rule_set_explorer(FIG2_QUASI, "00", "00")
+    assert "action <b>00</b>" in box.html.value           # the exception wins on 00;00
+    box.controls["message2"].value = "01"
+    assert "action <b>11</b>" in box.html.value           # only the default matches
+    box.controls["rules_text"].value = "\n".join(FIG2_HOMOMORPHIC)
+    assert "no rule matches" in box.html.value            # 00;01 is not covered
+    box.controls["rules_text"].value = "00;00:00\n0?;00:11"
+    assert "invalid condition symbol" in box.html.value
+    box.controls["rules_text"].value = "000:1"
+    assert "two 2-bit conditions" in box.html.value
+
+
+def test_coverage_of_fig2_sets():
+    quasi = coverage(FIG2_QUASI)
+    homo = coverage(FIG2_HOMOMORPHIC)
+    assert quasi[0][0] == "00" and sum(row.count("11") for row in quasi) == 15
+    assert sum(cell != "-" for row in homo for cell in row) == 4
+    assert all(homo[i][i] == quasi[i][i] for i in range(4))
+
+
+def test_auction_explorer_probabilities_follow_the_sliders():
+    box = auction_explorer(("00;00:00", "##;##:11"), (50, 50), b1=1.0, b2=0.0)
+    assert "0.5" in box.html.value                        # a tie: about half each
+    png = box.image.value
+    box.controls["b1"].value = 0.25
+    box.controls["b2"].value = 0.75
+    assert "<td style=\"padding:2px 8px; text-align:right\">1.000</td>" in box.html.value
+    assert box.image.value != png                          # the chart was redrawn
+    box.controls["strengths_text"].value = "50"
+    assert "one strength per rule" in box.html.value
+    box.controls["strengths_text"].value = "50 abc"
+    assert "numbers separated by spaces" in box.html.value
+    box.controls["strengths_text"].value = "50 50"
+    box.controls["c_bid"].value = 0.9
+    box.controls["b1"].value = 0.5
+    assert "engine refuses" in box.html.value
+
+
+def test_win_probabilities_match_the_formula_and_the_engine_tie_break():
+    p = win_probabilities([22.5, 18.0], noise=3.0, draws=20000, seed=1)
+    assert abs(p[0] - two_rule_win_probability(22.5, 18.0, 3.0)) < 0.01
+    assert win_probabilities([22.5, 18.0], noise=0.0).tolist() == [1.0, 0.0]
+    tie = win_probabilities([10.0, 10.0, 5.0], noise=0.0, draws=4000)
+    assert tie[2] == 0 and abs(tie[0] - 0.5) < 0.05
+    assert two_rule_win_probability(1, 1, 0) == 0.5
+
+
+def test_tax_explorer_follows_scheme_and_rates():
+    box = tax_explorer(cycles=200)
+    assert "S* = 50.000" in box.html.value
+    box.controls["scheme"].value = "goldberg"
+    assert "S* = 48.807" in box.html.value
+    png = box.image.value
+    box.controls["tax_life"].value = 0.01
+    assert box.image.value != png
+    assert "S* = 47.872" in box.html.value   # 22.5 / (0.45 + 0.01 + 0.01)
+
+
+def test_strength_history_is_the_engine_cycle():
+    h = strength_history("paper", 0.01, 0.001, 50)
+    params = Params(tax_bid=0.01, tax_life=0.001, bucket_brigade=False, ga_period=0)
+    cs = ClassifierSystem(params, rules=["1:1", "#:0", "0:0"], seed=0)
+    cs.store.strength[:] = [50, 40, 50]
+    for _ in range(50):
+        cs.step("1", judge=lambda a: a == 1)
+    assert np.allclose([h[r][-1] for r in h], cs.store.strength)
+    assert np.isclose(h["never matches"][-1], 50 * 0.999 ** 50)
+    assert np.isclose(steady_state("goldberg", 0.01, 0.001), 22.5 / 0.461)
+    with pytest.raises(ValueError, match="cycles = 0"):
+        strength_history(cycles=0)
