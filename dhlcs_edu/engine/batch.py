@@ -22,6 +22,7 @@ from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
 from dhlcs_edu.engine.store import ClassifierStore
 from dhlcs_edu.environments.multiplexer import Multiplexer, correct_output
+from dhlcs_edu.errors import ParameterError
 
 
 @dataclass
@@ -49,6 +50,9 @@ def _stack(systems: list[ClassifierSystem], name: str) -> np.ndarray:
 def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
               address_bits: int = 2) -> BatchResult:
     """Run the multiplexer for ``steps`` cycles with every seed in ``seeds``."""
+    if params.covering:
+        raise ParameterError("covering", True, "batched mode does not cover yet; run the "
+                             "seeds one by one (ClassifierSystem.run) or set covering = false")
     runs = [make_run(params, s, rules, address_bits) for s in seeds]
     systems = [cs for cs, _ in runs]
     envs = [env for _, env in runs]

@@ -31,7 +31,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from dhlcs_edu.engine import auction, clearinghouse, ga, taxes
+from dhlcs_edu.engine import auction, clearinghouse, covering, ga, taxes
 from dhlcs_edu.engine.approaches import APPROACHES
 from dhlcs_edu.engine.params import PARAM_NAMES, Params
 from dhlcs_edu.engine.performance import Performance
@@ -82,6 +82,7 @@ class Trace:
     reward: float
     correct: bool | None
     ga: tuple[ga.Birth, ...] = field(default=())
+    cover: covering.Cover | None = None
 
     @cached_property
     def messages(self) -> tuple[str, ...]:
@@ -110,6 +111,7 @@ class Trace:
             "action": self.action, "taxes": self.taxes.tolist(),
             "payments": [p._asdict() for p in self.payments], "reward": self.reward,
             "correct": self.correct, "ga": [vars(b) for b in self.ga],
+            "cover": self.cover._asdict() if self.cover is not None else None,
         }
 
 
@@ -180,6 +182,7 @@ class ClassifierSystem:
         self.reward, self.correct, self.births = 0.0, None, []
         self.winner_rule: str | None = None
         self.winner_strength: float | None = None
+        self.covered: covering.Cover | None = None
 
     @property
     def message_length(self) -> int:
@@ -262,6 +265,21 @@ class ClassifierSystem:
         self.admitted = self._admitted_for_message
         return self.admitted
 
+    def cover(self) -> covering.Cover:
+        """Step 4b (``covering`` on, empty pool): a new rule for this message enters the
+        pool; the derived data are refreshed as after the GA."""
+        p = self.params
+        self.covered = covering.cover(self.store, self.message, self.approach, p.x,
+                                      p.p_cover_hash, self.rngs["cover"])
+        if self.covered.replaced >= 0:
+            if self.previous_winner == self.covered.replaced:
+                self.previous_winner = -1  # the rule that earned the payment is gone
+            self._invalidate()
+            self.compute_statistics()
+            self.match()
+            self.admit()
+        return self.covered
+
     def auction(self) -> int:
         """Step 5: every pool member bids; the highest effective bid wins (-1: none)."""
         p = self.params
@@ -325,6 +343,8 @@ class ClassifierSystem:
         self.compute_statistics()
         self.match()
         self.admit()
+        if self.params.covering and len(self._pool) == 0:
+            self.cover()
         self.auction()
         self.collect_taxes()
         self.clear()
@@ -391,7 +411,7 @@ class ClassifierSystem:
             action=(bits_to_str(self.action, self.store.action_length)
                     if self.action is not None else None),
             taxes=self.taxes, payments=tuple(payments), reward=float(self.reward),
-            correct=self.correct, ga=tuple(self.births))
+            correct=self.correct, ga=tuple(self.births), cover=self.covered)
 
     # -- save and load ----------------------------------------------------------
     def state_dict(self) -> dict:
@@ -406,14 +426,15 @@ class ClassifierSystem:
                             "recent": self.performance._recent.tolist()},
             "rng": {"init": self.rngs["init"].bit_generator.state,
                     "ga": self.rngs["ga"].bit_generator.state,
-                    "noise": self.noise.state(), "tie": self.tie.state()},
+                    "noise": self.noise.state(), "tie": self.tie.state(),
+                    "cover": self.rngs["cover"].bit_generator.state},
         }
 
     @classmethod
     def from_state(cls, state: dict) -> ClassifierSystem:
         """Rebuild a system from :meth:`state_dict`, validating it first."""
         _validate_state(state)
-        params = Params(**state["params"])
+        params = Params(**state["params"])  # missing newer parameters take their defaults
         cs = cls(params, rules=state["rules"], seed=state["seed"])
         if list(cs.store.split) != list(state["condition_lengths"]):
             raise ParameterError("condition_lengths", state["condition_lengths"],
@@ -426,6 +447,8 @@ class ClassifierSystem:
         rng = state["rng"]
         _restore_generator(cs.rngs["init"], rng["init"], "init")
         _restore_generator(cs.rngs["ga"], rng["ga"], "ga")
+        if "cover" in rng:  # files written before covering existed have none
+            _restore_generator(cs.rngs["cover"], rng["cover"], "cover")
         _restore_generator(cs.noise.rng, rng["noise"]["block_state"], "noise")
         _restore_generator(cs.tie.rng, rng["tie"]["block_state"], "tie")
         cs.noise.set_state(rng["noise"])
@@ -446,6 +469,9 @@ class ClassifierSystem:
 _STATE_KEYS = ("format", "version", "seed", "params", "condition_lengths", "rules",
                "strength", "cycle", "previous_winner", "performance", "rng")
 _STREAM_KEYS = ("block_state", "position", "drawn")
+_NEWER_PARAMS = ("covering", "p_cover_hash")
+"""Parameters added after version 1 files were first written; a file without them
+loads with their defaults (which leave the cycle as it was)."""
 
 
 def _is_int(value, lo: int = 0, hi: float = float("inf")) -> bool:
@@ -469,7 +495,8 @@ def _validate_state(state: dict) -> None:
                              f"expected {STATE_FORMAT} v{STATE_VERSION}")
     _need(_is_int(state["seed"]), "seed", state["seed"], "must be an integer >= 0")
     params = state["params"]
-    _need(isinstance(params, dict) and set(params) == set(PARAM_NAMES), "params",
+    _need(isinstance(params, dict) and set(params) <= set(PARAM_NAMES)
+          and set(PARAM_NAMES) - set(params) <= set(_NEWER_PARAMS), "params",
           sorted(params) if isinstance(params, dict) else params,
           f"must hold exactly the parameters {', '.join(PARAM_NAMES)}")
     rules = state["rules"]
@@ -494,8 +521,9 @@ def _validate_state(state: dict) -> None:
           and all(isinstance(x, bool) for x in perf["recent"]), "performance.recent",
           perf["recent"], f"must be {Performance().window} true/false values")
     rng = state["rng"]
-    _need(isinstance(rng, dict) and set(rng) == {"init", "ga", "noise", "tie"}, "rng",
-          sorted(rng) if isinstance(rng, dict) else rng, "must hold init, ga, noise and tie")
+    _need(isinstance(rng, dict) and set(rng) - {"cover"} == {"init", "ga", "noise", "tie"},
+          "rng", sorted(rng) if isinstance(rng, dict) else rng,
+          "must hold init, ga, noise, tie (and cover)")
     for name in ("noise", "tie"):
         stream = rng[name]
         _need(isinstance(stream, dict) and set(stream) == set(_STREAM_KEYS)

@@ -87,6 +87,16 @@ class Params:
     """What happens when nothing is admitted. The paper does not say. "no_winner"
     (default): no auction, no payment, no action, and the move counts as wrong: this
     shows each approach as printed. "all_matched": fall back to every matching rule."""
+    covering: bool = False
+    """Covering: when the matching pool is empty after admission, replace the weakest
+    rule by a new one that matches the message (see :mod:`dhlcs_edu.engine.covering`).
+    The paper gives no covering; we use False so the cycle is the paper's. Covering comes
+    from Wilson's ZCS/XCS and Robertson & Riolo's create operator: without it an input no
+    rule matches gets no winner and nothing is learned from it."""
+    p_cover_hash: float = 0.33
+    """Probability that a covered rule's condition position is '#' rather than the
+    message's bit. The paper gives no value (it has no covering); we use 0.33, Wilson's
+    P_# in ZCS and XCS, so a new rule generalises a little beyond the one message."""
 
     def __post_init__(self) -> None:
         validate(self)
@@ -150,3 +160,6 @@ def validate(p: Params) -> None:
     check_choice("approach", p.approach, list(APPROACHES))
     _check_number("x", p.x, 0, lo_open=True, allowed="X must be a finite number > 0")
     check_choice("empty_pool", p.empty_pool, EMPTY_POOL)
+    if not isinstance(p.covering, bool):
+        raise ParameterError("covering", p.covering, "must be true or false")
+    check_probability("p_cover_hash", p.p_cover_hash)

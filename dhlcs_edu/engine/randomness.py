@@ -2,7 +2,7 @@
 
 A seed becomes a :class:`numpy.random.SeedSequence`, which spawns one
 independent generator per purpose (the initial rules, the environment, the
-bid noise, the tie-breaks, the GA). Per-cycle draws come in fixed blocks of
+bid noise, the tie-breaks, the GA, covering). Per-cycle draws come in fixed blocks of
 ``BLOCK`` cycles at fixed cycle boundaries; that makes a batched run of many
 seeds draw exactly the numbers a single run draws, and makes the state easy
 to save: the generator state at the start of the block plus the position.
@@ -13,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 BLOCK = 256
-PURPOSES = ("init", "environment", "noise", "tie", "ga")
+PURPOSES = ("init", "environment", "noise", "tie", "ga", "cover")
+"""New purposes go at the end: ``SeedSequence.spawn`` then leaves every earlier
+stream as it was."""
 
 
 def generators(seed: int) -> dict[str, np.random.Generator]:

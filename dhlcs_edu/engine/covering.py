@@ -1,0 +1,103 @@
+"""Covering: a new rule for a message that no admitted rule matches.
+
+The paper has no covering operator: with a matching pool that is empty after
+admission there is no winner and nothing is learned from that input. Covering
+comes from Wilson's ZCS and XCS and from Robertson & Riolo's *create*
+operator; it is off by default (``Params.covering``) so the paper's cycle runs
+as printed.
+
+When it is on and the pool is empty after step 4 (admission), :func:`cover`:
+
+1. builds a condition that matches the current message: each position is the
+   message's bit, or '#' with probability ``p_cover_hash``; the action is random;
+2. gives it the store's mean strength: a newcomer then neither outbids every
+   established rule at once nor is the first one the GA or the taxes remove
+   (as the GA gives an offspring its parents' mean strength);
+3. replaces the weakest rule (the first one, on a tie);
+4. makes sure the matching-pool approach admits it. σ enters each approach's
+   threshold, so the threshold is recomputed over the store *with the new rule
+   in it*; while the approach refuses the rule, one more specified position
+   (in a random order) becomes '#'. If even the all-'#' rule is refused, there
+   is no cover and the record says why.
+
+The covered rule then enters the pool and bids in the same cycle. Covering
+draws from its own random stream ("cover"), so turning it on changes no other
+stream.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from dhlcs_edu.engine.approaches import Approach
+from dhlcs_edu.engine.rules import HASH
+from dhlcs_edu.engine.store import ClassifierStore
+
+
+class Cover(NamedTuple):
+    """What covering did in one cycle.
+
+    ``replaced`` is the index of the rule it overwrote (-1: no cover, then
+    ``reason`` says why), ``rule`` the new rule's text, ``strength`` its
+    strength, ``generalised`` how many positions were turned into '#' so the
+    approach would admit it, ``threshold`` the approach's threshold over the
+    store with the new rule in it.
+    """
+
+    replaced: int
+    rule: str | None
+    strength: float
+    generalised: int
+    threshold: float
+    reason: str = ""
+
+
+def condition_for(message: int, length: int, p_cover_hash: float,
+                  rng: np.random.Generator) -> np.ndarray:
+    """Condition codes (0, 1, 2 = '#') that match ``message``; each bit becomes '#'
+    with probability ``p_cover_hash``."""
+    bits = (message >> np.arange(length - 1, -1, -1)) & 1
+    hashes = rng.random(length) < p_cover_hash
+    return np.where(hashes, HASH, bits).astype(np.int8)
+
+
+def admits(approach: Approach, specificity: np.ndarray, has_hash: np.ndarray, x: float,
+           i: int) -> tuple[bool, float]:
+    """Does ``approach`` admit rule ``i`` of a store with these σ? (and the threshold)"""
+    t = approach.threshold(specificity, has_hash, x)
+    s = specificity[i]
+    return bool(s <= t if approach.inclusive else s < t), float(t)
+
+
+def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
+          p_cover_hash: float, rng: np.random.Generator) -> Cover:
+    """Replace the weakest rule by one that matches ``message`` and that ``approach``
+    admits (generalised as far as needed); changes ``store`` in place."""
+    length = store.condition_length
+    condition = condition_for(message, length, p_cover_hash, rng)
+    action = rng.integers(0, 2, size=store.action_length, dtype=np.int8)
+    strength = float(store.strength.mean())
+    victim = int(np.argmin(store.strength))
+    spec, has_hash = store.specificity.copy(), store.has_hash.copy()
+    order = rng.permutation(length)
+    generalised = 0
+    while True:
+        spec[victim] = float((condition != HASH).sum()) / length
+        has_hash[victim] = bool((condition == HASH).any())
+        ok, threshold = admits(approach, spec, has_hash, x, victim)
+        specified = [k for k in order if condition[k] != HASH]
+        if ok or not specified:
+            break
+        condition[specified[0]] = HASH
+        generalised += 1
+    if not ok:
+        return Cover(-1, None, 0.0, generalised, threshold,
+                     f"approach {approach.name} refuses even the all-'#' rule "
+                     f"(threshold {threshold:g})")
+    store.symbols[victim] = condition
+    store.actions[victim] = action
+    store.strength[victim] = strength
+    store.refresh()
+    return Cover(victim, store.rule_text(victim), strength, generalised, threshold)

@@ -1,0 +1,112 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from dhlcs_edu.engine.approaches import APPROACHES
+from dhlcs_edu.engine.batch import make_run, run_batch
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.engine.randomness import generators
+from dhlcs_edu.engine.rules import match
+from dhlcs_edu.errors import ParameterError
+
+COVER = Params(ga_period=0, covering=True)
+
+
+def test_an_unmatched_message_is_covered_and_the_new_rule_bids_at_once():
+    cs = ClassifierSystem(COVER, rules=["11:1", "10:0", "10:1"], seed=0)
+    cs.store.strength[:] = [50.0, 20.0, 30.0]
+    trace = cs.step("01", judge=lambda a: a == 1)
+    assert trace.cover is not None and trace.cover.replaced == 1  # the weakest
+    assert trace.cover.strength == pytest.approx(100 / 3)            # the store's mean
+    assert trace.winner == 1 and trace.matched.tolist() == [1]
+    assert trace.winner_rule == trace.cover.rule
+    assert trace.cover.rule.split(":")[0] in ("01", "0#", "#1", "##")
+    assert trace.to_dict()["cover"]["replaced"] == 1
+
+
+def test_no_cover_when_the_pool_is_not_empty_or_covering_is_off():
+    cs = ClassifierSystem(COVER, rules=["1#:1", "##:0"], seed=0)
+    assert cs.step("10").cover is None
+    cs = ClassifierSystem(Params(ga_period=0), rules=["11:1"], seed=0)
+    trace = cs.step("00")
+    assert trace.cover is None and trace.winner == -1
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), approach=st.sampled_from(sorted(APPROACHES)),
+       message=st.integers(0, 63), p_hash=st.floats(0, 1))
+def test_covered_rule_matches_and_is_admitted_by_every_approach(seed, approach, message,
+                                                                p_hash):
+    p = Params(n_rules=20, ga_period=0, covering=True, approach=approach, p_cover_hash=p_hash,
+               p_hash=0.0)
+    cs = ClassifierSystem(p, seed=seed, condition_lengths=[6], action_length=1)
+    trace = cs.step(message)
+    if trace.cover is None:  # some rule matched and was admitted already
+        assert trace.winner >= 0
+        return
+    c = trace.cover
+    if c.replaced < 0:       # refused even as all-'#' (e.g. a NaN threshold)
+        assert "refuses" in c.reason and trace.winner == -1
+        return
+    assert match(cs.store.care, cs.store.value, message)[c.replaced]
+    assert trace.admitted_mask[c.replaced]
+    assert trace.winner >= 0
+
+
+def test_approach_a_as_printed_gets_a_fully_general_cover():
+    # A admits only σ = 0 rules when the store has a '#' rule: the cover is generalised.
+    p = Params(ga_period=0, covering=True, approach="A", p_cover_hash=0.0)
+    cs = ClassifierSystem(p, rules=["11:1", "1#:0", "00:1"], seed=1)
+    trace = cs.step("01")
+    assert trace.cover.rule.startswith("##:") and trace.cover.generalised == 2
+    assert trace.winner == trace.cover.replaced
+
+
+def test_a_refused_cover_says_why():
+    # A as printed: σ < Mean_#(σ)/n, and with only all-'#' rules Mean_# = 0: nothing passes.
+    p = Params(ga_period=0, covering=True, approach="A")
+    cs = ClassifierSystem(p, rules=["##:1", "##:0"], seed=0)
+    trace = cs.step("01")
+    assert trace.cover.replaced == -1 and "refuses" in trace.cover.reason
+    assert trace.winner == -1
+
+
+def test_cover_stream_leaves_the_other_streams_unchanged():
+    old = np.random.SeedSequence(7).spawn(5)
+    new = generators(7)
+    for name, seq in zip(("init", "environment", "noise", "tie", "ga"), old, strict=True):
+        assert new[name].random(3).tolist() == np.random.Generator(
+            np.random.PCG64(seq)).random(3).tolist()
+
+
+def test_covering_off_gives_the_same_run_as_before():
+    p = Params(n_rules=30, ga_period=100)
+    a, env_a = make_run(p, 5)
+    b, env_b = make_run(p.replace(p_cover_hash=0.9), 5)
+    assert a.run(env_a, 500).tolist() == b.run(env_b, 500).tolist()
+
+
+def test_save_load_carries_covering(tmp_path):
+    p = Params(n_rules=12, ga_period=50, covering=True, approach="C", p_hash=0.1)
+    reference, env = make_run(p, 4)
+    flags = reference.run(env, 400)
+    cs, env = make_run(p, 4)
+    first = cs.run(env, 150)
+    path = tmp_path / "cs.json"
+    cs.save(path)
+    loaded = ClassifierSystem.load(path)
+    assert loaded.params.covering and loaded.params.p_cover_hash == p.p_cover_hash
+    rest = loaded.run(env, 250)
+    assert np.concatenate([first, rest]).tolist() == flags.tolist()
+    assert loaded.store.texts() == reference.store.texts()
+
+
+def test_covering_parameters_are_validated_and_batch_refuses_covering():
+    with pytest.raises(ParameterError, match="covering"):
+        Params(covering="yes")
+    with pytest.raises(ParameterError, match="p_cover_hash"):
+        Params(p_cover_hash=1.5)
+    with pytest.raises(ParameterError, match="covering = True: batched mode"):
+        run_batch(COVER, [0, 1], 10)
