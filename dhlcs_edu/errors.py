@@ -16,6 +16,17 @@ class ParameterError(ValueError):
         super().__init__(f"{name} = {value!r}: {allowed}")
 
 
+class StepOrderError(ParameterError):
+    """A step of the execution cycle was called out of order.
+
+    Reads ``step = 'auction': call admit() first (the last step was read_detectors())``.
+    """
+
+    def __init__(self, step: str, needed: str, last: str):
+        self.step, self.needed, self.last = step, needed, last
+        super().__init__("step", step, f"call {needed}() first (the last step was {last}())")
+
+
 class RuleSyntaxError(ValueError):
     """A rule text has a bad symbol or length; names the line and column (1-based)."""
 

@@ -45,16 +45,18 @@ def test_one_cycle_by_hand():
 
 def test_steps_are_callable_one_by_one():
     cs = ClassifierSystem(Params(ga_period=0), rules=["1#:1", "##:0"], seed=0)
-    cs.read_detectors("11")
-    cs.compute_statistics()
-    assert cs.match().tolist() == [True, True]
-    assert cs.admit().tolist() == [True, True]
-    winner = cs.auction()
-    cs.collect_taxes()
-    cs.clear()
-    assert cs.effect() == int(cs.store.rule(winner).action, 2)
-    cs.reinforce(True)
-    assert cs.run_ga_if_due() == []
+    assert cs.read_detectors("11").message == 3
+    assert cs.match().matched.tolist() == [True, True]
+    admission = cs.admit()
+    assert admission.admitted.tolist() == [True, True] and admission.threshold == float("inf")
+    assert cs.cover() is None  # covering is off
+    bidding = cs.auction()
+    assert bidding.bids.tolist() == [22.5, 22.5]
+    assert cs.collect_taxes().amounts[bidding.winner] == 0.0
+    assert cs.clear().payer == bidding.winner
+    assert cs.effect().action == int(cs.store.rule(bidding.winner).action, 2)
+    assert cs.reinforce(True).correct
+    assert cs.advance() == (1, bidding.winner, ())
 
 
 def test_bucket_brigade_pays_previous_winner():
@@ -196,13 +198,12 @@ def test_trace_names_the_rule_that_fired_even_when_the_ga_replaces_it():
     for _ in range(200):
         cs.read_detectors(env.message())
         before = cs.store.copy()
-        cs.compute_statistics()
         cs.match()
         cs.admit()
-        winner = cs.auction()
+        winner = cs.auction().winner
         cs.collect_taxes()
         cs.clear()
-        action = cs.effect()
+        action = cs.effect().action
         trace = cs.finish(env.judge(action))
         if winner >= 0:
             assert trace.winner_rule == before.rule_text(winner)

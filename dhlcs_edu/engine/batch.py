@@ -1,28 +1,39 @@
-"""Batched mode: many seeds of the multiplexer advanced at once.
+"""Batched mode: many seeds advanced at once, through the same step functions.
 
-Classroom sweeps run dozens of seeds. Here the arrays of B classifier
-systems are stacked into (B, N) arrays and every step of the cycle is one
-numpy operation for all runs. The arithmetic is the same functions in the
-same order as the single run, and the random draws come from each run's own
-generators in the same blocks, so **run k of a batch gives exactly the
-result of a single run with seed k** (tests check strengths, rules and moves).
+Classroom sweeps run dozens of seeds. Here the strengths of B classifier
+systems are stacked into a (B, N) array and every step of
+:mod:`~dhlcs_edu.engine.cycle` runs once for all of them: the same functions a
+single run calls, given (B, N) arrays and a (B,) array of winners. As in a
+single run, the match, the admission and the pre-winner tax rates depend only
+on the message and the rules, so they are tabulated per message (a memo,
+refreshed after each GA event). The random draws come from each run's own
+generators in the same blocks, so **run k of a batch gives exactly the result
+of a single run with seed k** (tests check strengths, rules, moves and the whole
+state).
+
+The environment is a parameter: one object per run with ``message()`` and
+``judge(action)`` (the multiplexer is one). An environment class may offer a
+vectorised view, ``batched(environments)``, with ``messages(t)``, ``judge(actions)``
+and ``finish(steps)``; :class:`~dhlcs_edu.environments.multiplexer.Multiplexer`
+does, so its signals are drawn a block at a time.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from dhlcs_edu.engine import auction, ga, taxes
-from dhlcs_edu.engine.classifier_system import ClassifierSystem, forget_replaced
+from dhlcs_edu.engine import cycle
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.randomness import BLOCK
-from dhlcs_edu.engine.rules import match
-from dhlcs_edu.engine.store import ClassifierStore
-from dhlcs_edu.environments.multiplexer import Multiplexer, correct_output
+from dhlcs_edu.environments.multiplexer import Multiplexer
 from dhlcs_edu.errors import ParameterError
+
+MAX_MESSAGE_BITS = 16
+"""The batch tabulates every message; 2**16 of them is the practical limit."""
 
 
 @dataclass
@@ -31,7 +42,7 @@ class BatchResult:
 
     correct: np.ndarray
     systems: list[ClassifierSystem]
-    environments: list[Multiplexer]
+    environments: list
 
 
 def make_run(params: Params, seed: int, rules=None, address_bits: int = 2
@@ -43,103 +54,140 @@ def make_run(params: Params, seed: int, rules=None, address_bits: int = 2
     return cs, Multiplexer(cs.rngs["environment"], address_bits)
 
 
-def _stack(systems: list[ClassifierSystem], name: str) -> np.ndarray:
-    return np.stack([getattr(cs.store, name) for cs in systems])
-
-
 def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
-              address_bits: int = 2) -> BatchResult:
-    """Run the multiplexer for ``steps`` cycles with every seed in ``seeds``."""
-    if params.covering:
+              address_bits: int = 2,
+              make: Callable[[Params, int], tuple[ClassifierSystem, object]] | None = None
+              ) -> BatchResult:
+    """``steps`` cycles with every seed in ``seeds``. ``make(params, seed)`` builds one
+    run's (system, environment); by default the multiplexer with ``rules`` (or random ones)."""
+    if make is None:
+        runs = [make_run(params, s, rules, address_bits) for s in seeds]
+    else:
+        runs = [make(params, s) for s in seeds]
+    return run_systems([cs for cs, _ in runs], [env for _, env in runs], steps)
+
+
+class _EachRun:
+    """The vectorised view of environments that have none: one call per run."""
+
+    def __init__(self, environments: Sequence, systems: Sequence[ClassifierSystem]):
+        self.environments, self.systems = environments, systems
+
+    def messages(self, t: int) -> np.ndarray:
+        return np.array([cs.encode(env.message())
+                         for cs, env in zip(self.systems, self.environments, strict=True)])
+
+    def judge(self, actions: np.ndarray) -> np.ndarray:
+        return np.array([bool(env.judge(int(a) if a >= 0 else None))
+                         for env, a in zip(self.environments, actions.tolist(), strict=True)])
+
+    def finish(self, steps: int) -> None:
+        pass
+
+
+class _Rules:
+    """The per-run data derived from the rules, stacked: a memo of steps 2, 3 and 5's
+    rates for every message, refreshed for run k after its rules change."""
+
+    def __init__(self, systems: Sequence[ClassifierSystem]):
+        self.systems = systems
+        b, n = len(systems), systems[0].store.n
+        messages = 2 ** systems[0].message_length
+        self.matched = np.empty((b, messages, n), dtype=bool)
+        self.admitted = np.empty((b, messages, n), dtype=bool)
+        self.rates = np.empty((b, messages, n))
+        self.threshold = np.empty(b)
+        self.eligible = np.empty((b, n), dtype=bool)
+        self.coefficient = np.empty((b, n))
+        self.action_code = np.empty((b, n), dtype=np.uint64)
+        for k in range(b):
+            self.load(k)
+
+    def load(self, k: int) -> None:
+        cs = self.systems[k]
+        stats = cs.compute_statistics()
+        p = cs.params
+        for m in range(self.matched.shape[1]):
+            matched = cycle.match(cs.store, m).matched
+            admitted = cycle.admit(matched, stats, p.empty_pool).admitted
+            self.matched[k, m], self.admitted[k, m] = matched, admitted
+            self.rates[k, m] = cycle.tax_rates(matched, admitted, p)
+        self.threshold[k] = stats.threshold
+        self.eligible[k], self.coefficient[k] = stats.eligible, stats.coefficient
+        self.action_code[k] = cs.store.action_code
+
+
+def _check(systems: Sequence[ClassifierSystem]) -> Params:
+    p = systems[0].params
+    if p.covering:
         raise ParameterError("covering", True, "batched mode does not cover yet; run the "
                              "seeds one by one (ClassifierSystem.run) or set covering = false")
-    runs = [make_run(params, s, rules, address_bits) for s in seeds]
-    systems = [cs for cs, _ in runs]
-    envs = [env for _, env in runs]
     for cs in systems:
-        cs.compute_statistics()
-    b = len(systems)
-    strength = _stack(systems, "strength")
-    symbols, actions = _stack(systems, "symbols"), _stack(systems, "actions")
-    for k, cs in enumerate(systems):  # the stores now live inside the batch arrays
-        cs.store = ClassifierStore(symbols[k], actions[k], strength[k], cs.store.split)
-    care, value = _stack(systems, "care"), _stack(systems, "value")
-    action_code = _stack(systems, "action_code")
-    eligible = np.stack([cs.eligible for cs in systems])
-    coef = np.stack([cs._coef for cs in systems])
-    n_messages = 2 ** systems[0].message_length
-    every_run = np.arange(b)
-    # matched[k, m, i]: does rule i of run k match message m (recomputed after each GA)
-    table = np.empty((b, n_messages, care.shape[1]), dtype=bool)
-    for m in range(n_messages):
-        table[:, m] = match(care, value, m)
-    previous = np.full(b, -1)
-    correct = np.zeros((b, steps), dtype=bool)
-    p = params
+        if cs.params != p or cs.store.n != systems[0].store.n or cs.store.split != \
+                systems[0].store.split:
+            raise ParameterError("systems", cs.seed, "every run of a batch needs the same "
+                                 "parameters and rule layout")
+        if cs.cycle != 0:
+            raise ParameterError("systems", cs.seed, "a batch starts from fresh systems "
+                                 f"(cycle 0), not cycle {cs.cycle}")
+    if systems[0].message_length > MAX_MESSAGE_BITS:
+        raise ParameterError("message length", systems[0].message_length,
+                             f"batched mode allows at most {MAX_MESSAGE_BITS} bits")
+    return p
+
+
+def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, steps: int
+                ) -> BatchResult:
+    """``steps`` cycles of fresh systems, run k against ``environments[k]``."""
+    p = _check(systems)
+    batched = getattr(type(environments[0]), "batched", None)
+    world = batched(environments) if batched else _EachRun(environments, systems)
+    rules = _Rules(systems)
+    strength = np.stack([cs.store.strength for cs in systems])
+    every_run = np.arange(len(systems))
+    previous = np.full(len(systems), -1)
+    correct = np.zeros((len(systems), steps), dtype=bool)
     noisy = p.bid_noise > 0
     for t in range(steps):
         i = t % BLOCK
         if i == 0:
-            signals = np.stack([env.stream.refill() for env in envs])
             ties = np.stack([cs.tie.refill() for cs in systems])
             if noisy:
                 noise = np.stack([cs.noise.refill() for cs in systems])
-        msg = signals[:, i]
-        matched = table[every_run, msg]
-        admitted = matched & eligible
-        if p.empty_pool == "all_matched":
-            empty = ~admitted.any(axis=1)
-            admitted[empty] = matched[empty]
-        bid = auction.bids(coef, strength)
-        ebid = auction.effective_bids(bid, noise[:, i] if noisy else None, p.bid_noise)
-        winner = auction.select_winners(ebid, admitted, ties[:, i])
-        rows = np.flatnonzero(winner >= 0)
-        w = winner[rows]
-        if p.tax_scheme == "paper":
-            winner_mask = np.zeros_like(matched)
-            winner_mask[rows, w] = True
-            rates = taxes.paper_rates(matched, admitted, winner_mask, p.tax_bid, p.tax_life)
-        else:
-            rates = taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
-        taxes.collect(strength, rates)
-        pay = bid[rows, w]
-        strength[rows, w] -= pay
-        if p.bucket_brigade:
-            has_prev = previous[rows] >= 0
-            strength[rows[has_prev], previous[rows][has_prev]] += pay[has_prev]
-        right = action_code[rows, w] == correct_output(msg[rows], address_bits)
-        correct[rows, t] = right
-        strength[rows[right], w[right]] += p.reward
-        if p.punishment:
-            wr, ww = rows[~right], w[~right]
-            strength[wr, ww] += -np.minimum(p.punishment, strength[wr, ww])
-        previous = winner
-        if p.ga_period and (t + 1) % p.ga_period == 0:
+        msg = world.messages(t)                                        # step 1
+        admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
+                                    rules.admitted[every_run, msg], None, False)
+        bidding = cycle.auction(rules.coefficient, strength, admission,  # step 4
+                                noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
+        winner = bidding.winner
+        cycle.collect_taxes(strength, rules.rates[every_run, msg], winner,  # step 5
+                            p.tax_scheme)
+        cycle.clear(strength, bidding.bids, winner, previous, p.bucket_brigade)  # step 6
+        ok = world.judge(cycle.effect(rules.action_code, winner).action)      # step 7
+        correct[:, t] = ok
+        cycle.reinforce(strength, winner, ok, p.reward, p.punishment)         # step 8
+        previous = winner                                                    # step 9
+        if cycle.ga_due(t + 1, p.ga_period):
             for k, cs in enumerate(systems):
-                births = ga.run_ga(cs.store, cs.rngs["ga"], p.p_select, p.p_crossover,
-                                   p.p_mutation, p.replacement, p.crowding_factor,
-                                   p.crowding_subpop)
-                previous[k] = forget_replaced(int(previous[k]), births)
-                cs._invalidate()
-                cs.compute_statistics()
-                care[k], value[k] = cs.store.care, cs.store.value
-                for m in range(n_messages):
-                    table[k, m] = match(care[k], value[k], m)
-                action_code[k], eligible[k], coef[k] = (cs.store.action_code, cs.eligible,
-                                                        cs._coef)
-    _write_back(systems, envs, correct, previous, steps)
-    return BatchResult(correct, systems, envs)
+                cs.store.strength[:] = strength[k]
+                advanced = cycle.advance(t, int(winner[k]), cs.store, cs.rngs["ga"], p)
+                previous[k] = advanced.previous_winner
+                cs.rules_changed()
+                rules.load(k)
+                strength[k] = cs.store.strength
+    _write_back(systems, strength, correct, previous, steps)
+    world.finish(steps)
+    return BatchResult(correct, list(systems), list(environments))
 
 
-def _write_back(systems, envs, correct, previous, steps) -> None:
-    """Leave each run's objects as a single run of ``steps`` cycles would."""
+def _write_back(systems, strength, correct, previous, steps) -> None:
+    """Leave each run's system as a single run of ``steps`` cycles would."""
     pos = steps % BLOCK or BLOCK
-    for k, (cs, env) in enumerate(zip(systems, envs, strict=True)):
+    for k, cs in enumerate(systems):
+        cs.store.strength[:] = strength[k]
         cs.cycle, cs.previous_winner = steps, int(previous[k])
-        for stream in (cs.tie, cs.noise, env.stream):
+        for stream in (cs.tie, cs.noise):
             if stream.block is not None:
                 stream.position = pos
         for ok in correct[k]:
             cs.performance.record(bool(ok))
-        if steps:
-            env.signal = int(env.stream.block[pos - 1])

@@ -46,6 +46,15 @@ class Performance:
         self.moves += 1
         self.correct += bool(correct)
 
+    def state(self) -> dict:
+        """JSON-able counters (for save and load)."""
+        return {"moves": self.moves, "correct": self.correct, "recent": self._recent.tolist()}
+
+    def set_state(self, state: dict) -> None:
+        """Restore :meth:`state` (validated by the caller)."""
+        self.moves, self.correct = state["moves"], state["correct"]
+        self._recent[:] = state["recent"]
+
     @property
     def proportion(self) -> float:
         """Eq. (1): correct moves / total moves since the start (0 before any move)."""

@@ -15,6 +15,9 @@ i.e. all pairs of 2-bit messages. A k-condition classifier is therefore stored
 as the concatenation of its conditions and matched against the concatenated
 messages.
 
+Messages: :func:`encode_message` and :func:`decode_message` turn bit strings (also
+the two-condition ``c1;c2`` form) into integers and back.
+
 Encoding used for speed: position i (0 = leftmost) of an L-symbol string is
 bit ``L-1-i`` of an integer, so ``int("010011", 2)`` is the message
 ``010011``. A condition becomes two integers, ``care`` (1 where the symbol is
@@ -29,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dhlcs_edu.errors import RuleSyntaxError
+from dhlcs_edu.errors import ParameterError, RuleSyntaxError
 
 SYMBOLS = "01#"
 HASH = 2  # the code of '#' in condition arrays
@@ -157,3 +160,48 @@ def bits_to_str(value: int, length: int) -> str:
 def symbols_to_str(row: np.ndarray) -> str:
     """A row of condition codes as text."""
     return "".join(SYMBOLS[int(s)] for s in row)
+
+
+def encode_message(messages, lengths: tuple[int, ...]) -> int:
+    """Detector message(s) -> one integer (step 1's message list, positionally).
+
+    ``messages`` is an integer in ``[0, 2**L)``, a bit string (``"0100"``, or
+    ``"01;00"`` with one part per condition) or a list of bit strings, one per
+    condition; ``L = sum(lengths)``. Raises ParameterError naming what is allowed.
+    """
+    length = sum(lengths)
+    if type(messages) is int and messages >= 0 and messages >> length == 0:
+        return messages  # the fast path: an integer of the right size
+    if isinstance(messages, int | np.integer) and not isinstance(messages, bool):
+        if not 0 <= messages < 2 ** length:
+            raise ParameterError("message", int(messages),
+                                 f"an integer message must lie in [0, 2**{length})")
+        return int(messages)
+    if isinstance(messages, str):
+        text = messages
+    elif isinstance(messages, list | tuple) and all(isinstance(m, str) for m in messages):
+        text = "".join(messages)
+    else:
+        raise ParameterError("message", messages, f"must be an integer in [0, 2**{length}), "
+                             "a bit string, or a list of bit strings (one per condition)")
+    text = text.replace(";", "")
+    if len(text) != length or set(text) - {"0", "1"}:
+        raise ParameterError("message", messages,
+                             f"must be {length} bits of 0/1 (conditions {tuple(lengths)})")
+    return int(text, 2)
+
+
+def decode_message(message: int, lengths: tuple[int, ...]) -> tuple[str, ...]:
+    """An integer message list as bit strings, one per condition (the inverse of
+    :func:`encode_message`): ``decode_message(5, (2, 2)) == ("01", "01")``."""
+    text = bits_to_str(message, sum(lengths))
+    out, start = [], 0
+    for n in lengths:
+        out.append(text[start:start + n])
+        start += n
+    return tuple(out)
+
+
+def message_text(message: int, lengths: tuple[int, ...]) -> str:
+    """An integer message list in the ``c1;c2`` text form."""
+    return ";".join(decode_message(message, lengths))

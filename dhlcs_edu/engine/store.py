@@ -12,6 +12,7 @@ which the GA calls after it changes rules.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -115,3 +116,38 @@ def random_store(n_rules: int, split: tuple[int, ...], action_length: int, p_has
     symbols = np.where(hashes, np.int8(HASH), bits).astype(np.int8)
     actions = rng.integers(0, 2, size=(n_rules, action_length), dtype=np.int8)
     return ClassifierStore(symbols, actions, np.full(n_rules, float(initial_strength)), split)
+
+
+class RuleRow(NamedTuple):
+    """One rule as a viewer shows it, with what it did in the last cycle."""
+
+    index: int
+    rule: str
+    strength: float
+    specificity: float
+    has_hash: bool
+    matched: bool
+    admitted: bool
+    fired: bool
+    born: bool
+
+
+def store_view(store: ClassifierStore, texts: list[str] | None = None,
+               matched: np.ndarray | None = None, admitted: np.ndarray | None = None,
+               winner: int = -1, born: set[int] | frozenset[int] = frozenset()
+               ) -> list[RuleRow]:
+    """Every rule as a plain :class:`RuleRow`, in store order.
+
+    ``matched``/``admitted`` are the last cycle's masks (None: no cycle yet), ``winner``
+    the rule that fired, ``born`` the rules a GA event or covering wrote at the end of
+    that cycle: a newborn neither matched nor bid, so its flags are off and a winner the
+    GA replaced is not marked as fired.
+    """
+    texts = texts if texts is not None else store.texts()
+    strength, spec, hashes = store.strength.tolist(), store.specificity.tolist(), \
+        store.has_hash.tolist()
+    m = matched.tolist() if matched is not None else [False] * store.n
+    a = admitted.tolist() if admitted is not None else [False] * store.n
+    return [RuleRow(i, texts[i], strength[i], spec[i], hashes[i], m[i] and i not in born,
+                    a[i] and i not in born, i == winner and i not in born, i in born)
+            for i in range(store.n)]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dhlcs_edu.engine.randomness import BlockStream
+from dhlcs_edu.engine.randomness import BLOCK, BlockStream
 from dhlcs_edu.errors import ParameterError
 
 
@@ -55,3 +55,41 @@ class Multiplexer:
     def set_state(self, state: dict) -> None:
         self.stream.set_state(state["stream"])
         self.signal = state["signal"]
+
+    @classmethod
+    def batched(cls, environments: list[Multiplexer]) -> MultiplexerBatch:
+        """A vectorised view of several multiplexers for batched mode."""
+        return MultiplexerBatch(environments)
+
+
+class MultiplexerBatch:
+    """B multiplexers at once: signals drawn a block at a time from each one's own
+    stream, exactly the numbers each would draw alone."""
+
+    def __init__(self, environments: list[Multiplexer]):
+        self.environments = environments
+        self.address_bits = environments[0].address_bits
+        if any(env.address_bits != self.address_bits for env in environments):
+            raise ParameterError("address_bits", [env.address_bits for env in environments],
+                                 "every multiplexer of a batch needs the same address_bits")
+        self.signals = np.zeros(len(environments), dtype=np.int64)
+
+    def messages(self, t: int) -> np.ndarray:
+        """The signals of cycle ``t`` (counted from 0), one per run."""
+        i = t % BLOCK
+        if i == 0:
+            self.block = np.stack([env.stream.refill() for env in self.environments])
+        self.signals = self.block[:, i]
+        return self.signals
+
+    def judge(self, actions: np.ndarray) -> np.ndarray:
+        """Correct where the action (-1: none) is the multiplexer's answer."""
+        return (actions >= 0) & (actions == correct_output(self.signals, self.address_bits))
+
+    def finish(self, steps: int) -> None:
+        """Leave each multiplexer as it would be after ``steps`` single-run cycles."""
+        pos = steps % BLOCK or BLOCK
+        for env in self.environments:
+            if env.stream.block is not None:
+                env.stream.position = pos
+                env.signal = int(env.stream.block[pos - 1])

@@ -1,0 +1,282 @@
+"""The execution cycle, one function per step, each returning a small frozen record.
+
+The paper's cycle (sections II and VI), in its order:
+
+ 1. :func:`read_detectors` – the detector message(s) go on the message list
+ 2. :func:`match`          – which classifiers' conditions match the message
+ 3. :func:`admit`          – the approach's statistic of σ and its threshold
+                             decide which matching classifiers enter the matching pool
+ 3b. covering (optional, :mod:`~dhlcs_edu.engine.covering`) – a new rule if the pool is empty
+ 4. :func:`auction`        – every pool member bids; the highest effective bid wins
+ 5. :func:`collect_taxes`  – Tax_bid and Tax_life
+ 6. :func:`clear`          – the clearinghouse: the winner pays its bid (bucket brigade)
+ 7. :func:`effect`         – the winner's action goes to the effectors
+ 8. :func:`reinforce`      – the environment's reward (or punishment) goes to the winner
+ 9. :func:`advance`        – the cycle counter, the previous winner for the bucket
+                             brigade, and the GA every ``ga_period`` cycles
+
+Every function takes what it needs as arguments: nothing comes from a hidden
+earlier call. Steps 5-8 change ``strength`` in place (that is what they do in
+the paper) and return what they did. The same functions serve one run (arrays
+of shape (N,), ``winner`` an int) and a batch of runs (shape (B, N), ``winner``
+a (B,) array, -1 where a pool is empty): see :mod:`~dhlcs_edu.engine.batch`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from dhlcs_edu.engine import auction as bidding
+from dhlcs_edu.engine import clearinghouse, ga, taxes
+from dhlcs_edu.engine.approaches import Approach
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.engine.rules import match as match_store
+from dhlcs_edu.engine.store import ClassifierStore
+
+
+class Statistics(NamedTuple):
+    """What depends only on the rules (recomputed when the GA or covering changes them):
+    the approach's ``threshold`` over σ, the ``eligible`` mask of rules whose σ passes it,
+    and each rule's bid ``coefficient`` C_bid·(b1 + b2·σ)."""
+
+    threshold: float
+    eligible: np.ndarray
+    coefficient: np.ndarray
+
+
+class Detectors(NamedTuple):
+    """Step 1: the message list of cycle ``cycle`` (0-based) as one integer."""
+
+    cycle: int
+    message: int
+
+
+class Match(NamedTuple):
+    """Step 2: ``matched[i]`` is True when rule i's conditions match ``message``."""
+
+    message: int
+    matched: np.ndarray
+
+
+class Admission(NamedTuple):
+    """Step 3: the approach's ``threshold`` and ``eligible`` mask, the ``admitted`` mask
+    (the matching pool), its indices ``pool`` (None in a batch), and ``fallback``: True
+    when nothing passed and ``empty_pool = "all_matched"`` admitted every match."""
+
+    threshold: float
+    eligible: np.ndarray
+    admitted: np.ndarray
+    pool: np.ndarray | None
+    fallback: bool
+
+
+class Auction(NamedTuple):
+    """Step 4: every rule's ``bids`` and ``effective_bids`` (read them at the pool's
+    indices) and the ``winner`` (-1: the pool was empty)."""
+
+    bids: np.ndarray
+    effective_bids: np.ndarray
+    winner: int
+
+
+class Taxes(NamedTuple):
+    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule."""
+
+    rates: np.ndarray
+    amounts: np.ndarray
+
+
+class Clearing(NamedTuple):
+    """Step 6: ``payer`` (the winner) paid ``amount`` to ``payee`` (-1: out of the system).
+    ``payer`` is -1 when there was no winner."""
+
+    payer: int
+    payee: int
+    amount: float
+
+
+class Effect(NamedTuple):
+    """Step 7: the effector ``action`` as an integer (None: no winner, nothing to do)."""
+
+    action: int | None
+
+
+class Reinforcement(NamedTuple):
+    """Step 8: was the move ``correct``, the strength ``change`` paid to the winner
+    (reward > 0, punishment < 0) and the winner's ``strength`` afterwards (None: no
+    winner)."""
+
+    correct: bool
+    change: float
+    strength: float | None
+
+
+class Advance(NamedTuple):
+    """Step 9: the new ``cycle`` counter, the ``previous_winner`` the next cycle's
+    bucket brigade pays (-1 if the GA replaced it), and the GA's ``births``."""
+
+    cycle: int
+    previous_winner: int
+    births: tuple[ga.Birth, ...]
+
+
+NO_CLEARING = Clearing(-1, -1, 0.0)
+
+
+def compute_statistics(store: ClassifierStore, approach: Approach, p: Params) -> Statistics:
+    """The approach's statistic of σ over the whole store and its threshold (the
+    paper's step 2 of each approach), and the bid coefficients."""
+    spec = store.specificity
+    threshold = approach.threshold(spec, store.has_hash, p.x)
+    eligible = spec <= threshold if approach.inclusive else spec < threshold
+    coefficient = bidding.bid_coefficient(spec, p.c_bid, p.bid_b1, p.bid_b2)
+    return Statistics(float(threshold), eligible, coefficient)
+
+
+def read_detectors(cycle: int, message: int) -> Detectors:
+    """Step 1: place the detector message (already encoded, see
+    :func:`~dhlcs_edu.engine.rules.encode_message`) on the message list."""
+    return Detectors(cycle, message)
+
+
+def match(store: ClassifierStore, message: int) -> Match:
+    """Step 2: compare the message list with every condition."""
+    return Match(message, match_store(store.care, store.value, message))
+
+
+def admit(matched: np.ndarray, statistics: Statistics, empty_pool: str) -> Admission:
+    """Step 3: the matching rules whose σ passes the approach enter the matching pool.
+
+    ``empty_pool`` says what happens when none does ("no_winner" or "all_matched").
+    """
+    admitted = matched & statistics.eligible
+    fallback = False
+    if empty_pool == "all_matched":
+        if matched.ndim == 1:
+            if not admitted.any():
+                admitted, fallback = matched, True
+        else:
+            empty = ~admitted.any(axis=1)
+            admitted[empty] = matched[empty]
+            fallback = empty
+    pool = admitted.nonzero()[0] if admitted.ndim == 1 else None
+    return Admission(statistics.threshold, statistics.eligible, admitted, pool, fallback)
+
+
+def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
+            noise: np.ndarray | None, bid_noise: float, u) -> Auction:
+    """Step 4: ``bid = C_bid·(b1 + b2·σ)·strength``; ``ebid = bid + bid_noise·noise``;
+    the highest effective bid in the pool wins, ties broken by the uniform ``u``."""
+    bids = bidding.bids(coefficient, strength)
+    ebids = bidding.effective_bids(bids, noise, bid_noise)
+    if admission.pool is not None:
+        winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
+    else:
+        winner = bidding.select_winners(ebids, admission.admitted, u)
+    return Auction(bids, ebids, winner)
+
+
+def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params) -> np.ndarray:
+    """Step 5's rates before the winner is known (see :mod:`~dhlcs_edu.engine.taxes`)."""
+    if p.tax_scheme == "paper":
+        return taxes.paper_rates(matched, admitted, np.zeros_like(matched), p.tax_bid,
+                                 p.tax_life)
+    return taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
+
+
+def collect_taxes(strength: np.ndarray, rates: np.ndarray, winner, scheme: str) -> Taxes:
+    """Step 5: take ``rate · strength`` from every rule. Under the paper's scheme the
+    winner is exempt from Tax_bid (``rates`` come from :func:`tax_rates`)."""
+    if scheme == "paper":
+        if isinstance(winner, int):
+            if winner >= 0:
+                rates = rates.copy()
+                rates[winner] = 0.0
+        else:
+            rows = np.flatnonzero(winner >= 0)
+            rates = rates.copy()
+            rates[rows, winner[rows]] = 0.0
+    return Taxes(rates, taxes.collect(strength, rates))
+
+
+def clear(strength: np.ndarray, bids: np.ndarray, winner, previous_winner,
+          bucket_brigade: bool) -> Clearing:
+    """Step 6: the winner pays the bid it made in step 4, to the previous cycle's
+    winner under the bucket brigade, otherwise out of the system."""
+    if isinstance(winner, int):
+        if winner < 0:
+            return NO_CLEARING
+        amount = float(bids[winner])
+        payee = clearinghouse.clear(strength, winner, amount, previous_winner, bucket_brigade)
+        return Clearing(winner, payee, amount)
+    rows = np.flatnonzero(winner >= 0)
+    w = winner[rows]
+    amount = np.zeros(len(winner))
+    amount[rows] = bids[rows, w]
+    strength[rows, w] -= amount[rows]
+    payee = np.full(len(winner), -1)
+    if bucket_brigade:
+        paid = rows[previous_winner[rows] >= 0]
+        strength[paid, previous_winner[paid]] += amount[paid]
+        payee[paid] = previous_winner[paid]
+    return Clearing(winner, payee, amount)
+
+
+def effect(action_code: np.ndarray, winner) -> Effect:
+    """Step 7: the winner's action goes to the effectors (None or -1: no winner)."""
+    if isinstance(winner, int):
+        return Effect(int(action_code[winner]) if winner >= 0 else None)
+    rows = np.flatnonzero(winner >= 0)
+    action = np.full(len(winner), -1, dtype=np.int64)
+    action[rows] = action_code[rows, winner[rows]]
+    return Effect(action)
+
+
+def reinforce(strength: np.ndarray, winner, correct, reward: float,
+              punishment: float) -> Reinforcement:
+    """Step 8: pay ``reward`` to a correct winner; take ``punishment`` (at most its
+    strength) from a wrong one."""
+    if isinstance(winner, int):
+        if winner < 0:
+            return Reinforcement(bool(correct), 0.0, None)
+        change = clearinghouse.reinforce(strength, winner, bool(correct), reward, punishment)
+        return Reinforcement(bool(correct), change, float(strength[winner]))
+    rows = np.flatnonzero(winner >= 0)
+    w, right = winner[rows], correct[rows]
+    change = np.zeros(len(winner))
+    change[rows[right]] = reward
+    if punishment:
+        wrong = rows[~right]
+        change[wrong] = -np.minimum(punishment, strength[wrong, winner[wrong]])
+    strength[rows, w] += change[rows]
+    return Reinforcement(correct, change, None)
+
+
+def ga_due(cycle: int, ga_period: int) -> bool:
+    """Is a GA event due once ``cycle`` cycles are complete? (never for period 0)"""
+    return bool(ga_period) and cycle % ga_period == 0
+
+
+def run_ga(store: ClassifierStore, rng: np.random.Generator, p: Params) -> tuple[ga.Birth, ...]:
+    """One GA event on ``store`` with the parameters ``p`` (see :mod:`~dhlcs_edu.engine.ga`)."""
+    return tuple(ga.run_ga(store, rng, p.p_select, p.p_crossover, p.p_mutation,
+                           p.replacement, p.crowding_factor, p.crowding_subpop))
+
+
+def forget_replaced(winner: int, births: Sequence[ga.Birth]) -> int:
+    """The previous winner for the next cycle: -1 if the GA replaced it."""
+    if winner >= 0 and any(b.replaced == winner for b in births):
+        return -1
+    return winner
+
+
+def advance(cycle: int, winner: int, store: ClassifierStore, rng: np.random.Generator,
+            p: Params) -> Advance:
+    """Step 9: count the cycle; when ``cycle + 1`` is a multiple of ``ga_period``, run
+    the GA; this cycle's winner becomes the next cycle's previous winner."""
+    cycle += 1
+    births = run_ga(store, rng, p) if ga_due(cycle, p.ga_period) else ()
+    return Advance(cycle, forget_replaced(winner, births), births)
