@@ -79,6 +79,7 @@ class ClassifierSystem:
         self.cycle = 0
         self.previous_winner = -1
         self.record = True
+        self._n_messages = 2 ** self.store.condition_length
         self.rules_changed()
         self._stage = _ADVANCE  # ready for read_detectors
         self.detectors = self.matching = self.admission = self.covered = None
@@ -92,6 +93,7 @@ class ClassifierSystem:
         self._statistics: cycle.Statistics | None = None
         self._memo: dict[int, tuple[cycle.Match, cycle.Admission, np.ndarray]] = {}
         self._texts: list[str] | None = None
+        self._actions: list[int] = self.store.action_code.tolist()
 
     def compute_statistics(self) -> cycle.Statistics:
         """The approach's threshold over σ, its eligible mask and the bid coefficients
@@ -116,12 +118,8 @@ class ClassifierSystem:
                 self._memo[message] = hit
         return hit
 
-    def _enter(self, step: int, after: int | None = None) -> None:
-        """Check that the step before ``step`` (or ``after``) is this cycle's last one."""
-        before = step - 1 if after is None else after
-        if self._stage != before:
-            raise StepOrderError(STEPS[step], STEPS[before], STEPS[self._stage])
-        self._stage = step
+    def _out_of_order(self, step: int, before: int) -> StepOrderError:
+        return StepOrderError(STEPS[step], STEPS[before], STEPS[self._stage])
 
     @property
     def message_length(self) -> int:
@@ -134,8 +132,13 @@ class ClassifierSystem:
     # -- the execution cycle, step by step ----------------------------------------
     def read_detectors(self, messages: int | str | Sequence[str]) -> cycle.Detectors:
         """Step 1: read messages by detectors and place them on the message list."""
-        message = self.encode(messages)
-        self._enter(_READ, _ADVANCE)
+        if type(messages) is int and 0 <= messages < self._n_messages:
+            message = messages  # the common case, checked without a call
+        else:
+            message = self.encode(messages)
+        if self._stage != _ADVANCE:
+            raise self._out_of_order(_READ, _ADVANCE)
+        self._stage = _READ
         self.covered = self.advanced = None
         self._winner_rule = None
         self.detectors = cycle.read_detectors(self.cycle, message)
@@ -143,7 +146,9 @@ class ClassifierSystem:
 
     def match(self) -> cycle.Match:
         """Step 2: compare the message list with all conditions."""
-        self._enter(_MATCH)
+        if self._stage != _READ:
+            raise self._out_of_order(_MATCH, _READ)
+        self._stage = _MATCH
         self._hit = self._analysed(self.detectors.message)
         self.matching = self._hit[0]
         return self.matching
@@ -151,7 +156,9 @@ class ClassifierSystem:
     def admit(self) -> cycle.Admission:
         """Step 3: the matching rules passing the approach enter the matching pool
         (``empty_pool`` says what happens when none does)."""
-        self._enter(_ADMIT)
+        if self._stage != _MATCH:
+            raise self._out_of_order(_ADMIT, _MATCH)
+        self._stage = _ADMIT
         self.admission = self._hit[1]
         return self.admission
 
@@ -159,7 +166,9 @@ class ClassifierSystem:
         """Step 3b: with ``covering`` on and an empty pool, a new rule for this message
         enters the pool (None: not needed). The derived data are refreshed as after
         the GA, and the match and admission are taken again over the new store."""
-        self._enter(_COVER)
+        if self._stage != _ADMIT:
+            raise self._out_of_order(_COVER, _ADMIT)
+        self._stage = _COVER
         p = self.params
         if not p.covering or len(self.admission.pool):
             return None
@@ -179,7 +188,9 @@ class ClassifierSystem:
         p = self.params
         if self._stage == _ADMIT and not (p.covering and len(self.admission.pool) == 0):
             self._stage = _COVER  # nothing to cover: step 3b may be skipped
-        self._enter(_AUCTION)
+        if self._stage != _COVER:
+            raise self._out_of_order(_AUCTION, _COVER)
+        self._stage = _AUCTION
         noise = self.noise.next() if p.bid_noise > 0 else None
         self.bidding = cycle.auction(self.compute_statistics().coefficient,
                                      self.store.strength, self.admission, noise,
@@ -188,7 +199,9 @@ class ClassifierSystem:
 
     def collect_taxes(self) -> cycle.Taxes:
         """Step 5: Tax_bid and Tax_life under ``tax_scheme`` (the paper's exempts the winner)."""
-        self._enter(_TAX)
+        if self._stage != _AUCTION:
+            raise self._out_of_order(_TAX, _AUCTION)
+        self._stage = _TAX
         rates = self._hit[2]
         self.taxation = cycle.collect_taxes(self.store.strength, rates, self.bidding.winner,
                                             self.params.tax_scheme)
@@ -196,20 +209,26 @@ class ClassifierSystem:
 
     def clear(self) -> cycle.Clearing:
         """Step 6: the clearinghouse; the winner pays the bid it made in step 4."""
-        self._enter(_CLEAR)
+        if self._stage != _TAX:
+            raise self._out_of_order(_CLEAR, _TAX)
+        self._stage = _CLEAR
         self.clearing = cycle.clear(self.store.strength, self.bidding.bids, self.bidding.winner,
                                     self.previous_winner, self.params.bucket_brigade)
         return self.clearing
 
     def effect(self) -> cycle.Effect:
         """Step 7: the winner's action goes to the effectors (None: no winner)."""
-        self._enter(_EFFECT)
-        self.effector = cycle.effect(self.store.action_code, self.bidding.winner)
+        if self._stage != _CLEAR:
+            raise self._out_of_order(_EFFECT, _CLEAR)
+        self._stage = _EFFECT
+        self.effector = cycle.effect(self._actions, self.bidding.winner)
         return self.effector
 
     def reinforce(self, correct: bool) -> cycle.Reinforcement:
         """Step 8: reward (or punish) the winner; record the move for eq. (1)."""
-        self._enter(_REINFORCE)
+        if self._stage != _EFFECT:
+            raise self._out_of_order(_REINFORCE, _EFFECT)
+        self._stage = _REINFORCE
         p = self.params
         self.reinforcement = cycle.reinforce(self.store.strength, self.bidding.winner, correct,
                                              p.reward, p.punishment)
@@ -219,15 +238,17 @@ class ClassifierSystem:
     def advance(self) -> cycle.Advance:
         """Step 9: count the cycle, run the GA when due, remember the winner for the
         next cycle's bucket brigade."""
-        self._enter(_ADVANCE)
+        if self._stage != _REINFORCE:
+            raise self._out_of_order(_ADVANCE, _REINFORCE)
+        self._stage = _ADVANCE
         winner = self.bidding.winner
         due = cycle.ga_due(self.cycle + 1, self.params.ga_period)
         if due and winner >= 0:
             self._winner_rule = self.rule_text(winner)  # the GA may replace it
-        self.advanced = cycle.advance(self.cycle, winner, self.store, self.rngs["ga"],
-                                      self.params)
-        self.cycle, self.previous_winner = self.advanced.cycle, self.advanced.previous_winner
-        if due:
+        self.advanced = advanced = cycle.advance(self.cycle, winner, self.store,
+                                                 self.rngs["ga"], self.params)
+        self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
+        if advanced.births:
             self.rules_changed()
         return self.advanced
 
@@ -249,7 +270,8 @@ class ClassifierSystem:
         self.read_detectors(messages)
         self.match()
         self.admit()
-        self.cover()
+        if self.params.covering:
+            self.cover()
         self.auction()
         self.collect_taxes()
         self.clear()

@@ -124,6 +124,9 @@ class Advance(NamedTuple):
 
 
 NO_CLEARING = Clearing(-1, -1, 0.0)
+_record = tuple.__new__
+"""``_record(Auction, (bids, ebids, winner))`` is ``Auction(bids, ebids, winner)`` without
+the keyword-argument machinery: twice as fast, and these records are built every cycle."""
 
 
 def compute_statistics(store: ClassifierStore, approach: Approach, p: Params) -> Statistics:
@@ -139,7 +142,7 @@ def compute_statistics(store: ClassifierStore, approach: Approach, p: Params) ->
 def read_detectors(cycle: int, message: int) -> Detectors:
     """Step 1: place the detector message (already encoded, see
     :func:`~dhlcs_edu.engine.rules.encode_message`) on the message list."""
-    return Detectors(cycle, message)
+    return _record(Detectors, (cycle, message))
 
 
 def match(store: ClassifierStore, message: int) -> Match:
@@ -176,7 +179,7 @@ def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
         winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
     else:
         winner = bidding.select_winners(ebids, admission.admitted, u)
-    return Auction(bids, ebids, winner)
+    return _record(Auction, (bids, ebids, winner))
 
 
 def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params) -> np.ndarray:
@@ -199,7 +202,7 @@ def collect_taxes(strength: np.ndarray, rates: np.ndarray, winner, scheme: str) 
             rows = np.flatnonzero(winner >= 0)
             rates = rates.copy()
             rates[rows, winner[rows]] = 0.0
-    return Taxes(rates, taxes.collect(strength, rates))
+    return _record(Taxes, (rates, taxes.collect(strength, rates)))
 
 
 def clear(strength: np.ndarray, bids: np.ndarray, winner, previous_winner,
@@ -211,7 +214,7 @@ def clear(strength: np.ndarray, bids: np.ndarray, winner, previous_winner,
             return NO_CLEARING
         amount = float(bids[winner])
         payee = clearinghouse.clear(strength, winner, amount, previous_winner, bucket_brigade)
-        return Clearing(winner, payee, amount)
+        return _record(Clearing, (winner, payee, amount))
     rows = np.flatnonzero(winner >= 0)
     w = winner[rows]
     amount = np.zeros(len(winner))
@@ -222,17 +225,19 @@ def clear(strength: np.ndarray, bids: np.ndarray, winner, previous_winner,
         paid = rows[previous_winner[rows] >= 0]
         strength[paid, previous_winner[paid]] += amount[paid]
         payee[paid] = previous_winner[paid]
-    return Clearing(winner, payee, amount)
+    return _record(Clearing, (winner, payee, amount))
 
 
-def effect(action_code: np.ndarray, winner) -> Effect:
-    """Step 7: the winner's action goes to the effectors (None or -1: no winner)."""
+def effect(action_code, winner) -> Effect:
+    """Step 7: the winner's action goes to the effectors (None or -1: no winner).
+
+    ``action_code`` holds each rule's action as an integer (a list or an array)."""
     if isinstance(winner, int):
-        return Effect(int(action_code[winner]) if winner >= 0 else None)
+        return _record(Effect, (int(action_code[winner]) if winner >= 0 else None,))
     rows = np.flatnonzero(winner >= 0)
     action = np.full(len(winner), -1, dtype=np.int64)
     action[rows] = action_code[rows, winner[rows]]
-    return Effect(action)
+    return _record(Effect, (action,))
 
 
 def reinforce(strength: np.ndarray, winner, correct, reward: float,
@@ -241,9 +246,9 @@ def reinforce(strength: np.ndarray, winner, correct, reward: float,
     strength) from a wrong one."""
     if isinstance(winner, int):
         if winner < 0:
-            return Reinforcement(bool(correct), 0.0, None)
+            return _record(Reinforcement, (bool(correct), 0.0, None))
         change = clearinghouse.reinforce(strength, winner, bool(correct), reward, punishment)
-        return Reinforcement(bool(correct), change, float(strength[winner]))
+        return _record(Reinforcement, (bool(correct), change, float(strength[winner])))
     rows = np.flatnonzero(winner >= 0)
     w, right = winner[rows], correct[rows]
     change = np.zeros(len(winner))
@@ -252,7 +257,7 @@ def reinforce(strength: np.ndarray, winner, correct, reward: float,
         wrong = rows[~right]
         change[wrong] = -np.minimum(punishment, strength[wrong, winner[wrong]])
     strength[rows, w] += change[rows]
-    return Reinforcement(correct, change, None)
+    return _record(Reinforcement, (correct, change, None))
 
 
 def ga_due(cycle: int, ga_period: int) -> bool:
@@ -278,5 +283,7 @@ def advance(cycle: int, winner: int, store: ClassifierStore, rng: np.random.Gene
     """Step 9: count the cycle; when ``cycle + 1`` is a multiple of ``ga_period``, run
     the GA; this cycle's winner becomes the next cycle's previous winner."""
     cycle += 1
-    births = run_ga(store, rng, p) if ga_due(cycle, p.ga_period) else ()
-    return Advance(cycle, forget_replaced(winner, births), births)
+    if not ga_due(cycle, p.ga_period):
+        return _record(Advance, (cycle, winner, ()))
+    births = run_ga(store, rng, p)
+    return _record(Advance, (cycle, forget_replaced(winner, births), births))
