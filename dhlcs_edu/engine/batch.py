@@ -107,11 +107,11 @@ class _Rules:
         cs = self.systems[k]
         stats = cs.compute_statistics()
         p = cs.params
-        for m in range(self.matched.shape[1]):
-            matched = cycle.match(cs.store, m).matched
-            admitted = cycle.admit(matched, stats, p.empty_pool).admitted
-            self.matched[k, m], self.admitted[k, m] = matched, admitted
-            self.rates[k, m] = cycle.tax_rates(matched, admitted, p)
+        every_message = np.arange(self.matched.shape[1])
+        matched = cycle.match(cs.store, every_message).matched  # one row per message
+        admitted = cycle.admit(matched, stats, p.empty_pool).admitted
+        self.matched[k], self.admitted[k] = matched, admitted
+        self.rates[k] = cycle.tax_rates(matched, admitted, p)
         self.threshold[k] = stats.threshold
         self.eligible[k], self.coefficient[k] = stats.eligible, stats.coefficient
         self.action_code[k] = cs.store.action_code

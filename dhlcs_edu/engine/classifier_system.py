@@ -189,7 +189,7 @@ class ClassifierSystem:
         if self._stage == _ADMIT and not (p.covering and len(self.admission.pool) == 0):
             self._stage = _COVER  # nothing to cover: step 3b may be skipped
         if self._stage != _COVER:
-            raise self._out_of_order(_AUCTION, _COVER)
+            raise self._out_of_order(_AUCTION, _COVER if p.covering else _ADMIT)
         self._stage = _AUCTION
         noise = self.noise.next() if p.bid_noise > 0 else None
         self.bidding = cycle.auction(self.compute_statistics().coefficient,

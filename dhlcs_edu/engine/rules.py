@@ -142,8 +142,11 @@ def encode_bits(bits: np.ndarray) -> np.ndarray:
 def match(care: np.ndarray, value: np.ndarray, message: int) -> np.ndarray:
     """Step 3 of the execution cycle: which classifiers match ``message``.
 
-    Vectorised over the store: one xor, one and, one compare.
+    Vectorised over the store: one xor, one and, one compare. ``message`` may be an
+    array of M messages; the result then has one row per message, shape (M, N).
     """
+    if isinstance(message, np.ndarray):
+        return ((value ^ message.astype(np.uint64)[:, None]) & care) == 0
     return ((value ^ np.uint64(message)) & care) == 0
 
 
