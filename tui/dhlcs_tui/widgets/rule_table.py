@@ -54,19 +54,16 @@ def ga_replaced_winner(session: Session, name: str) -> int:
 
 
 class RuleRows:
-    """The rows of one LCS after one step, built on demand (rank 0 is the strongest)."""
+    """The rows of one LCS after one step, from its store view (rank 0 is the strongest).
+
+    The view (:meth:`ClassifierSystem.view`) is a list of plain records; the
+    row texts are formatted only when they come into view.
+    """
 
     def __init__(self, session: Session, name: str) -> None:
-        cs = session.controller.systems[name]
-        self.cs, self.store = cs, cs.store
-        n = cs.store.n
-        trace = session.record.traces[name] if session.record is not None else None
-        self.born = {birth.replaced for birth in trace.ga} if trace is not None else set()
-        self.fired = trace.winner if trace is not None and trace.winner not in self.born else -1
-        none = np.zeros(n, dtype=bool)
-        self.matched = cs.matched if cs.matched is not None else none
-        self.admitted = cs.admitted if cs.admitted is not None else none
-        self.order = np.argsort(-cs.store.strength, kind="stable")
+        self.view = session.controller.systems[name].view()
+        strength = np.array([row.strength for row in self.view])
+        self.order = np.argsort(-strength, kind="stable")
         self._cache: dict[int, tuple[str, str]] = {}
 
     def __len__(self) -> int:
@@ -75,16 +72,11 @@ class RuleRows:
     def __getitem__(self, rank: int) -> tuple[str, str]:
         """(row text, style key) of the ``rank``-th strongest rule (0-based)."""
         if rank not in self._cache:
-            i = int(self.order[rank])
-            born = i in self.born  # a newborn neither matched nor bid this cycle
-            matched, admitted = not born and bool(self.matched[i]), not born and bool(
-                self.admitted[i])
-            kind = ("fired" if i == self.fired else "born" if born else
-                    "admitted" if admitted else "matched" if matched else "other")
-            store = self.store
-            text = row_text(rank + 1, i, self.cs.rule_text(i), float(store.strength[i]),
-                            float(store.specificity[i]), bool(store.has_hash[i]),
-                            matched, admitted, MARKS.get(kind, " "))
+            row = self.view[int(self.order[rank])]
+            kind = ("fired" if row.fired else "born" if row.born else
+                    "admitted" if row.admitted else "matched" if row.matched else "other")
+            text = row_text(rank + 1, row.index, row.rule, row.strength, row.specificity,
+                            row.has_hash, row.matched, row.admitted, MARKS.get(kind, " "))
             self._cache[rank] = (text, kind)
         return self._cache[rank]
 
@@ -102,8 +94,9 @@ def summary(session: Session, name: str) -> Text:
     52 columns the box gets at 80 x 24.
     """
     cs = session.controller.systems[name]
-    matched = 0 if cs.matched is None else int(cs.matched.sum())
-    admitted = 0 if cs.admitted is None else int(cs.admitted.sum())
+    trace = session.record.traces[name] if session.record is not None else None
+    matched = 0 if trace is None else len(trace.matched)
+    admitted = 0 if trace is None else len(trace.admitted)
     replaced = ga_replaced_winner(session, name)
     text = Text(f"{cs.store.n} rules", style="bold")
     if replaced < 0:
