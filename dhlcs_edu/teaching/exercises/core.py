@@ -184,7 +184,8 @@ class Exercise:
             return Result(self.id, INCORRECT, str(wrong))
         except Exception as err:  # a bug in the checker, not the student's fault
             return Result(self.id, INCORRECT, f"the checker could not judge this answer "
-                          f"({one_line(err)}); check its type and shape")
+                          f"({one_line(err)}): check its type and shape; if they are right, "
+                          "this is a bug in dhlcs-edu, please report it")
         return Result(self.id, CORRECT, praise or "well done")
 
     def check_source(self, source: str, namespace: dict | None = None) -> Result:
@@ -339,7 +340,6 @@ class RuleExercise(Exercise):
             raise Wrong(f"too many rules: {len(texts)}; use at most {self.max_rules}")
         if len(texts) < self.min_rules:
             raise Wrong(f"too few rules: {len(texts)}; this needs at least {self.min_rules}")
-        action_length = 1
         if self.condition_only:
             texts = [t if ":" in t else t + ":0" for t in texts]
         try:
@@ -349,8 +349,7 @@ class RuleExercise(Exercise):
         lengths = tuple(len(c) for c in rules[0].conditions)
         if lengths != tuple(self.condition_lengths):
             raise Wrong(self._length_message(lengths))
-        action_length = len(rules[0].action)
-        return self._judge_behaviour([str(r) for r in rules], action_length)
+        return self._judge_behaviour([str(r) for r in rules])
 
     def _length_message(self, lengths: tuple[int, ...]) -> str:
         want = self.condition_lengths
@@ -371,19 +370,17 @@ class RuleExercise(Exercise):
             start += n
         return ";".join(out)
 
-    def _judge_behaviour(self, texts: list[str], action_length: int) -> str:
-        from dhlcs_edu.engine.classifier_system import ClassifierSystem
+    def _judge_behaviour(self, texts: list[str]) -> str:
         from dhlcs_edu.engine.params import Params
+        from dhlcs_edu.teaching.widgets.matching import system_answer
 
         params = Params(**{"ga_period": 0, **self.params})
-        cs = ClassifierSystem(params, rules=texts, seed=0)
         too_much, too_little, wrong_action = [], [], []
         for bits in self.messages():
             want = self.target(bits)
-            action = cs.decide(bits)
-            got = None if action is None else format(action, f"0{action_length}b")
+            got = system_answer(texts, bits, params)
             if self.condition_only:
-                got = None if action is None else "match"
+                got = None if got is None else "match"
                 want = None if want is None else "match"
             if got is None and want is not None:
                 too_little.append(bits)

@@ -97,20 +97,22 @@ def matching_explorer(condition: str = "1#0", message: str = "100") -> widgets.V
     return box
 
 
+def system_answer(rules: list[str], messages, params: Params) -> str | None:
+    """The action (a bit string) a fresh classifier system with ``rules`` takes on
+    ``messages`` (the auction's winner's; None when nothing matches): steps 1-7 of
+    the engine's cycle, on a system that has not been changed by earlier cycles."""
+    cs = ClassifierSystem(params, rules=rules, seed=0)
+    action = cs.decide(messages)
+    return None if action is None else format(action, f"0{cs.store.action_length}b")
+
+
 def coverage(rules: list[str], bid_weights: bool = True) -> list[list[str]]:
     """For a two-condition rule set over 2-bit messages: the answer of the system
     (the auction's winner's action, or "-" when nothing matches) for each pair of
     messages, as a 4 x 4 grid (rows: message 1, columns: message 2)."""
     params = Params(ga_period=0, **(SPECIFICITY_BIDS if bid_weights else {}))
-    cs = ClassifierSystem(params, rules=rules, seed=0)
-    grid = []
-    for a in ("00", "01", "10", "11"):
-        row = []
-        for b in ("00", "01", "10", "11"):
-            action = cs.decide([a, b])
-            row.append("-" if action is None else format(action, f"0{cs.store.action_length}b"))
-        grid.append(row)
-    return grid
+    pairs = ("00", "01", "10", "11")
+    return [[system_answer(rules, [a, b], params) or "-" for b in pairs] for a in pairs]
 
 
 def render_rule_set(rules_text: str, message1: str, message2: str,
