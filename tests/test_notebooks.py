@@ -17,7 +17,7 @@ IDS = [p.name for p in NOTEBOOKS]
 
 
 def test_there_are_notebooks():
-    assert len(NOTEBOOKS) >= 5
+    assert len(NOTEBOOKS) >= 5  # 00-04 now; later authors add 05-10
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)

@@ -135,3 +135,46 @@ def test_strength_history_is_the_engine_cycle():
     assert np.isclose(steady_state("goldberg", 0.01, 0.001), 22.5 / 0.461)
     with pytest.raises(ValueError, match="cycles = 0"):
         strength_history(cycles=0)
+
+
+def test_cycle_stepper_shows_each_step_record_and_play_drives_it():
+    from dhlcs_edu.teaching.widgets.cycle import STEPS, cycle_records, cycle_stepper
+
+    box = cycle_stepper()
+    assert "read_detectors()" in box.html.value and "Detectors" in box.html.value
+    box.play.value = STEPS.index("clear")                  # Python sets Play: link follows
+    assert box.controls["phase"].value == STEPS.index("clear")
+    assert "Clearing" in box.html.value and "-22.5" in box.html.value
+    box.controls["bucket_brigade"].value = True            # the bid now goes to rule 1
+    assert "+22.5" in box.html.value
+    box.controls["scheme"].value = "goldberg"
+    box.controls["phase"].value = STEPS.index("collect_taxes")
+    assert "0.11" in box.html.value                        # Tax_bid + Tax_life on matches
+    phases = cycle_records()
+    assert [p.step for p in phases] == list(STEPS)
+    assert phases[-1].strength.tolist() == [50.0, 36.0, 49.5]   # course note 1.3
+    assert cycle_records(correct_action=0)[-1].strength[0] == 27.5
+
+
+def test_bucket_brigade_explorer_and_chain():
+    from dhlcs_edu.teaching.widgets.bucket_brigade import (
+        bucket_brigade_explorer,
+        chain_history,
+        self_payment_run,
+    )
+
+    assert chain_history(1)[1].tolist() == [10.0, 10.0, 28.0]
+    assert np.allclose(chain_history(300)[-1], 50.0)
+    box = bucket_brigade_explorer(episodes=20)
+    on = box.html.value
+    box.play.value = 1
+    assert box.controls["episode"].value == 1 and "after episode 1 of 20" in box.html.value
+    assert "28.000" in box.html.value
+    box.controls["bucket_brigade"].value = False
+    assert box.html.value != on and "5.500" in box.html.value   # A pays out, gets nothing
+    box.controls["episodes"].value = 40
+    assert box.play.max == 40 and box.controls["episode"].max == 40
+    run = self_payment_run(100, "paper")
+    wrong = run["#:1 (always wrong)"]
+    assert wrong[1] == 27.5 and np.all(wrong[1:] == 27.5)
+    assert self_payment_run(100, "goldberg")["#:1 (always wrong)"][-1] < 27.5

@@ -1,0 +1,151 @@
+"""Widgets and helpers for notebook 04: one execution cycle, step by step.
+
+:func:`cycle_records` calls the engine's steps one by one
+(:class:`~dhlcs_edu.engine.classifier_system.ClassifierSystem`'s
+``read_detectors`` ... ``advance``, each returning a frozen record of
+:mod:`dhlcs_edu.engine.cycle`) and keeps each record with the strengths right
+after it, so a widget can show the cycle phase by phase as a pure lookup.
+"""
+
+from __future__ import annotations
+
+import html
+from typing import NamedTuple
+
+import ipywidgets as widgets
+import numpy as np
+
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.teaching.widgets import demo, error_html, table_html
+
+STEPS = ("read_detectors", "match", "admit", "auction", "collect_taxes", "clear", "effect",
+         "reinforce", "advance")
+"""The engine's steps in the paper's order (covering, step 3b, is off here)."""
+EXPLAIN = {
+    "read_detectors": "the detector message goes on the message list",
+    "match": "every condition is compared with the message",
+    "admit": "the approach decides which matching rules enter the matching pool",
+    "auction": "every pool member bids C_bid·(b1 + b2·σ)·S; the highest bid wins",
+    "collect_taxes": "Tax_bid and Tax_life are taken from the strengths",
+    "clear": "clearinghouse: the winner pays its bid (to the previous winner under the "
+             "bucket brigade, else out of the system)",
+    "effect": "the winner's action goes to the effectors",
+    "reinforce": "the environment rewards a correct move (or punishes a wrong one)",
+    "advance": "the cycle is counted; the winner becomes the next cycle's previous winner; "
+               "the GA runs when due",
+}
+WORKED_RULES = ("1#:1", "##:0", "0#:1")
+WORKED_STRENGTHS = (50.0, 40.0, 50.0)
+"""The worked cycle of course_notes/01_classifier_system.md, section 1.3."""
+
+
+class Phase(NamedTuple):
+    """One step of the cycle: its name, the engine's record, the strengths after it."""
+
+    step: str
+    record: tuple
+    strength: np.ndarray
+
+
+def cycle_records(rules=WORKED_RULES, strengths=WORKED_STRENGTHS, message: str = "10",
+                  correct_action: int | None = 1, params: Params | None = None,
+                  previous_winner: int | None = None) -> list[Phase]:
+    """Run one cycle of a fresh system step by step; a move is correct when the action
+    equals ``correct_action``. ``previous_winner`` (a rule index) runs one cycle first in
+    which that rule wins, so that the bucket brigade has someone to pay."""
+    params = params or Params(ga_period=0, tax_bid=0.1, tax_life=0.01)
+    cs = ClassifierSystem(params, rules=list(rules), seed=0)
+    if len(strengths) != cs.store.n:
+        raise ValueError(f"strengths: {len(strengths)} values for {cs.store.n} rules")
+    if previous_winner is not None:
+        cs.store.strength[:] = 0.0
+        cs.store.strength[previous_winner] = 1.0
+        cs.step(cs.store.rule(previous_winner).condition.replace("#", "0"))
+    cs.store.strength[:] = strengths
+    phases = []
+    for step in STEPS:
+        if step == "read_detectors":
+            record = cs.read_detectors(message)
+        elif step == "reinforce":
+            action = cs.effector.action
+            record = cs.reinforce(action is not None and action == correct_action)
+        else:
+            record = getattr(cs, step)()
+        phases.append(Phase(step, record, cs.store.strength.copy()))
+    return phases
+
+
+def _short(value) -> str:
+    if isinstance(value, np.ndarray):
+        if value.dtype == bool:
+            return "[" + " ".join("T" if v else "." for v in value) + "]"
+        return "[" + " ".join(f"{v:g}" for v in np.round(value, 4)) + "]"
+    if isinstance(value, float):
+        return f"{value:g}"
+    return repr(value)
+
+
+def record_html(record: tuple) -> str:
+    """A step record as a small field/value table."""
+    rows = [[name, _short(getattr(record, name))] for name in record._fields]
+    return f"<p><code>{type(record).__name__}</code></p>" + table_html(["field", "value"], rows)
+
+
+def render_phase(phases: list[Phase], phase: int, rules) -> str:
+    """The view of :func:`cycle_stepper` at ``phase`` (0-based)."""
+    current = phases[phase]
+    before = phases[phase - 1].strength if phase else None
+    rows = []
+    for i, rule in enumerate(rules):
+        change = "" if before is None else f"{current.strength[i] - before[i]:+g}"
+        rows.append([i, rule, f"{current.strength[i]:g}", change if change != "+0" else ""])
+    return (f"<h4>step {phase + 1} of {len(phases)}: {current.step}()</h4>"
+            f"<p>{html.escape(EXPLAIN[current.step])}</p>" + record_html(current.record)
+            + "<p>strengths after this step:</p>"
+            + table_html(["rule", "text", "strength", "change"], rows))
+
+
+def cycle_stepper(rules=WORKED_RULES, strengths=WORKED_STRENGTHS, message: str = "10",
+                  correct_action: int | None = 1) -> widgets.VBox:
+    """Step through one cycle of the engine phase by phase: a ``phase`` slider and a
+    Play button (linked with ``widgets.link``, so Python can set it too), a message
+    dropdown, the tax scheme, the bucket brigade (with a previous winner) on or off.
+
+    Controls: ``phase``, ``message``, ``scheme``, ``bucket_brigade``; ``box.play``
+    (the Play widget) drives ``phase``.
+    """
+    n = len(rules[0].split(":")[0])
+    messages = [format(m, f"0{n}b") for m in range(2 ** n)]
+    phase = widgets.IntSlider(value=0, min=0, max=len(STEPS) - 1, description="step",
+                              readout=False)
+    play = widgets.Play(value=0, min=0, max=len(STEPS) - 1, interval=1200,
+                        description="play")
+    widgets.link((play, "value"), (phase, "value"))
+    controls = {
+        "phase": phase,
+        "message": widgets.Dropdown(options=messages, value=message, description="message"),
+        "scheme": widgets.ToggleButtons(options=["paper", "goldberg"], value="paper",
+                                        description="taxes"),
+        "bucket_brigade": widgets.Checkbox(value=False, description="bucket brigade, with "
+                                           "rule 1 as the previous winner"),
+    }
+    cache: dict = {}
+
+    def render(phase, message, scheme, bucket_brigade):
+        key = (message, scheme, bucket_brigade)
+        if key not in cache:
+            params = Params(ga_period=0, tax_bid=0.1, tax_life=0.01, tax_scheme=scheme,
+                            bucket_brigade=bucket_brigade)
+            cache[key] = cycle_records(rules, strengths, message, correct_action, params,
+                                       previous_winner=1 if bucket_brigade else None)
+        phases = cache[key]
+        if not 0 <= phase < len(phases):
+            return error_html(f"phase = {phase}: must lie in 0..{len(phases) - 1}")
+        return render_phase(phases, phase, rules)
+
+    box = demo(controls, render)
+    box.children = (widgets.HBox([play, phase]),) + tuple(
+        c for c in box.children[0].children if c is not phase) + box.children[1:]
+    box.play = play
+    return box
