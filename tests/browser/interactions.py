@@ -7,6 +7,7 @@ returns the element to centre in the notebook's screenshot.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 
 from playwright.sync_api import Locator, Page, expect
@@ -65,3 +66,80 @@ def matching(page: Page, panel: Locator) -> Locator:
     rules.get_by_role("checkbox", name="specificity-weighted bids").uncheck()
     expect(default_row).to_contain_text("22.50", timeout=lab.CHANGE_TIMEOUT_MS)
     return rules
+
+
+@interaction("02_auction")
+def auction(page: Page, panel: Locator) -> Locator:
+    # Two rules with equal strength and plain bids (b1 = 1, b2 = 0): a tie.
+    view = lab.output_of(panel, "auction_explorer(")
+    row = {rule: view.locator("tr", has_text=rule).first for rule in ("00;00:00", "##;##:11")}
+    expect(row["00;00:00"]).to_contain_text("22.500")
+    expect(row["##;##:11"]).to_contain_text("22.500")
+    plot = lab.plot_source(view)
+
+    # One key press on b2 (0 → 0.05) makes the bid specificity-weighted: the specific
+    # rule now bids 0.45·(1 + 0.05)·50 = 23.625 and always wins; the bar chart is redrawn.
+    b2 = lab.slider(view, "b2")
+    lab.press_slider(b2, "ArrowRight")
+    expect(lab.slider_readout(b2)).to_have_text("0.050")
+    expect(view).to_contain_text("0.45·(1 + 0.05·σ)·S", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(row["00;00:00"]).to_contain_text("23.625")
+    expect(row["00;00:00"]).to_contain_text("1.000")
+    expect(lab.highlighted_row(view)).to_contain_text("00;00:00")
+    lab.expect_redrawn(view, plot)
+
+    # Bid noise (dragged to the middle of 0..10) gives the general rule a chance again.
+    noise = lab.slider(view, "bid noise σ_noise")
+    lab.drag_slider(noise, 0.5)
+    expect(lab.slider_readout(noise)).to_have_text(re.compile(r"^(4|5|6)\.\d+$"))
+    expect(view).to_contain_text("noise on the effective bid: N(0, ", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(row["##;##:11"]).not_to_contain_text("0.000", timeout=lab.CHANGE_TIMEOUT_MS)
+    return view
+
+
+@interaction("03_taxes")
+def taxes(page: Page, panel: Locator) -> Locator:
+    # The paper's scheme spares the winner: its steady state is R / C_bid = 50.
+    view = lab.output_of(panel, "tax_explorer(")
+    expect(view).to_contain_text("steady state of the winner S* = 50.000")
+    plot = lab.plot_source(view)
+
+    # Goldberg's scheme taxes the winner too: R / (C_bid + Tax_bid + Tax_life).
+    view.get_by_role("button", name="goldberg", exact=True).click()
+    expect(view).to_contain_text("steady state of the winner S* = 48.807",
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    lab.expect_redrawn(view, plot)
+
+    # Two key presses raise Tax_bid from 0.010 to 0.020 and lower the steady state.
+    plot = lab.plot_source(view)
+    tax_bid = lab.slider(view, "Tax_bid")
+    lab.press_slider(tax_bid, "ArrowRight", times=2)
+    expect(lab.slider_readout(tax_bid)).to_have_text("0.020")
+    expect(view).to_contain_text("steady state of the winner S* = 47.771",
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    lab.expect_redrawn(view, plot)
+    return view
+
+
+@interaction("04_clearinghouse_bucket_brigade")
+def bucket_brigade(page: Page, panel: Locator) -> Locator:
+    # The cycle stepper: Play walks through the nine steps of one cycle.
+    stepper = lab.output_of(panel, "cycle_stepper()")
+    expect(stepper).to_contain_text("step 1 of 9: read_detectors()")
+    play = lab.play_button(stepper)
+    play.click()
+    expect(stepper).to_contain_text("step 2 of 9: match()", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(stepper).to_contain_text("step 3 of 9", timeout=lab.CHANGE_TIMEOUT_MS)
+    play.click()  # pause
+
+    # The chain A → B → C: drag the episode slider back to 0, then step with the keys.
+    chain = lab.output_of(panel, "bucket_brigade_explorer(")
+    expect(chain).to_contain_text("after episode 60 of 60")
+    plot = lab.plot_source(chain)
+    episode = lab.slider(chain, "episode")
+    lab.drag_slider(episode, 0.0)
+    expect(chain).to_contain_text("after episode 0 of 60", timeout=lab.CHANGE_TIMEOUT_MS)
+    lab.expect_redrawn(chain, plot)
+    lab.press_slider(episode, "ArrowRight", times=3)
+    expect(chain).to_contain_text("after episode 3 of 60", timeout=lab.CHANGE_TIMEOUT_MS)
+    return chain

@@ -157,6 +157,17 @@ def run_all_cells(notebook: Notebook) -> None:
     expect(notebook.panel.get_by_text("Loading widget...")).to_have_count(0)
 
 
+def wait_until_idle(notebook: Notebook) -> None:
+    """Wait until the kernel has handled every widget event (its replies, such as a
+    redrawn plot, are then on their way) and the browser has painted them."""
+    notebook.page.wait_for_function(
+        KERNEL_READY_JS, arg=[notebook.runnable], timeout=RUN_TIMEOUT_MS, polling=100
+    )
+    notebook.page.evaluate(
+        "() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)))"
+    )
+
+
 def output_problems(notebook: Notebook) -> list[str]:
     """What a student would see as broken: tracebacks and stderr, cells that did not run,
     widgets that did not render (an error message or the widget's text repr instead)."""
@@ -217,6 +228,18 @@ def highlighted_row(scope: Locator) -> Locator:
     return scope.locator("tr[style*='background']")
 
 
+def plot_source(scope: Locator) -> str:
+    """The src of the (first visible) plot image of a widget view; it changes on a redraw."""
+    image = scope.locator("img.widget-image:visible").first
+    expect(image).to_have_attribute("src", re.compile(r"^blob:"))
+    return image.get_attribute("src") or ""
+
+
+def expect_redrawn(scope: Locator, old_source: str) -> None:
+    image = scope.locator("img.widget-image:visible").first
+    expect(image).not_to_have_attribute("src", old_source, timeout=CHANGE_TIMEOUT_MS)
+
+
 def type_into(field: Locator, text: str) -> None:
     """Click a text box, select what is there and type `text` key by key."""
     field.click()
@@ -246,6 +269,7 @@ def press_slider(control: Locator, key: str, times: int = 1) -> None:
 def drag_slider(control: Locator, fraction: float) -> None:
     """Drag a slider's handle with the mouse to `fraction` (0..1) of the track."""
     page = control.page
+    control.scroll_into_view_if_needed()
     handle = control.locator(".noUi-handle").bounding_box()
     track = control.locator(".noUi-base").bounding_box()
     assert handle and track, "slider is not on screen"
@@ -260,11 +284,9 @@ def button(panel: Locator, label: str) -> Locator:
     return panel.locator("button.jupyter-button", has_text=re.compile(f"^\\s*{re.escape(label)}\\s*$"))
 
 
-def play_button(panel: Locator, nth: int = 0) -> Locator:
-    """The ▶ button of a Play control."""
-    return panel.locator(".widget-play button").filter(
-        has=panel.page.locator(".fa-play")
-    ).nth(nth)
+def play_button(scope: Locator) -> Locator:
+    """The ▶ button of the Play control in `scope` (it shows ⏸ while playing)."""
+    return scope.locator(".widget-play button").first
 
 
 def screenshot(page: Page, path: Path, focus: Locator | None = None) -> Path:

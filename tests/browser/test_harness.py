@@ -46,7 +46,7 @@ def test_fixture_widgets_render_and_respond(page, lab_server, console, screensho
 
     # Play: the linked slider and the output advance on their own.
     step = lab.slider(panel, "step")
-    lab.play_button(panel).click()
+    lab.play_button(panel.locator(".jp-CodeCell").nth(2)).click()
     expect(lab.slider_readout(step)).not_to_have_text("0", timeout=lab.CHANGE_TIMEOUT_MS)
     expect(panel.get_by_text(re.compile(r"step: ([3-9]|1\d|20)\b"))).to_be_visible(
         timeout=lab.CHANGE_TIMEOUT_MS

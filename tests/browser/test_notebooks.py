@@ -32,6 +32,7 @@ def test_notebook_in_browser(name, page, lab_server, console, screenshot_dir):
     interact = interactions.INTERACTIONS.get(name)
     if interact is not None:
         focus = interact(page, notebook.panel)
+        lab.wait_until_idle(notebook)
         assert lab.output_problems(notebook) == [], f"{name} after operating its widgets"
         assert console.problems() == [], f"{name} after operating its widgets"
     lab.screenshot(page, screenshot_dir / f"{name}.png", focus=focus)
