@@ -3,7 +3,8 @@
 The server is a real `jupyter lab` on 127.0.0.1 (a free port, no token) serving a temporary
 copy of `notebooks/` and of `tests/browser/fixtures/`, so autosave never writes into the repo.
 Chromium is Debian's `chromium-headless-shell` (or `chromium`), driven by Playwright through
-`executable_path`; Playwright's own browser download is never used.
+`executable_path`; Playwright's own browser download is never used. The server, the browser and
+Playwright itself live for the duration of tests/browser only (package scope).
 
 Without a browser the tests are skipped locally and fail when `CI=true`.
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -23,6 +25,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from playwright.sync_api import Browser, Page, sync_playwright
 
 from .lab import ConsoleLog, shut_down_kernels
 
@@ -42,6 +45,7 @@ INSTALL_HINT = (
     "sudo apt-get install -y --no-install-recommends chromium-headless-shell "
     "(or set DHLCS_CHROMIUM=/path/to/chromium)"
 )
+VIEWPORT = {"width": 1280, "height": 900}
 CHROMIUM_ARGS = [
     "--disable-gpu",
     "--disable-quic",
@@ -77,20 +81,43 @@ def require_chromium() -> str:
     return path
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def chromium_path() -> str:
     return require_chromium()
 
 
-# pytest-playwright's fixtures take their launch options from these two.
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args, chromium_path):
-    return {**browser_type_launch_args, "executable_path": chromium_path, "args": CHROMIUM_ARGS}
+# Playwright lives only while tests/browser runs (package scope), not for the whole session:
+# its sync API keeps an asyncio loop marked as running, and later tests that start their own
+# loop (Textual's run_test, pytest-asyncio) would fail with "cannot be called from a running
+# event loop". That is why these fixtures are ours and not pytest-playwright's (session-wide).
+@pytest.fixture(scope="package")
+def browser(chromium_path) -> Iterator[Browser]:
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium_path, args=CHROMIUM_ARGS)
+        yield browser
+        browser.close()
 
 
-@pytest.fixture(scope="session")
-def browser_context_args(browser_context_args):
-    return {**browser_context_args, "viewport": {"width": 1280, "height": 900}}
+@pytest.hookimpl(wrapper=True, tryfirst=True)
+def pytest_runtest_makereport(item, call):
+    report = yield
+    setattr(item, f"report_{report.when}", report)
+    return report
+
+
+@pytest.fixture
+def page(browser, request) -> Iterator[Page]:
+    """A fresh browser context and page per test; on failure a screenshot of it in
+    out/browser/FAILED-<test>.png."""
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    yield page
+    report = getattr(request.node, "report_call", None)
+    if report is not None and report.failed:
+        SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+        name = re.sub(r"[^\w.-]+", "_", request.node.name)
+        page.screenshot(path=str(SCREENSHOTS / f"FAILED-{name}.png"))
+    context.close()
 
 
 def free_port() -> int:
@@ -128,7 +155,7 @@ def wait_for_server(url: str, proc: subprocess.Popen, log: Path, timeout: float 
     raise RuntimeError(f"jupyter lab did not answer at {url} within {timeout:.0f} s:\n{log.read_text()}")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def lab_server(chromium_path) -> Iterator[str]:
     """A JupyterLab server on a temporary copy of the notebooks; yields its base URL."""
     with tempfile.TemporaryDirectory(prefix="dhlcs-browser-") as tmp:
@@ -183,7 +210,7 @@ def console(page, lab_server) -> ConsoleLog:
     shut_down_kernels(page, lab_server)
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def screenshot_dir() -> Path:
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     return SCREENSHOTS
