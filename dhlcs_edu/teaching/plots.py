@@ -9,15 +9,21 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 PALETTE = ("#0969da", "#cf222e", "#1a7f37", "#8250df", "#bf8700", "#57606a")
 
 
 def new_figure(width: float = 6.0, height: float = 3.2) -> tuple[Figure, object]:
-    """A figure with one axes, sized for a notebook."""
+    """A figure with one axes, sized for a notebook (matplotlib is imported on first
+    use, so a notebook without plots does not pay for it)."""
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
     return fig, fig.add_subplot()
 
