@@ -89,7 +89,8 @@ def bucket_brigade_explorer(episodes: int = 30) -> widgets.VBox:
                                       description="reward R", **style),
         "c_bid": widgets.FloatSlider(value=0.45, min=0.05, max=0.95, step=0.05,
                                      description="C_bid", **style),
-        "bucket_brigade": widgets.Checkbox(value=True, description="bucket brigade"),
+        "bucket_brigade": widgets.Checkbox(value=True, description="bucket brigade",
+                                           indent=False),
     }
     box = demo(controls, render_chain)
     box.children = (widgets.HBox([play, episode]), widgets.VBox(

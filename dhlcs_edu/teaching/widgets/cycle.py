@@ -76,7 +76,9 @@ def cycle_records(rules=WORKED_RULES, strengths=WORKED_STRENGTHS, message: str =
     return phases
 
 
-def _short(value) -> str:
+def _short(value, name: str = "", bits: int = 0) -> str:
+    if name == "message" and bits and isinstance(value, int):
+        return f"{value:0{bits}b} (the integer {value})"
     if isinstance(value, np.ndarray):
         if value.dtype == bool:
             return "[" + " ".join("T" if v else "." for v in value) + "]"
@@ -86,9 +88,11 @@ def _short(value) -> str:
     return repr(value)
 
 
-def record_html(record: tuple) -> str:
-    """A step record as a small field/value table."""
-    rows = [[name, _short(getattr(record, name))] for name in record._fields]
+def record_html(record: tuple, message_bits: int = 0) -> str:
+    """A step record as a small field/value table (``message`` fields as bit strings
+    of ``message_bits`` bits)."""
+    rows = [[name, _short(getattr(record, name), name, message_bits)]
+            for name in record._fields]
     return f"<p><code>{type(record).__name__}</code></p>" + table_html(["field", "value"], rows)
 
 
@@ -101,7 +105,8 @@ def render_phase(phases: list[Phase], phase: int, rules) -> str:
         change = "" if before is None else f"{current.strength[i] - before[i]:+g}"
         rows.append([i, rule, f"{current.strength[i]:g}", change if change != "+0" else ""])
     return (f"<h4>step {phase + 1} of {len(phases)}: {current.step}()</h4>"
-            f"<p>{html.escape(EXPLAIN[current.step])}</p>" + record_html(current.record)
+            f"<p>{html.escape(EXPLAIN[current.step])}</p>"
+            + record_html(current.record, len(rules[0].split(":")[0].replace(";", "")))
             + "<p>strengths after this step:</p>"
             + table_html(["rule", "text", "strength", "change"], rows))
 
@@ -128,7 +133,8 @@ def cycle_stepper(rules=WORKED_RULES, strengths=WORKED_STRENGTHS, message: str =
         "scheme": widgets.ToggleButtons(options=["paper", "goldberg"], value="paper",
                                         description="taxes"),
         "bucket_brigade": widgets.Checkbox(value=False, description="bucket brigade, with "
-                                           "rule 1 as the previous winner"),
+                                           "rule 1 as the previous winner", indent=False,
+                                           layout=widgets.Layout(width="auto")),
     }
     cache: dict = {}
 

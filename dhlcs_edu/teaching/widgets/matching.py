@@ -159,6 +159,7 @@ def rule_set_explorer(rules: list[str] | None = None, message1: str = "00",
                                        description="rules", rows=5),
         "message1": widgets.Dropdown(options=pairs, value=message1, description="message 1"),
         "message2": widgets.Dropdown(options=pairs, value=message2, description="message 2"),
-        "specificity_bids": widgets.Checkbox(value=True, description="specificity-weighted bids"),
+        "specificity_bids": widgets.Checkbox(value=True, description="specificity-weighted bids",
+                                             indent=False, layout=widgets.Layout(width="auto")),
     }
     return demo(controls, render_rule_set)
