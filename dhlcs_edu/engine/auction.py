@@ -43,9 +43,13 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
         pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
-    pool_bids = ebid[pool]
-    tied = pool[pool_bids == pool_bids.max()]
-    return int(tied[0] if len(tied) == 1 else tied[int(u * len(tied))])
+    pool_bids = ebid[pool].tolist()  # a pool is small: plain lists beat numpy here
+    best = max(pool_bids)
+    k = pool_bids.count(best)
+    if k == 1:
+        return int(pool[pool_bids.index(best)])
+    tied = [i for i, b in zip(pool.tolist(), pool_bids, strict=True) if b == best]
+    return tied[int(u * k)]
 
 
 def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
