@@ -103,10 +103,27 @@ def test_save_load_carries_covering(tmp_path):
     assert loaded.store.texts() == reference.store.texts()
 
 
-def test_covering_parameters_are_validated_and_batch_refuses_covering():
+def test_covering_parameters_are_validated():
     with pytest.raises(ParameterError, match="covering"):
         Params(covering="yes")
     with pytest.raises(ParameterError, match="p_cover_hash"):
         Params(p_cover_hash=1.5)
-    with pytest.raises(ParameterError, match="covering = True: batched mode"):
-        run_batch(COVER, [0, 1], 10)
+
+
+@pytest.mark.parametrize("approach", ["A", "C", "baseline"])
+def test_batched_run_k_with_covering_equals_single_run_k(approach):
+    p = Params(n_rules=12, ga_period=60, covering=True, approach=approach, p_hash=0.1,
+               bid_noise=0.2, punishment=0.5)
+    seeds = [2, 9, 13]
+    batch = run_batch(p, seeds, 400)
+    covers = 0
+    for k, seed in enumerate(seeds):
+        cs, env = make_run(p, seed)
+        flags = []
+        for _ in range(400):
+            trace = cs.step(env.message(), env.judge)
+            flags.append(trace.correct)
+            covers += trace.cover is not None and trace.cover.replaced >= 0
+        assert flags == batch.correct[k].tolist()
+        assert cs.state_dict() == batch.systems[k].state_dict()
+    assert covers > 0

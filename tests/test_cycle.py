@@ -155,8 +155,8 @@ def test_one_cycle_agrees_with_a_plain_python_reference(rules, message, bb):
     expected = [s * (0.99 if i not in matched else 1.0 if i == w else 0.9)
                 for i, s in enumerate(before)]
     expected[w] -= bids[w]
-    if bb:
-        expected[0] += bids[w]
+    if bb and len(rules) > 1:
+        expected[0] += bids[w]  # the bucket brigade pays the previous winner, rule 0
     if rules[w][1] == "1":
         expected[w] += 3.0
     assert cs.store.strength.tolist() == pytest.approx(expected)

@@ -119,9 +119,6 @@ class _Rules:
 
 def _check(systems: Sequence[ClassifierSystem]) -> Params:
     p = systems[0].params
-    if p.covering:
-        raise ParameterError("covering", True, "batched mode does not cover yet; run the "
-                             "seeds one by one (ClassifierSystem.run) or set covering = false")
     for cs in systems:
         if cs.params != p or cs.store.n != systems[0].store.n or cs.store.split != \
                 systems[0].store.split:
@@ -157,6 +154,8 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
         msg = world.messages(t)                                        # step 1
         admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
                                     rules.admitted[every_run, msg], None, False)
+        if p.covering:                                                 # step 3b
+            admission = _cover(systems, rules, strength, msg, previous, admission)
         bidding = cycle.auction(rules.coefficient, strength, admission,  # step 4
                                 noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
         winner = bidding.winner
@@ -178,6 +177,27 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     _write_back(systems, strength, correct, previous, steps)
     world.finish(steps)
     return BatchResult(correct, list(systems), list(environments))
+
+
+def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
+           previous: np.ndarray, admission: cycle.Admission) -> cycle.Admission:
+    """Covering for the runs whose pool is empty (rare): the single run's step on
+    run k's store, then run k's tables are taken again."""
+    empty = np.flatnonzero(~admission.admitted.any(axis=1)).tolist()
+    for k in empty:
+        cs = systems[k]
+        cs.store.strength[:] = strength[k]
+        record, previous[k] = cycle.cover(cs.store, int(msg[k]), cs.approach, cs.params,
+                                          cs.rngs["cover"], int(previous[k]))
+        if record.replaced >= 0:
+            cs.rules_changed()
+            rules.load(k)
+            strength[k] = cs.store.strength
+    if not empty:
+        return admission
+    every_run = np.arange(len(systems))
+    return cycle.Admission(rules.threshold, rules.eligible, rules.admitted[every_run, msg],
+                           None, False)
 
 
 def _write_back(systems, strength, correct, previous, steps) -> None:

@@ -173,11 +173,9 @@ class ClassifierSystem:
         if not p.covering or len(self.admission.pool):
             return None
         message = self.detectors.message
-        self.covered = covering.cover(self.store, message, self.approach, p.x,
-                                      p.p_cover_hash, self.rngs["cover"])
+        self.covered, self.previous_winner = cycle.cover(
+            self.store, message, self.approach, p, self.rngs["cover"], self.previous_winner)
         if self.covered.replaced >= 0:
-            if self.previous_winner == self.covered.replaced:
-                self.previous_winner = -1  # the rule that earned the payment is gone
             self.rules_changed()
             self._hit = self._analysed(message)
             self.matching, self.admission = self._hit[0], self._hit[1]

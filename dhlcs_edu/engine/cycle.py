@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy as np
 
 from dhlcs_edu.engine import auction as bidding
-from dhlcs_edu.engine import clearinghouse, ga, taxes
+from dhlcs_edu.engine import clearinghouse, covering, ga, taxes
 from dhlcs_edu.engine.approaches import Approach
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.rules import match as match_store
@@ -167,6 +167,18 @@ def admit(matched: np.ndarray, statistics: Statistics, empty_pool: str) -> Admis
             fallback = empty
     pool = admitted.nonzero()[0] if admitted.ndim == 1 else None
     return Admission(statistics.threshold, statistics.eligible, admitted, pool, fallback)
+
+
+def cover(store: ClassifierStore, message: int, approach: Approach, p: Params,
+          rng: np.random.Generator, previous_winner: int) -> tuple[covering.Cover, int]:
+    """Step 3b, for an empty pool with ``covering`` on: a new rule for ``message`` replaces
+    the weakest (see :mod:`~dhlcs_edu.engine.covering`). Returns the record and the
+    previous winner, forgotten (-1) if it was the rule replaced. The caller then takes
+    steps 2 and 3 again over the changed store."""
+    record = covering.cover(store, message, approach, p.x, p.p_cover_hash, rng)
+    if record.replaced >= 0 and record.replaced == previous_winner:
+        previous_winner = -1  # the rule that earned the payment is gone
+    return record, previous_winner
 
 
 def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
