@@ -145,12 +145,15 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     previous = np.full(len(systems), -1)
     correct = np.zeros((len(systems), steps), dtype=bool)
     noisy = p.bid_noise > 0
+    ties = np.empty((len(systems), BLOCK))
+    noise = np.empty((len(systems), BLOCK, systems[0].store.n) if noisy else 0)
     for t in range(steps):
         i = t % BLOCK
-        if i == 0:
-            ties = np.stack([cs.tie.refill() for cs in systems])
-            if noisy:
-                noise = np.stack([cs.noise.refill() for cs in systems])
+        if i == 0:  # each run draws its next block into its row
+            for k, cs in enumerate(systems):
+                cs.tie.refill(out=ties[k])
+                if noisy:
+                    cs.noise.refill(out=noise[k])
         msg = world.messages(t)                                        # step 1
         admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
                                     rules.admitted[every_run, msg], None, False)
@@ -165,11 +168,11 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
         ok = world.judge(cycle.effect(rules.action_code, winner).action)      # step 7
         correct[:, t] = ok
         cycle.reinforce(strength, winner, ok, p.reward, p.punishment)         # step 8
-        previous = winner                                                    # step 9
+        previous = winner.of_run                                             # step 9
         if cycle.ga_due(t + 1, p.ga_period):
             for k, cs in enumerate(systems):
                 cs.store.strength[:] = strength[k]
-                advanced = cycle.advance(t, int(winner[k]), cs.store, cs.rngs["ga"], p)
+                advanced = cycle.advance(t, int(previous[k]), cs.store, cs.rngs["ga"], p)
                 previous[k] = advanced.previous_winner
                 cs.rules_changed()
                 rules.load(k)

@@ -18,8 +18,9 @@ The paper's cycle (sections II and VI), in its order:
 Every function takes what it needs as arguments: nothing comes from a hidden
 earlier call. Steps 5-8 change ``strength`` in place (that is what they do in
 the paper) and return what they did. The same functions serve one run (arrays
-of shape (N,), ``winner`` an int) and a batch of runs (shape (B, N), ``winner``
-a (B,) array, -1 where a pool is empty): see :mod:`~dhlcs_edu.engine.batch`.
+of shape (N,), ``winner`` an int, -1 for an empty pool) and a batch of runs
+(shape (B, N), ``winner`` a :class:`Winners` record): see
+:mod:`~dhlcs_edu.engine.batch`.
 """
 
 from __future__ import annotations
@@ -91,7 +92,8 @@ class Taxes(NamedTuple):
 
 class Clearing(NamedTuple):
     """Step 6: ``payer`` (the winner) paid ``amount`` to ``payee`` (-1: out of the system).
-    ``payer`` is -1 when there was no winner."""
+    ``payer`` is -1 when there was no winner. In a batch the fields are arrays over the
+    runs that have a winner (``Winners.rows``)."""
 
     payer: int
     payee: int
@@ -107,7 +109,8 @@ class Effect(NamedTuple):
 class Reinforcement(NamedTuple):
     """Step 8: was the move ``correct``, the strength ``change`` paid to the winner
     (reward > 0, punishment < 0) and the winner's ``strength`` afterwards (None: no
-    winner)."""
+    winner). In a batch ``change`` is over the runs that have a winner and ``strength``
+    is None."""
 
     correct: bool
     change: float
@@ -121,6 +124,21 @@ class Advance(NamedTuple):
     cycle: int
     previous_winner: int
     births: tuple[ga.Birth, ...]
+
+
+class Winners(NamedTuple):
+    """A batch's winners: ``of_run[k]`` is run k's winner (-1: an empty pool); ``rows``
+    are the runs that have one and ``rules`` their winners, as the steps index them."""
+
+    of_run: np.ndarray
+    rows: np.ndarray
+    rules: np.ndarray
+
+
+def winners(winner: np.ndarray) -> Winners:
+    """The :class:`Winners` of a (B,) array of winners."""
+    rows = np.flatnonzero(winner >= 0)
+    return Winners(winner, rows, winner[rows])
 
 
 NO_CLEARING = Clearing(-1, -1, 0.0)
@@ -190,7 +208,7 @@ def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
     if admission.pool is not None:
         winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
     else:
-        winner = bidding.select_winners(ebids, admission.admitted, u)
+        winner = winners(bidding.select_winners(ebids, admission.admitted, u))
     return _record(Auction, (bids, ebids, winner))
 
 
@@ -211,9 +229,8 @@ def collect_taxes(strength: np.ndarray, rates: np.ndarray, winner, scheme: str) 
                 rates = rates.copy()
                 rates[winner] = 0.0
         else:
-            rows = np.flatnonzero(winner >= 0)
             rates = rates.copy()
-            rates[rows, winner[rows]] = 0.0
+            rates[winner.rows, winner.rules] = 0.0
     return _record(Taxes, (rates, taxes.collect(strength, rates)))
 
 
@@ -227,17 +244,15 @@ def clear(strength: np.ndarray, bids: np.ndarray, winner, previous_winner,
         amount = float(bids[winner])
         payee = clearinghouse.clear(strength, winner, amount, previous_winner, bucket_brigade)
         return _record(Clearing, (winner, payee, amount))
-    rows = np.flatnonzero(winner >= 0)
-    w = winner[rows]
-    amount = np.zeros(len(winner))
-    amount[rows] = bids[rows, w]
-    strength[rows, w] -= amount[rows]
-    payee = np.full(len(winner), -1)
+    rows, w = winner.rows, winner.rules
+    amount = bids[rows, w]
+    strength[rows, w] -= amount
+    payee = -1
     if bucket_brigade:
-        paid = rows[previous_winner[rows] >= 0]
-        strength[paid, previous_winner[paid]] += amount[paid]
-        payee[paid] = previous_winner[paid]
-    return _record(Clearing, (winner, payee, amount))
+        payee = previous_winner[rows]
+        has = payee >= 0
+        strength[rows[has], payee[has]] += amount[has]
+    return _record(Clearing, (w, payee, amount))
 
 
 def effect(action_code, winner) -> Effect:
@@ -246,9 +261,8 @@ def effect(action_code, winner) -> Effect:
     ``action_code`` holds each rule's action as an integer (a list or an array)."""
     if isinstance(winner, int):
         return _record(Effect, (int(action_code[winner]) if winner >= 0 else None,))
-    rows = np.flatnonzero(winner >= 0)
-    action = np.full(len(winner), -1, dtype=np.int64)
-    action[rows] = action_code[rows, winner[rows]]
+    action = np.full(len(winner.of_run), -1, dtype=np.int64)
+    action[winner.rows] = action_code[winner.rows, winner.rules]
     return _record(Effect, (action,))
 
 
@@ -261,14 +275,13 @@ def reinforce(strength: np.ndarray, winner, correct, reward: float,
             return _record(Reinforcement, (bool(correct), 0.0, None))
         change = clearinghouse.reinforce(strength, winner, bool(correct), reward, punishment)
         return _record(Reinforcement, (bool(correct), change, float(strength[winner])))
-    rows = np.flatnonzero(winner >= 0)
-    w, right = winner[rows], correct[rows]
-    change = np.zeros(len(winner))
-    change[rows[right]] = reward
+    rows, w = winner.rows, winner.rules
+    right = correct[rows]
+    change = np.where(right, reward, 0.0)
     if punishment:
-        wrong = rows[~right]
-        change[wrong] = -np.minimum(punishment, strength[wrong, winner[wrong]])
-    strength[rows, w] += change[rows]
+        wrong = ~right
+        change[wrong] = -np.minimum(punishment, strength[rows[wrong], w[wrong]])
+    strength[rows, w] += change
     return _record(Reinforcement, (correct, change, None))
 
 

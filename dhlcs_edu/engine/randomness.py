@@ -38,18 +38,23 @@ class BlockStream:
         self.block_state = rng.bit_generator.state
         self.block: np.ndarray | None = None
 
-    def _draw(self) -> np.ndarray:
+    def _draw(self, out: np.ndarray | None) -> np.ndarray:
         shape = (BLOCK, self.width) if self.width else (BLOCK,)
         if self.kind == "normal":
-            return self.rng.standard_normal(shape)
+            return self.rng.standard_normal(shape, out=out)
         if self.kind == "uniform":
-            return self.rng.random(shape)
-        return self.rng.integers(0, self.high, size=shape, dtype=np.int64)
+            return self.rng.random(shape, out=out)
+        block = self.rng.integers(0, self.high, size=shape, dtype=np.int64)
+        if out is not None:
+            out[...] = block
+            return out
+        return block
 
-    def refill(self) -> np.ndarray:
-        """Draw the next block (called at a block boundary)."""
+    def refill(self, out: np.ndarray | None = None) -> np.ndarray:
+        """Draw the next block (called at a block boundary); into ``out`` if given (a
+        batch keeps every run's block in one array; the numbers are the same)."""
         self.block_state = self.rng.bit_generator.state
-        self.block = self._draw()
+        self.block = self._draw(out)
         self.position = 0
         return self.block
 

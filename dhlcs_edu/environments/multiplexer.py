@@ -83,8 +83,8 @@ class MultiplexerBatch:
         return self.signals
 
     def judge(self, actions: np.ndarray) -> np.ndarray:
-        """Correct where the action (-1: none) is the multiplexer's answer."""
-        return (actions >= 0) & (actions == correct_output(self.signals, self.address_bits))
+        """Correct where the action (-1: none, never an answer) is the multiplexer's."""
+        return actions == correct_output(self.signals, self.address_bits)
 
     def finish(self, steps: int) -> None:
         """Leave each multiplexer as it would be after ``steps`` single-run cycles."""
