@@ -55,6 +55,10 @@ class ClassifierSystem:
     ``condition_lengths`` and ``action_length`` for ``params.n_rules`` random
     rules. ``seed`` drives every random choice. ``record`` (default True) makes
     :meth:`step` and :meth:`finish` return a :class:`Trace`.
+
+    The records of the cycle in progress (or the last one) stay readable as
+    ``detectors``, ``matching``, ``admission``, ``covered``, ``bidding``,
+    ``taxation``, ``clearing``, ``effector``, ``reinforcement`` and ``advanced``.
     """
 
     def __init__(self, params: Params | None = None, rules: str | Sequence[str] | None = None,
@@ -86,6 +90,7 @@ class ClassifierSystem:
         self.bidding = self.taxation = self.clearing = self.effector = None
         self.reinforcement = self.advanced = None
         self._winner_rule: str | None = None
+        self._hit: tuple[cycle.Match, cycle.Admission, np.ndarray] | None = None
 
     # -- derived data, refreshed when the rules change ---------------------------
     def rules_changed(self) -> None:

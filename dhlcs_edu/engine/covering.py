@@ -6,7 +6,7 @@ comes from Wilson's ZCS and XCS and from Robertson & Riolo's *create*
 operator; it is off by default (``Params.covering``) so the paper's cycle runs
 as printed.
 
-When it is on and the pool is empty after step 4 (admission), :func:`cover`:
+When it is on and the pool is empty after step 3 (admission), :func:`cover`:
 
 1. builds a condition that matches the current message: each position is the
    message's bit, or '#' with probability ``p_cover_hash``; the action is random;
