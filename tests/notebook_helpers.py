@@ -12,6 +12,7 @@ NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb"))
 
 TEST_PARAMETERS: dict[str, str] = {
     # file name -> source that replaces the cell tagged `parameters` in the tests
+    "02_auction.ipynb": "SEED = 0\nTRIALS = 50",
     "03_taxes.ipynb": "SEED = 0\nCYCLES = 300",
     "04_clearinghouse_bucket_brigade.ipynb": "SEED = 0\nEPISODES = 30",
 }

@@ -5,6 +5,7 @@ notebook is covered by adding the file."""
 
 from __future__ import annotations
 
+import nbformat
 import pytest
 from notebook_helpers import NOTEBOOKS, inject, read, with_test_parameters
 
@@ -16,6 +17,20 @@ TIMEOUT = 60
 IDS = [p.name for p in NOTEBOOKS]
 
 
+def test_clean_strips_outputs_and_widget_state_but_keeps_tags(tmp_path):
+    from dhlcs_edu.teaching.clean import clean
+
+    nb = read(NOTEBOOKS[1])
+    code = next(c for c in nb.cells if c.cell_type == "code")
+    code.outputs = [nbformat.v4.new_output("stream", text="x")]
+    code.execution_count = 3
+    nb.metadata["widgets"] = {"state": {}}
+    tags = [c.metadata.get("tags") for c in nb.cells]
+    assert clean(nb) and not clean(nb)
+    assert code.outputs == [] and code.execution_count is None and "widgets" not in nb.metadata
+    assert [c.metadata.get("tags") for c in nb.cells] == tags
+
+
 def test_there_are_notebooks():
     assert len(NOTEBOOKS) >= 5  # 00-04 now; later authors add 05-10
 
@@ -25,7 +40,9 @@ def test_committed_without_outputs(path):
     nb = read(path)
     dirty = [i for i, c in enumerate(nb.cells) if c.cell_type == "code"
              and (c.get("outputs") or c.get("execution_count") is not None)]
-    assert dirty == [], f"cells {dirty} have outputs: clear them before committing"
+    assert dirty == [], (f"cells {dirty} have outputs: run "
+                         "uv run python -m dhlcs_edu.teaching.clean on the notebook")
+    assert "widgets" not in nb.metadata, "saved widget state: run dhlcs_edu.teaching.clean"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)

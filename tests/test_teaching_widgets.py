@@ -178,3 +178,22 @@ def test_bucket_brigade_explorer_and_chain():
     wrong = run["#:1 (always wrong)"]
     assert wrong[1] == 27.5 and np.all(wrong[1:] == 27.5)
     assert self_payment_run(100, "goldberg")["#:1 (always wrong)"][-1] < 27.5
+
+
+from hypothesis import given  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@given(st.integers(1, 10).flatmap(lambda n: st.tuples(
+    st.text("01#", min_size=n, max_size=n), st.text("01", min_size=n, max_size=n))))
+def test_condition_matches_agrees_with_a_plain_reference(case):
+    condition, message = case
+    expected = all(c == "#" or c == m for c, m in zip(condition, message, strict=True))
+    assert condition_matches(condition, message) == expected
+
+
+@given(st.floats(0, 60), st.floats(0, 60), st.floats(0.5, 10))
+def test_two_rule_formula_is_symmetric_and_monotone(a, b, noise):
+    p = two_rule_win_probability(a, b, noise)
+    assert abs(p + two_rule_win_probability(b, a, noise) - 1) < 1e-12
+    assert p >= 0.5 if a > b else p <= 0.5 if a < b else p == 0.5

@@ -14,6 +14,7 @@ the environments never import it.
         __init__.py     demo(controls, render): controls + HTML view + PNG image
       plots.py          matplotlib helpers (object-oriented API, return a Figure)
       checking.py       dhlcs check: run notebooks headless, grade, table or CSV
+      clean.py          strip outputs and widget state before committing a notebook
 
 Authoring guide: adding notebook NN
 ===================================
@@ -52,9 +53,9 @@ Authoring guide: adding notebook NN
    Plot helpers go in ``plots.py`` (or ``plots_<topic>.py``) and return a
    ``Figure``; use ``widgets.link``, not ``jslink``, where Python sets a value.
 
-3. **The notebook** ``notebooks/NN_topic.ipynb`` (commit it without outputs:
-   ``uv run jupyter nbconvert --clear-output --inplace notebooks/NN_*.ipynb``,
-   or let ``tests/test_notebooks.py`` tell you):
+3. **The notebook** ``notebooks/NN_topic.ipynb``. Commit it without outputs,
+   execution counts or widget state: ``uv run python -m dhlcs_edu.teaching.clean
+   notebooks/NN_*.ipynb`` strips them and keeps the cell tags (a test checks it).
 
    - first a markdown cell: title, learning objectives, prerequisites, time;
    - a code cell tagged ``parameters`` with the sizes of long runs

@@ -1,0 +1,42 @@
+"""How long each widget takes to answer one change of a control (a benchmark: it
+prints numbers and asserts nothing; the promise is "well under a second").
+
+    uv run python -m dhlcs_edu.teaching.bench
+"""
+
+from __future__ import annotations
+
+import time
+
+
+def _changes():
+    from dhlcs_edu.teaching.widgets.auction import auction_explorer
+    from dhlcs_edu.teaching.widgets.bucket_brigade import bucket_brigade_explorer
+    from dhlcs_edu.teaching.widgets.cycle import cycle_stepper
+    from dhlcs_edu.teaching.widgets.matching import matching_explorer, rule_set_explorer
+    from dhlcs_edu.teaching.widgets.taxes import tax_explorer
+
+    return [
+        ("matching_explorer: condition", matching_explorer, "condition", "1##"),
+        ("rule_set_explorer: message 2", rule_set_explorer, "message2", "11"),
+        ("auction_explorer: b2", auction_explorer, "b2", 0.75),
+        ("auction_explorer: noise", auction_explorer, "noise", 5.0),
+        ("tax_explorer: 3000 cycles", tax_explorer, "cycles", 3000),
+        ("cycle_stepper: bucket brigade", cycle_stepper, "bucket_brigade", True),
+        ("bucket_brigade_explorer: 200 episodes", bucket_brigade_explorer, "episodes", 200),
+    ]
+
+
+def main() -> None:
+    print(f"{'widget change':42} {'build s':>8} {'change s':>9}")
+    for name, build, control, value in _changes():
+        t0 = time.perf_counter()
+        box = build()
+        t1 = time.perf_counter()
+        box.controls[control].value = value
+        t2 = time.perf_counter()
+        print(f"{name:42} {t1 - t0:8.3f} {t2 - t1:9.3f}")
+
+
+if __name__ == "__main__":
+    main()
