@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import nbformat
@@ -10,26 +11,20 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = ROOT / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("[0-9][0-9]_*.ipynb"))
 
-TEST_PARAMETERS: dict[str, str] = {
-    # file name -> source that replaces the cell tagged `parameters` in the tests
-    "02_auction.ipynb": "SEED = 0\nTRIALS = 50",
-    "03_taxes.ipynb": "SEED = 0\nCYCLES = 300",
-    "04_clearinghouse_bucket_brigade.ipynb": "SEED = 0\nEPISODES = 30",
-}
-"""Small sizes for the tests. A notebook without an entry runs its own parameters."""
+TEST_VALUE = re.compile(r"^(\s*\w+\s*=\s*)[^#\n]*#\s*tests:\s*(\S+).*$", re.MULTILINE)
+"""In the cell tagged `parameters`, ``STEPS = 2000  # tests: 50 (...)`` runs with 50 in the
+tests: the value after ``tests:`` is one token, the rest of the comment is for readers."""
 
 
 def read(path: Path):
     return nbformat.read(path, as_version=4)
 
 
-def with_test_parameters(nb, name: str):
-    """Replace the `parameters` cell's source with TEST_PARAMETERS[name], if any."""
-    if name in TEST_PARAMETERS:
-        for cell in nb.cells:
-            if "parameters" in cell.get("metadata", {}).get("tags", []):
-                cell.source = TEST_PARAMETERS[name]
-                break
+def with_test_parameters(nb, name: str = ""):
+    """In the `parameters` cell, replace every value marked ``# tests: X`` by X."""
+    for cell in nb.cells:
+        if "parameters" in cell.get("metadata", {}).get("tags", []):
+            cell.source = TEST_VALUE.sub(r"\1\2", cell.source)
     return nb
 
 

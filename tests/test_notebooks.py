@@ -31,6 +31,13 @@ def test_clean_strips_outputs_and_widget_state_but_keeps_tags(tmp_path):
     assert [c.metadata.get("tags") for c in nb.cells] == tags
 
 
+def test_test_parameters_are_substituted():
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "SEED = 0\nSTEPS = 2000  # tests: 50 (the run length)\nKEEP = 3  # not for tests",
+        metadata={"tags": ["parameters"]})])
+    assert with_test_parameters(nb).cells[0].source == "SEED = 0\nSTEPS = 50\nKEEP = 3  # not for tests"
+
+
 def test_there_are_notebooks():
     assert len(NOTEBOOKS) >= 5  # 00-04 now; later authors add 05-10
 

@@ -58,9 +58,9 @@ Authoring guide: adding notebook NN
    notebooks/NN_*.ipynb`` strips them and keeps the cell tags (a test checks it).
 
    - first a markdown cell: title, learning objectives, prerequisites, time;
-   - a code cell tagged ``parameters`` with the sizes of long runs
-     (``STEPS = 2000``); the tests replace it with small values from
-     ``TEST_PARAMETERS`` in ``tests/test_notebooks.py``, keyed by file name;
+   - a code cell tagged ``parameters`` with the sizes of long runs, each marked
+     with the value the tests use: ``STEPS = 2000  # tests: 50 (what it is)``
+     (one token after ``tests:``); the notebook tests substitute it;
    - a setup cell: ``from dhlcs_edu.teaching.exercises import bind, exercise``
      and ``bind(globals())``;
    - per exercise: a markdown cell with the task, the **answer cell** tagged
