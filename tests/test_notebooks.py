@@ -5,9 +5,11 @@ notebook is covered by adding the file."""
 
 from __future__ import annotations
 
+import re
+
 import nbformat
 import pytest
-from notebook_helpers import NOTEBOOKS, inject, read, with_test_parameters
+from notebook_helpers import NOTEBOOKS, ROOT, inject, read, with_test_parameters
 
 from dhlcs_edu.teaching.checking import exercise_cells, grade_variants
 from dhlcs_edu.teaching.exercises import exercise, notebook_exercises
@@ -63,6 +65,9 @@ def test_structure(path):
         assert word in first, f"the first cell lacks {word!r}"
     assert any("parameters" in c.metadata.get("tags", []) for c in nb.cells)
     assert "Summary" in last and "course_notes/" in last
+    for note in re.findall(r"course_notes/[\w.-]+\.md", first + last):
+        assert (ROOT / note).is_file(), f"{note} does not exist"
+    assert f"course_notes/nb{path.name[:2]}_" in last, "point to the notebook's own note"
     cells = exercise_cells(nb)
     number = path.name[:2]
     assert sorted(cells.values()) == sorted(e.id for e in notebook_exercises(number)), \
