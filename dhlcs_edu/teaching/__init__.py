@@ -69,10 +69,26 @@ Authoring guide: adding notebook NN
    - last a markdown cell: summary and the course note that goes deeper
      (``course_notes/nbNN_topic.md``).
 
-4. **Tests.** Nothing to add for the basics: ``tests/test_notebooks.py`` runs
-   every ``notebooks/*.ipynb`` (as is, and with every reference solution
-   injected, expecting all correct), ``tests/test_exercises.py`` runs every
-   registered exercise's starter, solution and wrong answers. Add a widget
-   test to ``tests/test_teaching_widgets.py`` (build, set a control, assert
-   the view changed). Keep a notebook's test execution to a few seconds.
+4. **Tests.** Nothing to add for the basics, all generic over
+   ``notebooks/[0-9][0-9]_*.ipynb`` and the registry:
+
+   - ``tests/test_notebooks.py``: no outputs or widget state committed; the
+     first cell has title, objectives, prerequisites, time; a ``parameters``
+     cell; the last cell has a summary and points to an existing
+     ``course_notes/nbNN_*.md``; every answer cell holds exactly its
+     exercise's ``starter`` and the answer cells match the registered ids;
+     then the notebook runs top to bottom twice in one kernel (with the
+     ``# tests:`` sizes): as committed, expecting every exercise "not
+     attempted", and with every ``solution_code`` injected, expecting every
+     exercise "correct". Both runs must raise nowhere.
+   - ``tests/test_exercises.py``: every exercise's starter is "not
+     attempted", its solution "correct", each wrong answer "incorrect" with a
+     one-line message free of the answer; at least two hints.
+
+   Add a widget test to ``tests/test_teaching_widgets.py`` (build, set a
+   control, assert the view changed as the engine says). Keep a notebook's
+   test execution to a few seconds (the whole notebook set must stay under 3
+   minutes): show long runs with small ``# tests:`` sizes. Try a notebook
+   by hand with ``uv run dhlcs check notebooks/NN_topic.ipynb``; time the
+   widgets with ``uv run python -m dhlcs_edu.teaching.bench``.
 '''

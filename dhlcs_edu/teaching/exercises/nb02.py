@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dhlcs_edu.teaching.exercises.core import ChoiceExercise, ValueExercise
+from dhlcs_edu.teaching.exercises.core import ChoiceExercise, ExplainExercise, ValueExercise
 from dhlcs_edu.teaching.widgets.auction import rule_bids, two_rule_win_probability
 
 
@@ -87,4 +87,26 @@ EXERCISES = [
                        "import math\np_win = 0.5 * (1 + math.erf(4.5 / 3 / math.sqrt(2)))"],
         explanation="The difference of two independent N(0, 3) noises is N(0, 3√2), so "
                     "P = Φ(4.5 / 4.243) ≈ 0.86: the stronger bid still loses one time in seven."),
+    ExplainExercise(
+        id="02.6", title="what C_bid does and does not do", var="c_bid_role",
+        starter='c_bid_role = """..."""  # two or three sentences',
+        points=[(("every", "all", "same factor", "scale", "multipl", "proportion", "cancel"),
+                 "what does C_bid do to all the bids at once, and can that change their "
+                 "order?"),
+                (("pay", "paid", "cost", "lose", "loses", "strength"),
+                 "what happens to the winner's bid after the auction?")],
+        hints=["Move the C_bid slider with no noise: does the winner change?",
+               "The winner pays its bid in the clearinghouse (notebook 04)."],
+        solution_code=('c_bid_role = """C_bid multiplies every bid by the same factor, so it '
+                       'never changes their order or the winner. It sets how much the winner '
+                       'pays out of its strength, and so how fast strengths move."""'),
+        wrong_answers=['c_bid_role = "it is 0.45"',
+                       'c_bid_role = "C_bid is the coefficient of the bid of the rule in the '
+                       'paper and its value is 0.45 in section five"'],
+        explanation="C_bid scales every bid by the same factor, so without noise it never "
+                    "changes which rule wins (it cancels in every comparison). What it "
+                    "changes is the price: the winner pays C_bid·(b1 + b2·σ)·S in the "
+                    "clearinghouse, so C_bid sets how much strength changes hands each cycle, "
+                    "how fast strengths move towards their steady state (notebook 03), and, "
+                    "with bid noise, how large the noise is relative to the bids."),
 ]
