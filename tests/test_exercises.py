@@ -173,3 +173,24 @@ def test_results_show_as_one_line():
     r = Result("01.1", "incorrect", "too large")
     assert str(r) == "[01.1] Not yet: too large"
     assert re.search(r"too large", r._repr_html_())
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+ANYTHING = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=True) | st.text(max_size=12)
+    | st.sampled_from(["1#0", "##;##:11", "1x", "0:0", "...", "coin flip"]),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=3), inner,
+                                                                  max_size=3),
+    max_leaves=8)
+
+
+@settings(max_examples=25, deadline=None)
+@given(value=ANYTHING)
+@pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
+def test_any_value_gets_one_line_never_an_exception(ex, value):
+    result = ex.evaluate({ex.var: value})
+    assert result.status in ("correct", "incorrect", "not attempted")
+    assert "\n" not in result.message and "Traceback" not in result.message
+    assert "bug in dhlcs-edu" not in result.message, result.message

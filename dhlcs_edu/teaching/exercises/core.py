@@ -298,8 +298,10 @@ class ChoiceExercise(Exercise):
 
     def judge(self, value: Any) -> str:
         options = {self._norm(o): o for o in self.options}
+        if not isinstance(value, str | int | float) or isinstance(value, bool):
+            raise Wrong(f"expected one of the options as a str, got {describe(value)}")
         key = self._norm(value)
-        if isinstance(key, bool) or key not in options:
+        if key not in options:
             raise Wrong(f"{value!r} is not one of the options "
                         f"{', '.join(repr(o) for o in self.options)}")
         if key == self._norm(self.answer):
