@@ -79,7 +79,7 @@ def lines(series: dict[str, np.ndarray], title: str = "", xlabel: str = "cycle",
         xs = np.arange(len(ys)) if x is None else x
         ax.plot(xs, ys, label=name, color=PALETTE[k % len(PALETTE)])
     for k, (name, level) in enumerate((hlines or {}).items()):
-        ax.axhline(level, ls="--", lw=1, color=PALETTE[(k + 2) % len(PALETTE)], label=name)
+        ax.axhline(level, ls="--", lw=1, color=PALETTE[-1 - k % len(PALETTE)], label=name)
     ax.set_title(title)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
