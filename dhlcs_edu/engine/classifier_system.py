@@ -55,6 +55,10 @@ class ClassifierSystem:
     ``condition_lengths`` and ``action_length`` for ``params.n_rules`` random
     rules. ``seed`` drives every random choice. ``record`` (default True) makes
     :meth:`step` and :meth:`finish` return a :class:`Trace`.
+
+    The records of the cycle in progress (or the last one) stay readable as
+    ``detectors``, ``matching``, ``admission``, ``covered``, ``bidding``,
+    ``taxation``, ``clearing``, ``effector``, ``reinforcement`` and ``advanced``.
     """
 
     def __init__(self, params: Params | None = None, rules: str | Sequence[str] | None = None,
@@ -86,6 +90,7 @@ class ClassifierSystem:
         self.bidding = self.taxation = self.clearing = self.effector = None
         self.reinforcement = self.advanced = None
         self._winner_rule: str | None = None
+        self._hit: tuple[cycle.Match, cycle.Admission, np.ndarray] | None = None
 
     # -- derived data, refreshed when the rules change ---------------------------
     def rules_changed(self) -> None:
@@ -173,11 +178,9 @@ class ClassifierSystem:
         if not p.covering or len(self.admission.pool):
             return None
         message = self.detectors.message
-        self.covered = covering.cover(self.store, message, self.approach, p.x,
-                                      p.p_cover_hash, self.rngs["cover"])
+        self.covered, self.previous_winner = cycle.cover(
+            self.store, message, self.approach, p, self.rngs["cover"], self.previous_winner)
         if self.covered.replaced >= 0:
-            if self.previous_winner == self.covered.replaced:
-                self.previous_winner = -1  # the rule that earned the payment is gone
             self.rules_changed()
             self._hit = self._analysed(message)
             self.matching, self.admission = self._hit[0], self._hit[1]
