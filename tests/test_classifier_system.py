@@ -5,9 +5,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from dhlcs_edu.engine.batch import make_run, run_batch
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
+from dhlcs_edu.environments.multiplexer import make_run, run_batch
 from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.experiments.experiment import (
     load_experiment,

@@ -25,9 +25,8 @@ LAYERS = {
     "experiments": (["experiments/**/*.py"], UI, {"teaching"}),
 }
 
-# Known crossings, to be removed: batch.py still builds the multiplexer itself (issue 7 makes
-# batched mode take the environment as a parameter; delete this entry when it does).
-ALLOWED = {"engine/batch.py: dhlcs_edu.environments.multiplexer"}
+# Known crossings (none today; an entry here needs a reason).
+ALLOWED: set[str] = set()
 
 
 def imported_modules(path: Path) -> set[str]:

@@ -4,11 +4,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dhlcs_edu.engine.approaches import APPROACHES
-from dhlcs_edu.engine.batch import make_run, run_batch
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.randomness import generators
 from dhlcs_edu.engine.rules import match
+from dhlcs_edu.environments.multiplexer import make_run, run_batch
 from dhlcs_edu.errors import ParameterError
 
 COVER = Params(ga_period=0, covering=True)

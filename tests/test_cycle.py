@@ -6,12 +6,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from dhlcs_edu.engine import batch as engine_batch
 from dhlcs_edu.engine import cycle
-from dhlcs_edu.engine.batch import make_run, run_batch
 from dhlcs_edu.engine.classifier_system import STEPS, ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.rules import decode_message, encode_message, message_text
-from dhlcs_edu.environments.multiplexer import Multiplexer
+from dhlcs_edu.environments.multiplexer import Multiplexer, make_run
 from dhlcs_edu.errors import ParameterError, StepOrderError
 from dhlcs_edu.experiments import naive
 
@@ -209,7 +209,7 @@ def test_batch_takes_any_environment():
         cs, _ = make_run(params, seed)
         return cs, PlainMultiplexer(cs.rngs["environment"])
 
-    batch = run_batch(p, [1, 2], 300, make=make)
+    batch = engine_batch.run_batch(p, [1, 2], 300, make=make)
     for k, seed in enumerate([1, 2]):
         cs, env = make(p, seed)
         assert cs.run(env, 300).tolist() == batch.correct[k].tolist()

@@ -29,7 +29,6 @@ from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.randomness import BLOCK
-from dhlcs_edu.environments.multiplexer import Multiplexer
 from dhlcs_edu.errors import ParameterError
 
 MAX_MESSAGE_BITS = 16
@@ -45,25 +44,12 @@ class BatchResult:
     environments: list
 
 
-def make_run(params: Params, seed: int, rules=None, address_bits: int = 2
-             ) -> tuple[ClassifierSystem, Multiplexer]:
-    """One classifier system and its multiplexer, both seeded from ``seed``."""
-    length = 2 ** address_bits + address_bits
-    cs = ClassifierSystem(params, rules=rules, seed=seed, condition_lengths=[length],
-                          action_length=1)
-    return cs, Multiplexer(cs.rngs["environment"], address_bits)
-
-
-def run_batch(params: Params, seeds: Sequence[int], steps: int, rules=None,
-              address_bits: int = 2,
-              make: Callable[[Params, int], tuple[ClassifierSystem, object]] | None = None
-              ) -> BatchResult:
-    """``steps`` cycles with every seed in ``seeds``. ``make(params, seed)`` builds one
-    run's (system, environment); by default the multiplexer with ``rules`` (or random ones)."""
-    if make is None:
-        runs = [make_run(params, s, rules, address_bits) for s in seeds]
-    else:
-        runs = [make(params, s) for s in seeds]
+def run_batch(params: Params, seeds: Sequence[int], steps: int,
+              make: Callable[[Params, int], tuple[ClassifierSystem, object]]) -> BatchResult:
+    """``steps`` cycles with every seed in ``seeds``; ``make(params, seed)`` builds one
+    run's (system, environment). The multiplexer's version, with its default ``make``, is
+    :func:`dhlcs_edu.environments.multiplexer.run_batch`."""
+    runs = [make(params, s) for s in seeds]
     return run_systems([cs for cs, _ in runs], [env for _, env in runs], steps)
 
 

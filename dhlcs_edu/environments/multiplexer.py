@@ -12,6 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from dhlcs_edu.engine import batch
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.randomness import BLOCK, BlockStream
 from dhlcs_edu.errors import ParameterError
 
@@ -93,3 +96,20 @@ class MultiplexerBatch:
             if env.stream.block is not None:
                 env.stream.position = pos
                 env.signal = int(env.stream.block[pos - 1])
+
+
+def make_run(params: Params, seed: int, rules=None, address_bits: int = 2
+             ) -> tuple[ClassifierSystem, Multiplexer]:
+    """One classifier system and its multiplexer, both seeded from ``seed``."""
+    length = 2 ** address_bits + address_bits
+    cs = ClassifierSystem(params, rules=rules, seed=seed, condition_lengths=[length],
+                          action_length=1)
+    return cs, Multiplexer(cs.rngs["environment"], address_bits)
+
+
+def run_batch(params: Params, seeds, steps: int, rules=None, address_bits: int = 2
+              ) -> batch.BatchResult:
+    """The multiplexer with every seed in ``seeds`` at once (batched mode): run k equals
+    the single run ``make_run(params, k, rules, address_bits)``."""
+    return batch.run_batch(params, seeds, steps,
+                           lambda p, seed: make_run(p, seed, rules, address_bits))

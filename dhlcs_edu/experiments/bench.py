@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 
-from dhlcs_edu.engine.batch import make_run, run_batch
 from dhlcs_edu.engine.params import Params
+from dhlcs_edu.environments.multiplexer import make_run, run_batch
 from dhlcs_edu.experiments.naive import NaiveClassifierSystem
 
 WORKLOAD = Params(

@@ -160,7 +160,7 @@ def parse_seeds(text: str) -> list[int]:
 def cmd_sweep(args, overrides: dict, data: dict) -> int:
     """``dhlcs run FILE --seeds N`` on a multiplexer experiment: batched mode, where
     run k equals the single run with seed k."""
-    from dhlcs_edu.engine.batch import run_batch
+    from dhlcs_edu.environments.multiplexer import run_batch
     from dhlcs_edu.experiments.compare import mean_ci
     from dhlcs_edu.experiments.experiment import ENVIRONMENTS, load_experiment, write_sweep_csv
 
