@@ -89,11 +89,13 @@ def auction(page: Page, panel: Locator) -> Locator:
     lab.expect_redrawn(view, plot)
 
     # Bid noise (dragged to the middle of 0..10) gives the general rule a chance again.
+    plot = lab.plot_source(view)
     noise = lab.slider(view, "bid noise σ_noise")
     lab.drag_slider(noise, 0.5)
     expect(lab.slider_readout(noise)).to_have_text(re.compile(r"^(4|5|6)\.\d+$"))
     expect(view).to_contain_text("noise on the effective bid: N(0, ", timeout=lab.CHANGE_TIMEOUT_MS)
     expect(row["##;##:11"]).not_to_contain_text("0.000", timeout=lab.CHANGE_TIMEOUT_MS)
+    lab.expect_redrawn(view, plot)
     return view
 
 
