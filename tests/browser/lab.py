@@ -26,12 +26,9 @@ WIDGET_REPR = re.compile(
     r"\b[A-Za-z]\w*\((?:children|value|description|options|index|layout|style|min|max)="
 )
 
-# Everything a notebook, a widget or JupyterLab logs as an error fails the test, except these
-# messages, which say nothing about the notebooks. Keep the list short and say why.
-IGNORED_CONSOLE = (
-    # Chromium asks for /favicon.ico on its own; JupyterLab serves its icon elsewhere.
-    re.compile(r"favicon\.ico"),
-)
+# Everything a notebook, a widget or JupyterLab logs as an error fails the test, except
+# messages matching these patterns. None is needed today; an entry needs a reason beside it.
+IGNORED_CONSOLE: tuple[re.Pattern[str], ...] = ()
 
 
 @dataclass
