@@ -4,12 +4,24 @@ A :class:`Session` owns one seeded controller and steps it; the app's timer
 asks for a fixed number of steps per tick, so a slow machine slows the
 animation down but never changes the trajectory. ``--frames`` uses the same
 session, so a pipe and the screen show the same run.
+
+Every step is watched for events (a GA event, a catch, the object reaching the
+goal), also the steps of a fast tick that are not fully recorded, so nothing
+happens between two pictures unannounced. For the cycle view the last step of
+each tick also keeps what the records alone do not hold: every rule's strength
+and text before the cycle, and the effective bids.
 """
 
 from __future__ import annotations
 
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
 from dhlcs_edu.engine.approaches import APPROACHES
 from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
+from dhlcs_edu.environments.robot.world import situations
 from dhlcs_edu.errors import ParameterError, check_choice
 from dhlcs_edu.experiments.robot import RobotExperiment
 
@@ -17,6 +29,8 @@ SPEEDS = (1, 2, 5, 10, 20, 50)
 """Controller steps per timer tick, from slow to fast."""
 HISTORY = 4096
 """At most this many performance samples are kept for the plot."""
+EVENTS = 50
+"""The most recent events kept."""
 
 
 class History:
@@ -51,6 +65,38 @@ class History:
                 for i in range(n)]
 
 
+@dataclass(frozen=True)
+class Event:
+    """Something worth announcing: ``kind`` is "ga", "caught", "goal" or "situation"."""
+
+    cycle: int
+    kind: str
+    text: str
+
+
+@dataclass(frozen=True)
+class Before:
+    """One LCS as it was before the last recorded cycle (for the cycle view)."""
+
+    strength: np.ndarray
+    specificity: np.ndarray
+    has_hash: np.ndarray
+    texts: tuple[str, ...] | None
+    """Rule texts, kept only when a GA event was due (it may replace rules)."""
+    previous_winner: int
+
+
+def random_policy_floor(tolerance: int) -> float:
+    """The share of correct moves of a uniformly random 4-bit output, computed.
+
+    The correct move always has the move bit 1 (probability 1/2) and a heading;
+    a random heading lies within ``tolerance`` octants of it with probability
+    (2·tolerance + 1)/8 (8/8 from 4 on). The layout does not enter: the trainer
+    judges only the output against its correct move.
+    """
+    return 0.5 * min(8, 2 * tolerance + 1) / 8
+
+
 class Session:
     """One seeded run of a robot experiment, stepped on demand."""
 
@@ -69,6 +115,10 @@ class Session:
         self.controller: Controller = self.experiment.controller(self.approach, self.seed)
         self.record: StepRecord | None = None
         self.history = History()
+        self.events: deque[Event] = deque(maxlen=EVENTS)
+        self.before: dict[str, Before] = {}
+        self.effective_bids: dict[str, np.ndarray] = {}
+        self.situation: str | None = None
 
     def next_approach(self) -> str:
         """Switch to the next approach in :data:`APPROACHES` and restart (same seed)."""
@@ -77,18 +127,77 @@ class Session:
         self.reset()
         return self.approach
 
+    def prepare(self, name: str) -> situations.Situation:
+        """Restart the world in a prepared situation; the rule stores stay as they are."""
+        world = situations.prepared_world(name, self.controller.world.layout, seed=self.seed)
+        self.controller.world = world
+        self.record = None
+        self.situation = name
+        found = situations.SITUATIONS[name]
+        self.events.append(Event(self.cycle, "situation", f"situation: {found.title}"))
+        return found
+
     def step(self, n: int = 1) -> StepRecord:
-        """Advance ``n`` controller steps; only the last one is fully recorded."""
+        """Advance ``n`` controller steps; only the last one is fully recorded,
+        but every one is watched for events."""
         controller, perf = self.controller, self.controller.performance
         for i in range(n):
-            record = controller.step(record=i == n - 1)
+            last = i == n - 1
+            if last:
+                self._keep_before()
+            world = controller.world
+            catches, goals = world.catches, world.goals_reached
+            record = controller.step(record=last)
             self.history.record(perf.proportion, perf.recent)
+            self._watch(world, catches, goals)
+        self.effective_bids = {name: np.array(cs.ebids, copy=True)
+                               for name, cs in controller.systems.items() if cs.ebids is not None}
         self.record = record
         return record
+
+    def _keep_before(self) -> None:
+        ga_due = self.ga_in == 1
+        self.before = {
+            name: Before(cs.store.strength.copy(), cs.store.specificity.copy(),
+                         cs.store.has_hash.copy(),
+                         tuple(cs.rule_text(i) for i in range(cs.store.n)) if ga_due else None,
+                         cs.previous_winner)
+            for name, cs in self.controller.systems.items()}
+
+    def _watch(self, world, catches: int, goals: int) -> None:
+        """Note the events of the step just taken."""
+        cycle = self.controller.cycle
+        if world.catches > catches:
+            self.events.append(Event(cycle, "caught", f"CAUGHT the object (catch {world.catches})"))
+        if world.goals_reached > goals:
+            self.events.append(Event(cycle, "goal", "LOST: the object reached the goal "
+                                     f"(loss {world.goals_reached})"))
+        births = {name: cs.births for name, cs in self.controller.systems.items() if cs.births}
+        if births:
+            replaced = sum(len({b.replaced for b in bs}) for bs in births.values())
+            self.events.append(Event(cycle, "ga", f"GA event: {replaced} rules replaced in "
+                                     f"{len(births)} LCSs"))
 
     @property
     def cycle(self) -> int:
         return self.controller.cycle
+
+    @property
+    def ga_period(self) -> int:
+        return self.controller.params.ga_period
+
+    @property
+    def ga_in(self) -> int | None:
+        """Cycles until the next GA event (1: the next step runs it); None: GA off."""
+        period = self.ga_period
+        if not period:
+            return None
+        return period - self.cycle % period
+
+    @property
+    def floor(self) -> float:
+        """The random-policy floor of eq. (1) under this run's trainer (computed)."""
+        return random_policy_floor(self.controller.tolerance)
 
     @property
     def snapshot(self):

@@ -1,0 +1,195 @@
+"""The cycle view (key ``c``): one LCS's last cycle, credit assignment on screen.
+
+The message, the matched rules, the approach's threshold and whom it admitted,
+every pool member's bid (and effective bid when there is bid noise), the
+winner, the tax on each rule, the bucket-brigade payment, the reward and each
+rule's strength before → after. The cycle has already run when it is shown;
+the view replays it phase by phase (``.`` next phase, ``,`` back), each phase
+adding the columns and the sentence of one step of the execution cycle.
+"""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.widget import Widget
+
+from dhlcs_edu.environments.robot.sensors import FEATURES
+
+from ..cycle_report import PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
+from ..palette import palette
+from ..session import Session
+from ..words import APPROACH_FORMULA, APPROACH_MEANING, describe_features, describe_output
+
+ALL = len(PHASES) - 1
+
+
+def _num(value: float | None, width: int = 6, signed: bool = False) -> str:
+    if value is None:
+        return " " * (width - 1) + "·"
+    return f"{value:+{width}.2f}" if signed else f"{value:{width}.2f}"
+
+
+def header_line(noise: bool) -> str:
+    """Column titles (shown from the first phase; the numbers fill in as phases pass)."""
+    ebid = f" {'ebid':>6}" if noise else ""
+    return (f"  {'id':>3} {'condition→action':<18}{'σ':>5} {'pool':<4}{'bid':>7}{ebid}"
+            f"{'tax':>7}{'bucket':>7}{'reward':>7} {'S before → after':>17}")
+
+
+def row_line(row: Row, phase: int, noise: bool) -> str:
+    """One rule's row with the columns revealed so far."""
+    show = {name: phase >= PHASES.index(name) for name in PHASES}
+    mark = "▶" if row.winner and show["auction"] else " "
+    pool = ("yes" if row.admitted else "no") if show["admit"] else "·"
+    if not row.matched:
+        pool = "—"
+    bid = _num(row.bid if show["auction"] else None, 7)
+    ebid = (" " + _num(row.effective_bid if show["auction"] else None)) if noise else ""
+    tax = _num(row.tax if show["taxes"] else None, 7)
+    bucket = _num(row.received - row.paid if show["clearinghouse"] else None, 7, signed=True)
+    reward = _num(row.reward if show["reinforce"] else None, 7, signed=True)
+    after = f"{row.after:7.2f}" if show["reinforce"] else "      ·"
+    gone = "†GA" if row.replaced and show["GA"] else ""
+    return (f"{mark} {row.index:>3} {row.rule.replace(':', '→'):<18}{row.sigma:5.2f} {pool:<4}"
+            f"{bid}{ebid}{tax}{bucket}{reward} {row.before:7.2f} → {after}{gone}")
+
+
+def threshold_text(report: CycleReport) -> str:
+    sign = "≤" if report.inclusive else "<"
+    formula = APPROACH_FORMULA.get(report.approach, report.approach)
+    return f"{formula}: σ {sign} {report.threshold:.3f}"
+
+
+def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
+    """The whole view for LCS ``index`` up to ``phase`` (0..7)."""
+    name = session.node_names[index]
+    head = Text(f"Cycle view: [{index + 1}] {name}", style="bold")
+    report = cycle_report(session, name)
+    if report is None:
+        return [head, Text("(no cycle yet: press n to step)", style=styles["muted"])]
+    noise = session.controller.params.bid_noise > 0
+    head.append(f" · cycle {report.cycle} · phase {phase + 1}/{len(PHASES)} "
+                f"{PHASES[phase]} (step {PHASE_STEPS[phase]})")
+    head.append("  , . phases  n step  c close", style=styles["muted"])
+    lines = [head]
+    node = session.controller.wiring.nodes[index]
+    lines.append(Text(f"1 message   {' '.join(report.messages)}  =  "
+                      f"{message_words(session, node, report.messages)}"))
+    if phase >= 1:
+        matched = sum(r.matched for r in report.rows)
+        lines.append(Text(f"3 match     {matched} of {report.n_rules} rules match the message "
+                          "(0/1 equal, # either)"))
+    if phase >= 2:
+        admitted = sum(r.admitted for r in report.rows)
+        meaning = APPROACH_MEANING.get(report.approach, "")
+        lines.append(Text(f"2+4 admit   approach {report.approach}: {threshold_text(report)}"
+                          f" → {admitted} admitted to the pool"))
+        lines.append(Text(f"            ({meaning})", style=styles["muted"]))
+    lines.append(Text(header_line(noise), style="bold"))
+    for row in report.rows:
+        kind = ("fired" if row.winner and phase >= 3 else
+                "payee" if row.received and phase >= 5 else
+                "admitted" if row.admitted and phase >= 2 else
+                "matched" if row.matched else "other")
+        lines.append(Text(row_line(row, phase, noise), style=styles[kind]))
+    if not report.rows:
+        lines.append(Text("  (no rule matched)", style=styles["muted"]))
+    lines.extend(phase_sentences(session, report, phase, styles))
+    return lines
+
+
+def message_words(session: Session, node, messages: tuple[str, ...]) -> str:
+    """The input bits in words: detector features, or the lower LCSs' outputs."""
+    encoding = session.controller.encoding
+    words = []
+    for spec, bits in zip(node.inputs, messages, strict=True):
+        if spec.startswith("env:"):
+            group = _group_at(encoding, int(spec.split(":")[1]))
+            words.append(describe_features(group, bits) if group else bits)
+        else:
+            words.append(f"{spec}: {describe_output(bits)}")
+    return "; ".join(words)
+
+
+def _group_at(encoding, start: int) -> tuple[str, ...] | None:
+    """The detector features of the slice starting at bit ``start``."""
+    offset = 0
+    for group in encoding:
+        if offset == start:
+            return tuple(group)
+        offset += sum(FEATURES[name][0] for name in group)
+    return None
+
+
+def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -> list[Text]:
+    """One sentence per phase reached, under the table."""
+    out = []
+    winner = report.winner
+    params = session.controller.params
+    if phase >= 3:
+        if winner < 0:
+            out.append(Text("5 auction   empty pool: no bid, no winner, no action"))
+        else:
+            row = next(r for r in report.rows if r.winner)
+            out.append(Text(f"5 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
+                            f"{row.bid:.2f}; the highest bid wins: ▶{winner} → action "
+                            f"{report.action} ({describe_output(report.action)})"))
+    if phase >= 4:
+        pool_tax = sum(r.tax for r in report.rows if r.admitted)
+        if report.tax_scheme == "paper":
+            text = (f"6 taxes     Tax_bid {params.tax_bid}·S on the pool but the winner: "
+                    f"{pool_tax:.3f}; Tax_life {params.tax_life}·S on the "
+                    f"{report.life_taxed} unmatched: {report.life_tax_total:.3f}")
+        else:
+            text = (f"6 taxes     Goldberg: Tax_life {params.tax_life}·S on all, Tax_bid "
+                    f"{params.tax_bid}·S on the matched; unmatched pay "
+                    f"{report.life_tax_total:.3f} in all")
+        out.append(Text(text))
+    if phase >= 5 and winner >= 0:
+        to = (f"▶{report.payee}, last cycle's winner (bucket brigade)" if report.payee >= 0
+              else "nobody (no previous winner): it leaves the system")
+        out.append(Text(f"7 clearing  ▶{winner} pays its bid {report.payment:.2f} to {to}"))
+    if phase >= 6:
+        if report.correct is None:
+            pass
+        elif report.correct:
+            out.append(Text.assemble("9 reinforce ", ("✓ right", styles["good"]),
+                                     f": reward +{report.reward:.2f} to ▶{winner}"
+                                     if winner >= 0 else ": no winner to reward"))
+        else:
+            out.append(Text.assemble("9 reinforce ", ("✗ wrong", styles["bad"]),
+                                     f": {report.reward:+.2f} (punishment "
+                                     f"{params.punishment})"))
+    if phase >= 7:
+        if report.births:
+            replaced = len({b.replaced for b in report.births})
+            out.append(Text(f"10 GA       {len(report.births)} offspring replaced {replaced} "
+                            "rules (marked †GA)", style=styles["ga"]))
+        else:
+            ga_in = session.ga_in
+            out.append(Text("10 GA       no GA event this cycle" +
+                            (f" (next in {ga_in} cycles)" if ga_in else " (GA off)")))
+    return out
+
+
+class CycleView(Widget):
+    """The cycle view's text; it lives in a scrollable box."""
+
+    def __init__(self, session: Session, *, id: str | None = None) -> None:
+        super().__init__(id=id)
+        self.session = session
+        self.index = 0
+        self.phase = ALL
+
+    def show(self, session: Session, index: int, phase: int) -> None:
+        self.session, self.index, self.phase = session, index, phase
+        self.refresh(layout=True)
+
+    def lines(self) -> list[Text]:
+        return cycle_lines(self.session, self.index, self.phase, palette(self))
+
+    def render(self) -> Text:
+        text = Text("\n").join(self.lines())
+        text.no_wrap = True
+        text.overflow = "ellipsis"
+        return text
