@@ -297,14 +297,16 @@ class ClassifierSystem:
         self.action = int(self.store.action_code[self.winner]) if self.winner >= 0 else None
         return self.action
 
-    def reinforce(self, correct: bool) -> float:
-        """Step 9: reward (or punish) the winner; record the move for eq. (1)."""
+    def reinforce(self, correct: bool, reward: float | None = None) -> float:
+        """Step 9: reward (or punish) the winner; record the move for eq. (1).
+        ``reward`` overrides ``params.reward`` for this cycle (a graded reward)."""
         self.correct = bool(correct)
         self.performance.record(self.correct)
         if self.winner >= 0:
             p = self.params
             self.reward = clearinghouse.reinforce(self.store.strength, self.winner,
-                                                  self.correct, p.reward, p.punishment)
+                                                  self.correct, p.reward if reward is None else reward,
+                                                  p.punishment)
         return self.reward
 
     def run_ga_if_due(self) -> list[ga.Birth]:
@@ -330,14 +332,14 @@ class ClassifierSystem:
         self.clear()
         return self.effect()
 
-    def finish(self, correct: bool) -> Trace | None:
+    def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
         """Steps 9-10, then advance to the next cycle; returns the trace if recording.
 
         The winner's rule is read before the GA may replace it. If the GA replaced
         this cycle's winner, the next cycle's bucket-brigade payment goes to nobody:
         the rule that earned it is gone.
         """
-        self.reinforce(correct)
+        self.reinforce(correct, reward)
         self.cycle += 1
         self.winner_rule = (self.rule_text(self.winner)
                             if self.record and self.winner >= 0 else None)

@@ -13,15 +13,31 @@ the last node drives the robot. Besides the paper's hierarchy we ship the two
 architectures Dorigo & Colombetti compared: *flat* (one coordinator over the
 three basic behaviours) and *monolithic* (one LCS on all 12 bits).
 
+A coordinator is one of two kinds (``coordinators``; the paper does not say):
+
+* ``"selector"`` (default): Dorigo & Colombetti's *suppression*. The
+  coordinator **chooses which of its inputs is passed up**, unchanged. Its
+  rule's 4-bit action encodes the choice in its last bit(s) (:func:`choose`):
+  ``xxx0`` passes the first input, ``xxx1`` the second; the first three bits
+  are not read. Inputs are listed lowest priority first, so a default hierarchy
+  can express the job in two rules: a general ``####;#### → ###0`` ("pass the
+  lower-priority behaviour") and a more specific exception ``####;###1 → ###1``
+  ("unless the higher-priority behaviour is active"). A selector adds no heading
+  error of its own: the robot's heading is exactly the chosen behaviour's.
+* ``"pass_through"`` (the printed configuration): the coordinator's 4-bit action
+  *is* its output; to pass an input up it must copy its four bits.
+
 One :meth:`Controller.step`: sense → the LCS cycles, bottom-up → act →
-trainer → rewards. It returns the world snapshot plus every LCS's trace.
-An LCS whose matching pool is empty proposes nothing; its output then reads
-``0000`` downstream (heading 0, not active) — the paper does not say; we use
-"silence" because it is what an inactive behaviour sends.
+trainer (:mod:`~dhlcs_edu.environments.robot.trainer`, the one judge) → rewards.
+It returns a :class:`StepRecord`: the world snapshot, every LCS's trace, and what
+the trainer said. An LCS whose matching pool is empty proposes nothing; its
+output then reads ``0000`` downstream (heading 0, not active) — the paper does
+not say; we use "silence" because it is what an inactive behaviour sends.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,6 +59,21 @@ from dhlcs_edu.errors import ParameterError, check_choice
 OUTPUT_BITS = 4
 """Every LCS writes 4 bits: a heading octant (3 bits) and an active/move bit."""
 ROLES = ("chase", "avoid", "escape", "coordinator", "monolithic")
+COORDINATORS = ("selector", "pass_through")
+"""The two kinds of coordinator; see the module docstring."""
+
+
+def choose(action: int, n_inputs: int) -> int:
+    """The input a selector coordinator's 4-bit ``action`` passes up: the last
+    ``ceil(log2 n)`` bits, modulo ``n`` (two inputs: the last bit, 0 = the first)."""
+    bits = max(1, (n_inputs - 1).bit_length())
+    return (action & ((1 << bits) - 1)) % n_inputs
+
+
+def world_seed(seed: int) -> int:
+    """The world's seed within a controller's ``seed``: the same for every wiring and
+    for the references, so runs with one seed share the object starts."""
+    return int(np.random.SeedSequence(seed).generate_state(1)[0])
 
 
 @dataclass(frozen=True)
@@ -143,6 +174,31 @@ class StepRecord:
     snapshot: Snapshot
     performance: float
     node_performance: dict[str, float] = field(default_factory=dict)
+    chosen: dict[str, str | None] = field(default_factory=dict)
+    """Selector coordinators: the input each one passed up (None: no winner); empty
+    for pass-through coordinators."""
+    right_choice: dict[str, str] = field(default_factory=dict)
+    """Selector coordinators: the input the trainer wanted passed up."""
+    in_control: str | None = None
+    """The basic behaviour whose output actually drove the robot (following the
+    coordinators' choices down from the top); None when nothing did or the
+    coordinators pass through."""
+    activity: str = ""
+    """The paper's word for the trainer's behaviour: "escaping", "avoiding",
+    "chasing" (object visible) or "approaching" (toward the goal)."""
+    reason: str = ""
+    """Why that behaviour is in control (the trainer's priority)."""
+    correct_heading: int = 0
+    """The trainer's correct octant (``correct_move >> 1``)."""
+    heading_error: int = trainer.NO_MOVE
+    """Octants between the move and the correct move, 0..4; -1 when the robot did not move."""
+    event: str = ""
+    """What ended an episode on this step: "", "caught" or "goal" (counts in ``snapshot``)."""
+    targets: dict[str, str] = field(default_factory=dict)
+    """The trainer's target per LCS as text: 4 bits, ``###0`` when only the active bit
+    is checked, or ``choose <input>`` for a selector coordinator."""
+    rewards: dict[str, float] = field(default_factory=dict)
+    """Strength paid to (or, if negative, taken from) each LCS's winner this step."""
 
 
 class Controller:
@@ -150,14 +206,17 @@ class Controller:
 
     ``params`` apply to every LCS (paper: 164 rules, strength 50, C_bid 0.45,
     GA 0.5/0.5/0.008; all run the same approach). ``seed`` drives everything:
-    the world's object starts and every LCS's own generators. ``tolerance`` and
-    ``coordinator_target`` set how the trainer judges (see :mod:`dhlcs_edu.environments.robot.trainer`).
+    the world's object starts and every LCS's own generators. ``coordinators``
+    says how a coordinator forms its output (see the module docstring);
+    ``tolerance``, ``coordinator_target`` and ``reward_grades`` say how the trainer
+    judges and pays (see :mod:`dhlcs_edu.environments.robot.trainer`).
     """
 
     def __init__(self, params: Params | None = None, wiring: Wiring | str = "hierarchical",
                  seed: int = 0, layout: Layout | None = None,
                  encoding=DEFAULT_ENCODING, tolerance: int = trainer.HEADING_TOLERANCE,
-                 coordinator_target: str = "input"):
+                 coordinator_target: str = "choice", coordinators: str = "selector",
+                 reward_grades: Sequence[float] = (1.0,)):
         if isinstance(wiring, str):
             check_choice("wiring", wiring, list(WIRINGS))
             wiring = WIRINGS[wiring]
@@ -166,25 +225,37 @@ class Controller:
         if not isinstance(tolerance, int) or isinstance(tolerance, bool) or not 0 <= tolerance <= 4:
             raise ParameterError("tolerance", tolerance, "octants: an integer in 0..4")
         self.wiring, self.encoding, self.seed = wiring, encoding, seed
+        check_choice("coordinators", coordinators, COORDINATORS)
         check_choice("coordinator_target", coordinator_target, trainer.COORDINATOR_TARGETS)
+        if coordinator_target == "choice" and coordinators != "selector":
+            raise ParameterError("coordinator_target", coordinator_target,
+                                 "'choice' needs coordinators = 'selector' (a pass-through "
+                                 "coordinator makes no choice); use 'input', 'exact' or 'truth'")
+        self.reward_grades = check_grades(reward_grades)
         self.tolerance = tolerance
         self.coordinator_target = coordinator_target
+        self.coordinators = coordinators
         self.message_bits = sum(slice_lengths(encoding))
         check_wiring(wiring, self.message_bits)
         seeds = np.random.SeedSequence(seed).generate_state(len(wiring.nodes) + 1)
         self.world = World(layout, seed=np.random.default_rng(int(seeds[0])))
         self.systems: dict[str, ClassifierSystem] = {}
         self._plans = []
+        behaviours = self._subtree_behaviours()
+        self._behaviours = behaviours
         for node, node_seed in zip(wiring.nodes, seeds[1:], strict=True):
             plan = [self._input_plan(spec) for spec in node.inputs]
             lengths = [width for _, _, width in plan]
             cs = ClassifierSystem(self.params, seed=int(node_seed), condition_lengths=lengths,
                                   action_length=OUTPUT_BITS)
             self.systems[node.name] = cs
-            self._plans.append((node, cs, plan, lengths))
-        self._behaviours = self._subtree_behaviours()
+            below = tuple(behaviours.get(spec, frozenset()) for spec in node.inputs)
+            selector = node.role == "coordinator" and coordinators == "selector"
+            self._plans.append((node, cs, plan, lengths, below, selector))
         self.performance = Performance()
         self.cycle = 0
+        self.last_correct = False
+        self.last_heading_error = trainer.NO_MOVE
 
     def _input_plan(self, spec: str) -> tuple[str | None, int, int]:
         """(source node or None for the message, shift, width) of one input."""
@@ -205,27 +276,14 @@ class Controller:
                     *(out[s] for s in node.inputs if s in out))
         return out
 
-    def target(self, node: Node, percept: Percept, input_values: list[int]) -> tuple[int, int]:
-        """What the trainer expects of ``node`` (a (value, care) pair)."""
-        if node.role in ("chase", "avoid", "escape"):
-            return trainer.behaviour_target(node.role, percept)
-        if node.role == "monolithic":
-            return trainer.correct_move(percept)[0], trainer.ALL
-        control = trainer.in_control(self._behaviours[node.name], percept)
-        if self.coordinator_target == "truth":
-            return trainer.move_code(trainer.heading(control, percept)), trainer.ALL
-        for spec, value in zip(node.inputs, input_values, strict=True):
-            if control in self._behaviours.get(spec, ()):
-                return value, trainer.ALL
-        return input_values[0], trainer.ALL
-
     def step(self, record: bool = True) -> StepRecord | None:
         """Sense, run every LCS bottom-up, act, judge and reward."""
         percept = self.world.percept()
         message = encode(percept, self.encoding)
         outputs: dict[str, int | None] = {}
         inputs: dict[str, list[int]] = {}
-        for node, cs, plan, _ in self._plans:
+        choices: dict[str, int | None] = {}
+        for node, cs, plan, _, _, selector in self._plans:
             values, joined = [], 0
             for source, shift, width in plan:
                 value = ((message >> shift) & ((1 << width) - 1) if source is None
@@ -234,7 +292,12 @@ class Controller:
                 joined = (joined << width) | value
             inputs[node.name] = values
             cs.record = record
-            outputs[node.name] = cs.decide(joined)
+            action = cs.decide(joined)
+            if selector:
+                choice = None if action is None else choose(action, len(values))
+                choices[node.name] = choice
+                action = None if choice is None else values[choice]
+            outputs[node.name] = action
         final = outputs[self.wiring.top.name]
         action = None if final is None else (final >> 1, bool(final & 1))
         if action is None:
@@ -245,40 +308,111 @@ class Controller:
         correct = trainer.is_right(final, (move, trainer.ALL), self.tolerance)
         self.performance.record(correct)
         self.last_correct = correct
-        node_correct, traces = {}, {}
-        for node, cs, _, _ in self._plans:
-            tolerance = (0 if node.role == "coordinator" and self.coordinator_target == "exact"
-                         else self.tolerance)
-            ok = trainer.is_right(outputs[node.name],
-                                  self.target(node, percept, inputs[node.name]), tolerance)
-            node_correct[node.name] = ok
-            traces[node.name] = cs.finish(ok)
+        self.last_heading_error = trainer.heading_error(final, percept)
+        node_correct, traces, targets = {}, {}, {}
+        mode, grades, tolerance = self.coordinator_target, self.reward_grades, self.tolerance
+        for node, cs, _, _, below, _ in self._plans:
+            name = node.name
+            target = trainer.node_target(node.role, mode, below, percept, inputs[name])
+            ok = trainer.node_right(node.role, mode, outputs[name], choices.get(name), target,
+                                    below, percept, tolerance)
+            reward = None
+            if ok and target is not None and len(grades) > 1:
+                reward = cs.params.reward * trainer.reward_for(outputs[name], target, grades)
+            node_correct[name] = ok
+            targets[name] = target
+            traces[name] = cs.finish(ok, reward)
         self.cycle += 1
         if not record:
             return None
+        return self._record(percept, message, inputs, outputs, choices, action, move,
+                            behaviour, correct, node_correct, targets, traces)
+
+    def _record(self, percept, message, inputs, outputs, choices, action, move, behaviour,
+                correct, node_correct, targets, traces) -> StepRecord:
+        names = {node.name: node for node, *_ in self._plans}
+        chosen = {k: None if c is None else names[k].inputs[c] for k, c in choices.items()}
+        right = {}
+        for node, _, _, _, below, selector in self._plans:
+            if selector:
+                right[node.name] = node.inputs[trainer.right_choice(below, percept)]
+        snapshot = self.world.snapshot()
         return StepRecord(
             cycle=self.cycle, percept=percept,
             message=bits_to_str(message, self.message_bits),
             inputs={node.name: tuple(bits_to_str(v, n) for v, n in zip(
                 inputs[node.name], lengths, strict=True))
-                for node, _, _, lengths in self._plans},
+                for node, _, _, lengths, _, _ in self._plans},
             outputs={k: None if v is None else bits_to_str(v, OUTPUT_BITS)
                      for k, v in outputs.items()},
             action=action, correct_move=move, behaviour=behaviour, correct=correct,
-            node_correct=node_correct, traces=traces, snapshot=self.world.snapshot(),
+            node_correct=node_correct, traces=traces, snapshot=snapshot,
             performance=self.performance.proportion,
-            node_performance={k: cs.performance.proportion for k, cs in self.systems.items()})
+            node_performance={k: cs.performance.proportion for k, cs in self.systems.items()},
+            chosen=chosen, right_choice=right, in_control=self._driver(chosen),
+            activity=trainer.activity(percept), reason=trainer.reason(percept),
+            correct_heading=move >> 1, heading_error=self.last_heading_error,
+            event=snapshot.last_event,
+            targets={k: target_text(t, right.get(k)) for k, t in targets.items()},
+            rewards={k: t.reward for k, t in traces.items()})
+
+    def _driver(self, chosen: dict[str, str | None]) -> str | None:
+        """The basic behaviour whose output reached the robot through the choices."""
+        name = self.wiring.top.name
+        roles = {node.name: node.role for node in self.wiring.nodes}
+        while roles[name] == "coordinator":
+            name = chosen.get(name)
+            if name is None:
+                return None
+        return roles[name] if roles[name] in trainer.PRIORITY else None
 
     def run(self, steps: int) -> dict[str, np.ndarray]:
-        """``steps`` steps without records; returns per-step correctness flags,
-        ``"final"`` for the robot's moves and one array per LCS."""
+        """``steps`` steps without records. Returns per-step arrays: ``"final"`` (the
+        robot's move was correct), one correctness array per LCS (by name),
+        ``"heading_error"`` (octants, -1: no move), ``"activity"`` (index into
+        :data:`~dhlcs_edu.environments.robot.trainer.ACTIVITIES`) and ``"caught"``."""
         flags = {"final": np.zeros(steps, dtype=bool)}
         flags.update({name: np.zeros(steps, dtype=bool) for name in self.systems})
+        error = flags["heading_error"] = np.zeros(steps, dtype=np.int8)
+        activity = flags["activity"] = np.zeros(steps, dtype=np.int8)
+        caught = flags["caught"] = np.zeros(steps, dtype=bool)
         final = flags["final"]
         per_node = [(flags[name], cs) for name, cs in self.systems.items()]
+        world = self.world
         for t in range(steps):
+            activity[t] = activity_index(world.percept())
+            before = world.catches
             self.step(record=False)
             final[t] = self.last_correct
+            error[t] = self.last_heading_error
+            caught[t] = world.catches != before
             for array, cs in per_node:
                 array[t] = cs.correct
         return flags
+
+
+def activity_index(p: Percept) -> int:
+    """:func:`trainer.activity` as an index into ``trainer.ACTIVITIES`` (fast path)."""
+    if p.emergency:
+        return 0
+    if p.too_close:
+        return 1
+    return 2 if p.object_visible else 3
+
+
+def target_text(target: tuple[int, int] | None, choice: str | None) -> str:
+    """A trainer target as text (see :attr:`StepRecord.targets`)."""
+    if target is None:
+        return f"choose {choice}"
+    value, care = target
+    return "###" + str(value & 1) if care == trainer.ACTIVE_ONLY else bits_to_str(value, 4)
+
+
+def check_grades(grades) -> tuple[float, ...]:
+    """``reward_grades``: 1 to 5 shares in [0, 1], for headings 0, 1, ... octants off."""
+    ok = isinstance(grades, list | tuple) and 1 <= len(grades) <= 5 and all(
+        isinstance(g, int | float) and not isinstance(g, bool) and 0 <= g <= 1 for g in grades)
+    if not ok:
+        raise ParameterError("reward_grades", grades, "a list of 1 to 5 shares in [0, 1] "
+                             "(the reward's share for a heading 0, 1, ... octants off)")
+    return tuple(float(g) for g in grades)

@@ -1,4 +1,5 @@
-"""The trainer: Dorigo & Colombetti's "reinforcement program".
+"""The trainer: Dorigo & Colombetti's "reinforcement program". One place says
+what a correct move is, for the robot and for every one of its classifier systems.
 
 The paper says performance is the proportion of "correct moves" but never
 defines one. **This module is our reconstruction** (labelled as such in the
@@ -8,21 +9,24 @@ program watches the robot and rewards each classifier system:
 * The correct final move is the move of the highest-priority active
   behaviour: **escaping** (the emergency is heard: head for the lair), then
   **avoiding** (an obstacle is too close: head directly away from it), then
-  **chasing/approaching** (always active: toward the object if visible, else
-  toward the goal).
-* Each LCS is rewarded when its own output is right for its own role. A basic
-  behaviour's output is (heading, active): when its behaviour applies, both
-  must be right; when it does not, only ``active = 0`` is checked. A
-  coordinator is judged by ``coordinator_target``:
+  **chasing** (the moving object is visible: toward it) or **approaching**
+  (it is not: toward the goal). The paper names all four; chasing and
+  approaching are one LCS, "chase", told apart by the ``visible`` bit.
+* Each LCS is judged on its own role (:func:`node_right`). A basic behaviour's
+  output is (heading, active): when its behaviour applies, both must be right;
+  when it does not, only ``active = 0`` is checked. A coordinator is judged by
+  ``coordinator_target``:
 
-  - ``"input"`` (default): it must pass through the input of the behaviour
-    that should be in control, its heading within ``tolerance`` octants of that
-    input's heading. Easy enough to learn in 10,000 cycles, but the tolerance
-    adds up level by level: every LCS can be judged right while the final
-    move is two or three octants off (the course notes measure how often).
-  - ``"exact"``: the same input, copied exactly (tolerance 0 for coordinators).
-    Nothing accumulates, but copying 4 bits needs a specific rule per value and
-    the coordinators learn it poorly.
+  - ``"choice"`` (default, for *selector* coordinators): it must choose the
+    input of the behaviour that should be in control (Dorigo & Colombetti's
+    suppression). What it passes up is that input unchanged, so nothing is
+    added to the heading error on the way up.
+  - ``"input"`` (the printed configuration's, for *pass-through*
+    coordinators): its 4-bit output must equal the input of the behaviour that
+    should be in control, heading within ``tolerance`` octants. The tolerance
+    adds up level by level: every LCS can be judged right while the final move
+    is two or three octants off (course notes, 5.8).
+  - ``"exact"``: as ``"input"`` with tolerance 0 for coordinators.
   - ``"truth"``: its output must be the right move of the behaviour in control
     (within ``tolerance``), whatever its inputs say.
 
@@ -34,23 +38,31 @@ heading must lie within ``tolerance`` octants of the target's heading.
 ``tolerance`` (default :data:`HEADING_TOLERANCE` = 1) is ours: the paper says
 "chasing"/"approaching"/"escaping", i.e. moving *toward* something, and a
 heading within one octant (45°) of the ideal direction brings the robot
-closer, while two octants (90°) off does not. ``tolerance = 0`` demands the
-exact octant.
+closer, while two octants (90°) off does not. A robot that is always 90° off
+therefore scores 0 (tested). Because a robot always 45° off would score 1, the
+experiment also reports the share of *exact* headings and the mean heading
+error beside eq. (1), and :func:`reward_for` can pay an exact heading more.
 """
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 from dhlcs_edu.environments.robot.sensors import target_octant
 from dhlcs_edu.environments.robot.world import Percept
 
 PRIORITY = ("escape", "avoid", "chase")
 """Behaviours from the highest priority down; "chase" covers chasing and approaching."""
+ACTIVITIES = ("escaping", "avoiding", "chasing", "approaching")
+"""The paper's four words for what the robot should be doing (see :func:`activity`)."""
 ALL = 0b1111
 ACTIVE_ONLY = 0b0001
-COORDINATOR_TARGETS = ("input", "exact", "truth")
+COORDINATOR_TARGETS = ("choice", "input", "exact", "truth")
 """How a coordinator is judged; see the module docstring."""
 HEADING_TOLERANCE = 1
 """Octants a heading may be off and still count as "toward" (ours; see above)."""
+NO_MOVE = -1
+"""Heading error recorded for a step on which the robot did not move."""
 
 
 def is_active(behaviour: str, p: Percept) -> bool:
@@ -77,6 +89,26 @@ def in_control(behaviours, p: Percept) -> str:
         if b in behaviours and is_active(b, p):
             return b
     return "chase"
+
+
+def activity(p: Percept) -> str:
+    """The paper's word for the correct behaviour: "escaping", "avoiding", "chasing"
+    (the object is visible) or "approaching" (it is not: head for the goal)."""
+    b = in_control(PRIORITY, p)
+    if b == "chase":
+        return "chasing" if p.object_visible else "approaching"
+    return {"escape": "escaping", "avoid": "avoiding"}[b]
+
+
+def reason(p: Percept) -> str:
+    """Why that behaviour is in control, in the trainer's priority order."""
+    if p.emergency:
+        return "emergency heard: escaping has priority 1"
+    if p.too_close:
+        return "obstacle too close: avoiding has priority 2"
+    if p.object_visible:
+        return "object visible, no danger: chasing (priority 3)"
+    return "object out of sight, no danger: approaching the goal (priority 3)"
 
 
 def move_code(octant: int, active: bool = True) -> int:
@@ -111,3 +143,73 @@ def is_right(output: int | None, target: tuple[int, int],
     if output is None or (output ^ value) & 1:
         return False
     return care == ACTIVE_ONLY or octant_difference(output >> 1, value >> 1) <= tolerance
+
+
+def heading_error(final: int | None, p: Percept) -> int:
+    """Octants between the robot's move and the correct move (0..4), or
+    :data:`NO_MOVE` when the robot did not move."""
+    if final is None or not final & 1:
+        return NO_MOVE
+    return octant_difference(final >> 1, correct_move(p)[0] >> 1)
+
+
+def right_choice(input_behaviours: Sequence[frozenset[str]], p: Percept) -> int:
+    """Index of the input a selector coordinator should pass up: the one whose
+    behaviours hold the behaviour in control among all of them (suppression)."""
+    control = in_control(frozenset().union(*input_behaviours), p)
+    for k, below in enumerate(input_behaviours):
+        if control in below:
+            return k
+    return 0
+
+
+def coordinator_target(mode: str, input_behaviours: Sequence[frozenset[str]], p: Percept,
+                       input_values: Sequence[int]) -> tuple[int, int]:
+    """What a coordinator judged by ``mode`` ("input", "exact" or "truth") should
+    output, as a (value, care) pair."""
+    if mode == "truth":
+        control = in_control(frozenset().union(*input_behaviours), p)
+        return move_code(heading(control, p)), ALL
+    return input_values[right_choice(input_behaviours, p)], ALL
+
+
+def node_target(role: str, mode: str, input_behaviours: Sequence[frozenset[str]],
+                p: Percept, input_values: Sequence[int]) -> tuple[int, int] | None:
+    """The (value, care) target of one LCS, or None for a coordinator judged by its
+    choice ("choice": see :func:`right_choice`)."""
+    if role in PRIORITY:
+        return behaviour_target(role, p)
+    if role == "monolithic":
+        return correct_move(p)[0], ALL
+    if mode == "choice":
+        return None
+    return coordinator_target(mode, input_behaviours, p, input_values)
+
+
+def node_right(role: str, mode: str, output: int | None, choice: int | None,
+               target: tuple[int, int] | None, input_behaviours: Sequence[frozenset[str]],
+               p: Percept, tolerance: int = HEADING_TOLERANCE) -> bool:
+    """Is one LCS's output right for its role? The single judge of every LCS.
+
+    ``role``: "chase", "avoid", "escape", "coordinator" or "monolithic";
+    ``mode``: the coordinator target (ignored for other roles); ``target``: from
+    :func:`node_target`; ``choice``: the input a selector coordinator chose (None:
+    no winner, or a pass-through coordinator)."""
+    if target is None:
+        return choice is not None and choice == right_choice(input_behaviours, p)
+    exact = role == "coordinator" and mode == "exact"
+    return is_right(output, target, 0 if exact else tolerance)
+
+
+def reward_for(output: int | None, target: tuple[int, int], grades: Sequence[float]) -> float:
+    """The graded reward's share for a right ``output``: ``grades[k]`` when its heading
+    is ``k`` octants off the target's (the last grade beyond the list's end; a target
+    that checks only the active bit gets ``grades[0]``).
+
+    ``grades = (1.0,)`` pays every right output in full (the printed configuration);
+    ``(1.0, 0.5)`` pays an exact heading in full and one an octant off half."""
+    value, care = target
+    if output is None or care == ACTIVE_ONLY:
+        return grades[0]
+    off = octant_difference(output >> 1, value >> 1)
+    return grades[min(off, len(grades) - 1)]
