@@ -15,46 +15,77 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.widgets import Footer, Static
 
+from .cycle_report import PHASES
 from .help_screen import HelpScreen
 from .session import SPEEDS, Session
-from .widgets import HierarchyPanel, PerformancePlot, RuleTable, StatusBar, WorldView
+from .situation_screen import SituationScreen
+from .themes import DARK_THEME, LIGHT_THEME, register_themes
+from .widgets import (
+    CycleView,
+    EventLine,
+    HierarchyPanel,
+    PerformancePlot,
+    RuleTable,
+    StatusBar,
+    WorldView,
+)
 from .widgets.rule_table import HEADER, summary
-from .widgets.world_view import LEGEND_TEXT
+from .widgets.world_view import legend_text
 
 MIN_WIDTH, MIN_HEIGHT = 60, 20
 """Below this the panels cannot be drawn; the app says so instead."""
 SCREENSHOT_DIR = Path("out", "screenshots")
 """Where ``s`` saves SVGs by default (relative to the working directory; out/ is ignored)."""
-EMERGENCY_TEXT = "!! EMERGENCY: the object is near the goal; the robot should ESCAPE to L !!"
+TOO_SMALL_TEXT = (f"Terminal too small.\nNeeds {MIN_WIDTH} x {MIN_HEIGHT}.\n"
+                  "Paused until it is larger.\nq quits.")
+"""Short lines, so the message does not wrap even at 30 columns."""
+LAST_PHASE = len(PHASES) - 1
 
 
 class DhlcsApp(App[None]):
-    """The terminal demo: world, hierarchy, rules, performance, status and keys."""
+    """The terminal demo: world, hierarchy, rules, performance, events, status and keys."""
 
     CSS_PATH = "app.tcss"
     TITLE = "dhlcs-tui"
-    ENABLE_COMMAND_PALETTE = False  # every key must fit the footer at 80 columns
+    ENABLE_COMMAND_PALETTE = False  # every shown key must fit the footer at 60 columns
     HORIZONTAL_BREAKPOINTS = [(0, "-too-narrow"), (MIN_WIDTH, "-narrow"), (110, "-wide"),
                               (160, "-huge")]
     VERTICAL_BREAKPOINTS = [(0, "-too-short"), (MIN_HEIGHT, "-short"), (32, "-tall"),
                             (50, "-very-tall")]
     BINDINGS = [
-        Binding("space", "toggle_play", "Play"),
+        Binding("space", "play", "Play"),
+        Binding("space", "pause", "Pause"),
         Binding("n,right", "single_step", "Step", key_display="n/→"),
-        Binding("plus,equals_sign", "faster", "Fast", key_display="+"),
-        Binding("minus", "slower", "Slow", key_display="-"),
-        Binding("1", "select_lcs(0)", "LCS", key_display="1-5"),
-        *(Binding(str(k), f"select_lcs({k - 1})", show=False) for k in range(2, 6)),
-        Binding("a", "next_approach", "Approach"),
-        Binding("r", "reset", "Reset"),
-        Binding("s", "save_svg", "SVG"),
+        Binding("c", "cycle_view", "Cycle"),
+        Binding("p", "situations", "Situation"),
         Binding("question_mark", "help", "Help", key_display="?"),
         Binding("q", "quit", "Quit"),
+        Binding("plus,equals_sign", "faster", "Fast", show=False),
+        Binding("minus", "slower", "Slow", show=False),
+        *(Binding(str(k), f"select_lcs({k - 1})", show=False) for k in range(1, 6)),
+        Binding("a", "next_approach", "Approach", show=False),
+        Binding("r", "reset", "Reset", show=False),
+        Binding("s", "save_svg", "SVG", show=False),
+        Binding("t", "toggle_theme", "Theme", show=False),
+        Binding("full_stop", "phase(1)", "Next phase", show=False),
+        Binding("comma", "phase(-1)", "Previous phase", show=False),
+        Binding("up", "move(-1)", show=False),
+        Binding("down", "move(1)", show=False),
+        Binding("pageup", "move(-10)", show=False),
+        Binding("pagedown", "move(10)", show=False),
+        Binding("home", "move(-100000)", show=False),
+        Binding("end", "move(100000)", show=False),
+        Binding("f", "jump_fired", "Fired rule", show=False),
+        Binding("o", "sort", "Sort", show=False),
+        Binding("m", "filter", "Filter", show=False),
     ]
 
     def __init__(self, session: Session | None = None, *, fps: int = 20, paused: bool = False,
-                 speed: int = 1, screenshot_dir: str | Path = SCREENSHOT_DIR) -> None:
+                 speed: int = 1, screenshot_dir: str | Path = SCREENSHOT_DIR,
+                 theme: str = "dark") -> None:
         super().__init__()
+        register_themes(self)
+        self.theme = LIGHT_THEME if theme == "light" else DARK_THEME
         self.session = session or Session()
         self.fps = fps
         self.playing = not paused
@@ -62,6 +93,9 @@ class DhlcsApp(App[None]):
         self.selected = 0
         self.screenshot_dir = Path(screenshot_dir)
         self.ticks = 0
+        self.cycle_open = False
+        self.phase = LAST_PHASE
+        self.too_small = False
 
     @property
     def speed(self) -> int:
@@ -72,44 +106,59 @@ class DhlcsApp(App[None]):
         """The panels; app.tcss places them. Every tick updates the widgets kept
         here as attributes, so :meth:`show_state` does no DOM queries."""
         self.world = WorldView(id="world")
+        self.legend = Static(legend_text(), id="legend")
         self.hierarchy = HierarchyPanel(self.session, id="hierarchy")
         self.rules_title = Static(id="rules-title")
+        self.rules_header = Static(HEADER, id="rules-header")
         self.rules = RuleTable(id="rules")
         self.plot = PerformancePlot(id="performance")
+        self.cycle_view = CycleView(self.session, id="cycle")
+        self.events = EventLine(id="events")
         self.status = StatusBar(id="status")
         with Vertical(id="main") as self.main:
-            yield Static(EMERGENCY_TEXT, id="emergency")
-            with Horizontal(id="top"):
+            with Horizontal(id="top") as self.top:
                 with Vertical(id="world-box") as self.world_box:
                     yield self.world
-                    yield Static(LEGEND_TEXT, id="legend")
-                with VerticalScroll(id="hierarchy-box"):
+                    yield self.legend
+                with VerticalScroll(id="hierarchy-box") as self.hierarchy_box:
                     yield self.hierarchy
-            with Horizontal(id="bottom"):
+            with Horizontal(id="bottom") as self.bottom:
                 with Vertical(id="rules-box") as self.rules_box:
                     yield self.rules_title
-                    yield Static(HEADER, id="rules-header")
+                    yield self.rules_header
                     yield self.rules
                 yield self.plot
+            with VerticalScroll(id="cycle-box") as self.cycle_box:
+                yield self.cycle_view
+            yield self.events
             yield self.status
-        yield Static(f"Terminal too small: dhlcs-tui needs at least {MIN_WIDTH} x {MIN_HEIGHT}."
-                     "\nEnlarge the window, or press q to quit.", id="too-small")
+        yield Static(TOO_SMALL_TEXT, id="too-small")
         yield Footer(compact=True)
 
     def on_mount(self) -> None:
         """Titles, the first picture, and the (possibly paused) animation timer."""
-        titles = {"#world-box": "World", "#hierarchy-box": "Hierarchy (top level first)",
-                  "#rules-box": "Rules", "#performance": "Performance"}
-        for selector, title in titles.items():
-            self.query_one(selector).border_title = title
+        self.hierarchy_box.border_title = "Hierarchy (top level first)"
+        self.plot.border_title = "Performance"
+        self.cycle_box.border_title = "Cycle"
         self.timer = self.set_interval(1 / self.fps, self.on_tick, pause=not self.playing)
         self.show_state()
 
     def on_resize(self) -> None:
-        """Redraw every panel once the new layout is in place (the panel's lines
-        depend on its width; the world and the plot follow their own resize)."""
+        """Redraw every panel once the new layout is in place; pause while too small."""
+        width, height = self.size
+        too_small = width < MIN_WIDTH or height < MIN_HEIGHT
+        if too_small != self.too_small:
+            self.too_small = too_small
+            self._sync_timer()
         self.hierarchy.refresh(layout=True)
         self.call_after_refresh(self.show_state)
+
+    def _sync_timer(self) -> None:
+        """The timer runs only while playing and the panels can be seen."""
+        if self.playing and not self.too_small:
+            self.timer.resume()
+        else:
+            self.timer.pause()
 
     # -- the simulation ---------------------------------------------------------
     def on_tick(self) -> None:
@@ -118,8 +167,9 @@ class DhlcsApp(App[None]):
         self.advance(self.speed)
 
     def advance(self, steps: int) -> None:
-        """Step the controller and show the result."""
+        """Step the controller and show the result (every phase of the new cycle)."""
         self.session.step(steps)
+        self.phase = LAST_PHASE
         self.show_state()
 
     def show_state(self) -> None:
@@ -128,22 +178,66 @@ class DhlcsApp(App[None]):
         name = session.node_names[self.selected]
         snap = session.snapshot
         with self.batch_update():
+            self.main.set_class(snap.emergency, "-emergency")
+            self.main.set_class(self.cycle_open, "-cycle")
+            self.world_box.border_title = self.world_title(snap)
+            self.world_box.border_subtitle = self.counters(snap)
+            self.events.show(session)
+            self.status.show(session, self.playing, self.speed, self.fps)
+            if self.cycle_open:
+                self.cycle_box.border_title = f"Cycle of [{self.selected + 1}] {name}"
+                self.cycle_view.show(session, self.selected, self.phase)
+                return
             self.world.show(snap)
-            self.world_box.border_subtitle = (
-                f"episode {snap.episode}: caught {snap.catches}, goal {snap.goals_reached}")
             self.hierarchy.show(session, self.selected)
             self.rules_box.border_title = f"Rules of [{self.selected + 1}] {name}"
-            self.rules_title.update(summary(session, name), layout=False)
+            self.rules_title.update(summary(session, name, self.rules), layout=False)
             self.rules.show(session, name)
-            self.plot.show(session.history, session.controller.performance.window)
-            self.status.show(session, self.playing, self.speed, self.fps)
-            self.main.set_class(snap.emergency, "-emergency")
+            self.plot.show(session.history, session.controller.performance.window,
+                           session.floor)
+
+    def world_title(self, snap) -> str:
+        """"World", or the emergency in words short enough for the box."""
+        if not snap.emergency:
+            return "World"
+        width = self.world_box.size.width - 4
+        for text in ("World · EMERGENCY: the robot should ESCAPE to the lair L",
+                     "World · EMERGENCY: escape to L", "EMERGENCY→L", "EMERG"):
+            if len(text) <= width:
+                return f"[b reverse]{text}[/]"
+        return "!"
+
+    def counters(self, snap) -> str:
+        return f"episode {snap.episode}: caught {snap.catches} · lost {snap.goals_reached}"
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Space reads "Play" while paused and "Pause" while playing: of its two
+        bindings only the one that applies is active (and shown)."""
+        if action == "play":
+            return not self.playing
+        if action == "pause":
+            return self.playing
+        return True
 
     # -- actions (one per key) --------------------------------------------------
+    def say(self, text: str) -> None:
+        """A notice on the event line (one at a time: nothing stacks over the panels)."""
+        self.events.notice = text
+        self.events.show(self.session)
+
+    def action_play(self) -> None:
+        """Space while paused."""
+        self.action_toggle_play()
+
+    def action_pause(self) -> None:
+        """Space while playing."""
+        self.action_toggle_play()
+
     def action_toggle_play(self) -> None:
         """Space: start or stop the animation."""
         self.playing = not self.playing
-        self.timer.resume() if self.playing else self.timer.pause()
+        self._sync_timer()
+        self.refresh_bindings()
         self.show_state()
 
     def action_single_step(self) -> None:
@@ -164,18 +258,23 @@ class DhlcsApp(App[None]):
         """1-5: show LCS number ``index + 1`` (bottom-up) in the rule table."""
         if index < len(self.session.node_names):
             self.selected = index
-            self.rules.scroll_home(animate=False)
+            self.rules.home()
+            self.cycle_box.scroll_home(animate=False)
             self.show_state()
 
     def action_next_approach(self) -> None:
         """a: the next approach, restarted from cycle 0 with the same seed."""
         self.session.next_approach()
+        self.rules.home()
+        self.phase = LAST_PHASE
         self.show_state()
-        self.notify(f"approach {self.session.approach} (restarted, seed {self.session.seed})")
+        self.say(f"approach {self.session.approach} (restarted, seed {self.session.seed})")
 
     def action_reset(self) -> None:
         """r: start the run again from cycle 0."""
         self.session.reset()
+        self.rules.home()
+        self.phase = LAST_PHASE
         self.show_state()
 
     def action_save_svg(self) -> None:
@@ -184,14 +283,86 @@ class DhlcsApp(App[None]):
             self.screenshot_dir.mkdir(parents=True, exist_ok=True)
             path = self.save_screenshot(path=str(self.screenshot_dir))
         except OSError as err:
-            self.notify(f"could not save the screenshot: {err}", severity="error")
+            self.say(f"could not save the screenshot: {err}")
             return
-        self.notify(f"saved {path}")
+        self.say(f"saved {path}")
 
     def action_help(self) -> None:
         """?: the help screen."""
         if not isinstance(self.screen, HelpScreen):
             self.push_screen(HelpScreen())
+
+    def action_cycle_view(self) -> None:
+        """c: open or close the cycle view of the selected LCS."""
+        self.cycle_open = not self.cycle_open
+        self.phase = LAST_PHASE
+        self.show_state()
+
+    def action_phase(self, delta: int) -> None:
+        """. and ,: replay the last cycle phase by phase (past the last: one step)."""
+        if not self.cycle_open:
+            self.cycle_open = True
+            self.phase = 0 if delta > 0 else LAST_PHASE
+        elif delta > 0 and self.phase == LAST_PHASE:
+            self.session.step(1)
+            self.phase = 0
+        else:
+            self.phase = max(0, min(LAST_PHASE, self.phase + delta))
+        self.show_state()
+
+    def action_toggle_theme(self) -> None:
+        """t: the light (projector) theme, or back to the dark one."""
+        self.theme = DARK_THEME if self.theme == LIGHT_THEME else LIGHT_THEME
+
+    def watch_theme(self, theme: str) -> None:
+        """The panels' own colours follow the theme."""
+        if self.is_mounted:
+            self.legend.update(legend_text(self))
+            self.world.restyle()
+            self.rules.restyle()
+            self.show_state()
+
+    def action_situations(self) -> None:
+        """p: the menu of prepared situations."""
+        if not isinstance(self.screen, SituationScreen):
+            self.push_screen(SituationScreen(), self.prepare)
+
+    def prepare(self, name: str | None) -> None:
+        """Restart the world in situation ``name`` (None: the menu was closed)."""
+        if name is None:
+            return
+        try:
+            situation = self.session.prepare(name)
+        except ValueError as err:
+            self.say(str(err))
+            return
+        self.phase = LAST_PHASE
+        self.show_state()
+        self.say(f"situation: {situation.title} ({situation.behaviour}); rules kept")
+
+    def action_move(self, rows: int) -> None:
+        """↑ ↓ PgUp PgDn Home End: move in the rule table (or scroll the cycle view)."""
+        if self.cycle_open:
+            self.cycle_box.scroll_to(y=self.cycle_box.scroll_y + rows, animate=False)
+            return
+        self.rules.move_cursor(rows)
+        self.rules_title.update(summary(self.session, self.session.node_names[self.selected],
+                                        self.rules), layout=False)
+
+    def action_jump_fired(self) -> None:
+        """f: put the cursor on the rule that fired."""
+        if not self.rules.jump_to_fired():
+            self.say("no rule fired in the last cycle of this LCS")
+
+    def action_sort(self) -> None:
+        """o: sort the rules by strength, σ or id."""
+        self.rules.next_sort()
+        self.show_state()
+
+    def action_filter(self) -> None:
+        """m: all rules, the matched ones, or the matching pool only."""
+        self.rules.next_filter()
+        self.show_state()
 
 
 def main(argv: list[str] | None = None) -> int:

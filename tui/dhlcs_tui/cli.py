@@ -1,13 +1,14 @@
 """The ``dhlcs-tui`` command line.
 
     dhlcs-tui [--seed N] [--approach NAME] [--config FILE] [--fps N] [--speed N]
-              [--paused] [--frames N]
+              [--paused] [--theme dark|light] [--frames N]
 
 Bad input prints one line (``dhlcs-tui: error: ...``) and exits with status 2;
 a crash inside the app exits with Textual's return code (1).
 ``--frames N`` prints N ASCII frames and exits, for pipes and machines with no
 terminal; without a terminal and without ``--frames`` we say so and exit 2
-rather than hang.
+rather than hang. Textual draws on stderr, so a redirected stderr
+(``dhlcs-tui 2>log``) would leave a blank screen: that is refused the same way.
 """
 
 from __future__ import annotations
@@ -41,6 +42,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--fps", type=int, default=20, help="timer ticks per second (1..60)")
     p.add_argument("--speed", type=int, default=1, help=f"steps per tick, one of {SPEEDS}")
     p.add_argument("--paused", action="store_true", help="start paused (space plays)")
+    p.add_argument("--theme", choices=("dark", "light"), default="dark",
+                   help="light: high contrast for projectors (t switches)")
     p.add_argument("--frames", type=int, metavar="N", help="print N ASCII frames and exit")
     return p
 
@@ -78,8 +81,20 @@ def print_frames(session: Session, frames: int, speed: int = 1) -> None:
     sys.stdout.flush()
 
 
+def missing_terminal() -> str | None:
+    """Which of stdin, stdout, stderr is not a terminal (None: all are).
+
+    Textual reads keys from stdin and draws on stderr; stdout must be a terminal
+    too, or the picture would go to a pipe.
+    """
+    for name, stream in (("stdin", sys.stdin), ("stdout", sys.stdout), ("stderr", sys.stderr)):
+        if stream is None or not stream.isatty():
+            return name
+    return None
+
+
 def has_terminal() -> bool:
-    return sys.stdin.isatty() and sys.stdout.isatty()
+    return missing_terminal() is None
 
 
 def run(argv: list[str] | None, app_class) -> int:
@@ -100,8 +115,13 @@ def run(argv: list[str] | None, app_class) -> int:
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     if not has_terminal():
-        return fail("no terminal here (stdin/stdout is not a TTY); "
-                    "use --frames N to print N ASCII frames instead")
-    app = app_class(session, fps=args.fps, paused=args.paused, speed=args.speed)
+        stream = missing_terminal() or "stdin"
+        message = (f"{stream} is not a terminal (dhlcs-tui draws on stderr: do not redirect "
+                   "it); use --frames N to print N ASCII frames instead")
+        if stream == "stderr" and sys.stdout.isatty():
+            print(f"dhlcs-tui: error: {message}")  # stderr goes to a file: say it here too
+        return fail(message)
+    app = app_class(session, fps=args.fps, paused=args.paused, speed=args.speed,
+                    theme=args.theme)
     app.run()
     return app.return_code or 0  # Textual sets 1 after an unhandled exception

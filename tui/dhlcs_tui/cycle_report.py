@@ -46,6 +46,8 @@ class Row:
     winner: bool
     replaced: bool
     """The GA replaced this rule at the end of the cycle (``after`` is the value before)."""
+    covered: bool = False
+    """Covering wrote this rule in this cycle (``before`` is its starting strength)."""
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,8 @@ class CycleReport:
     life_tax_total: float
     births: tuple
     tax_scheme: str
+    cover: object = None
+    """The trace's covering record (None: covering off or not needed)."""
 
 
 def cycle_report(session: Session, name: str) -> CycleReport | None:
@@ -91,6 +95,9 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
         if p.kind == "bid":
             payee, payment = p.payee, p.amount
     winner = trace.winner
+    cover = getattr(trace, "cover", None)
+    if cover is not None and cover.replaced < 0:
+        cover = None
     indices = list(trace.matched)
     if payee >= 0 and payee not in trace.matched_mask.nonzero()[0]:
         indices.append(payee)
@@ -102,16 +109,20 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
         received = payment if i == payee else 0.0
         reward = trace.reward if i == winner else 0.0
         tax = float(trace.taxes[i])
-        after_cycle = float(before.strength[i]) - tax - paid + received + reward
         gone = i in replaced
         text = before.texts[i] if before.texts is not None else cs.rule_text(i)
+        start = float(before.strength[i])
+        covered = cover is not None and cover.replaced == i
+        if covered:  # the rule that matched is the new one
+            text, start = cover.rule, float(cover.strength)
+        after_cycle = start - tax - paid + received + reward
         rows.append(Row(
             index=i, rule=text, sigma=float(before.specificity[i]), matched=matched,
             admitted=admitted, bid=float(bids[i]) if admitted else None,
             effective_bid=float(ebids[i]) if admitted else None, tax=tax, paid=paid,
-            received=received, reward=reward, before=float(before.strength[i]),
+            received=received, reward=reward, before=start,
             after=after_cycle if gone else float(cs.store.strength[i]),
-            winner=i == winner, replaced=gone))
+            winner=i == winner, replaced=gone, covered=covered))
     rows.sort(key=lambda r: (not r.winner, not r.admitted, not r.matched,
                              -(r.effective_bid or 0.0), -r.sigma, r.index))
     unmatched = ~trace.matched_mask
@@ -122,4 +133,4 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
         rows=tuple(rows), winner=winner, payee=payee, payment=payment,
         reward=float(trace.reward), correct=trace.correct, action=trace.action,
         life_taxed=int(np.count_nonzero(life)), life_tax_total=float(life.sum()),
-        births=trace.ga, tax_scheme=params.tax_scheme)
+        births=trace.ga, tax_scheme=params.tax_scheme, cover=cover)

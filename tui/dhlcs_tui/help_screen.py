@@ -1,4 +1,4 @@
-"""The `?` screen: one sentence per panel, and every key."""
+"""The `?` screen: one sentence per panel, the approaches, and every key."""
 
 from __future__ import annotations
 
@@ -8,42 +8,78 @@ from textual.containers import VerticalScroll
 from textual.screen import ModalScreen
 from textual.widgets import Static
 
-HELP_TEXT = """\
+from dhlcs_edu.engine.approaches import APPROACHES
+
+from .words import approach_line
+
+APPROACH_TEXT = "\n".join(f"  {approach_line(name)}" for name in APPROACHES)
+
+HELP_TEXT = f"""\
 [b]dhlcs-tui[/b]: five learning classifier systems in three levels drive a robot \
 (Baneamoon & Abdul Salam).
 
-[b]World[/b]: the arena seen from above: # wall, % obstacle, @ the robot with its heading \
-(> ^ < v / \\), o the moving object to chase, G the goal, L the lair; while the emergency \
-is heard a red banner says EMERGENCY and dots ring the hearing circle around the goal.
+[b]World[/b]: the arena seen from above: # wall, % obstacle, the robot @ with its heading \
+arrow (> ^ < v / \\; on small screens only the arrow shows), o the moving object to chase, \
+G the goal, L the lair; while the emergency is heard the World title and the top wall say \
+EMERGENCY and dots ring the hearing circle around the goal. Below: episodes, catches and \
+losses (lost: the object reached the goal first, a failure for the robot).
 
-[b]Hierarchy[/b]: the LCSs by level, top first; each shows its input bits, its output, its \
-matching pool (admitted/matched rules) and the rule that fired (condition → action, \
-strength S before any GA event, bid b; †GA when the genetic algorithm then replaced it), \
-and the ▲ lines show which outputs feed the level above.
+[b]Hierarchy[/b]: the LCSs by level, top first. The top line is the robot's move, ✓ when \
+it is the trainer's correct move (heading within the tolerance, ±1 octant = 45° by \
+default, so "SE move ✓ (trainer: E)" is right); then the behaviour the trainer puts in \
+control and why: escaping (emergency heard) beats avoiding (obstacle too close) beats \
+chasing (object in sight) or approaching (head for the goal). Each LCS shows its input \
+bits (in words for the selected one), its output, what a coordinator passed up, its \
+matching pool (admitted/matched) and the rule that fired (condition → action, strength S \
+before any GA event, bid b; †GA when the genetic algorithm then replaced it).
 
-[b]Rules[/b]: every rule of the selected LCS, strongest first, with σ (specificity) and \
-flags: # a default rule, m matched, a admitted to the pool by the approach, ▶ fired, \
-+ born in this cycle's GA event.
+[b]Rules[/b]: every rule of the selected LCS with σ (specificity) and flags dmp: \
+d a default rule (has a # don't-care), m matched, p admitted to the matching pool by the \
+approach, ▶ fired, + born in this cycle's GA event. ↑ ↓ PgUp PgDn Home End move the \
+cursor, f jumps to the fired rule, o sorts by strength / σ / id, m shows all / matched / \
+pool rules.
 
-[b]Performance[/b]: eq. (1), correct moves / all moves since the start, and the share of \
-correct moves among the last 50, on a 0..1 scale over the whole run (cycle 0 at the left).
+[b]Cycle view[/b] (c): the selected LCS's last cycle: message in words, matched rules, the \
+approach's threshold and who it admitted, every pool member's bid, the winner, each \
+rule's tax, the bucket-brigade payment, the reward, strength before → after, the GA. \
+The cycle has run; . replays it phase by phase (past the last phase: one more step), \
+, goes back.
 
-[b]Status[/b]: playing or paused, cycle, episode, approach, seed, speed (steps per tick).
+[b]Performance[/b]: top, eq. (1): correct moves / all moves since the start; bottom: the \
+share correct among the last 50 moves (what happens now); both on a 0..1 axis over the \
+whole run, with ┈ the random-policy floor (computed: a random 4-bit output is right with \
+probability ½ · 3/8 at tolerance ±1).
+
+[b]Events[/b]: the countdown to the next GA event, and each GA event (rules replaced), \
+catch and loss as it happens, also between pictures at high speed.
+
+[b]Status[/b]: playing or paused, cycle, episode, pool approach, seed, speed (steps per tick), frame rate.
+
+[b]Matching-pool approaches[/b] (a cycles them; Mean#: over rules with #, n rules, X 1.25):
+{APPROACH_TEXT}
 
 [b]Keys[/b]: space play/pause · n or → one step · + / - speed · 1-5 select an LCS · \
-a next approach (restarts, same seed) · r reset · s save an SVG screenshot (in out/screenshots/) · \
-? this help · q quit.
+c cycle view · . , phases · p prepared situations (restart the world, keep the rules) · \
+a next approach (restarts, same seed) · r reset · t light theme for projectors · \
+s save an SVG screenshot (in out/screenshots/) · ? this help · q quit.
 
-Press escape or ? to close."""
+Press escape or ? to close, q to quit."""
 
 
 class HelpScreen(ModalScreen[None]):
     """A modal page explaining each panel in a sentence."""
 
     BINDINGS = [
-        Binding("escape,question_mark,q", "dismiss", "Close help"),
+        Binding("escape,question_mark", "dismiss", "Close help"),
+        Binding("q", "app.quit", "Quit"),
+        Binding("up", "scroll(-1)", show=False),
+        Binding("down", "scroll(1)", show=False),
     ]
 
     def compose(self) -> ComposeResult:
         with VerticalScroll(id="help-box"):
             yield Static(HELP_TEXT, id="help-text")
+
+    def action_scroll(self, rows: int) -> None:
+        box = self.query_one("#help-box")
+        box.scroll_to(y=box.scroll_y + rows, animate=False)

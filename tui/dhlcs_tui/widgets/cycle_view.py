@@ -85,6 +85,10 @@ def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
         lines.append(Text(f"2+4 admit   approach {report.approach}: {threshold_text(report)}"
                           f" → {admitted} admitted to the pool"))
         lines.append(Text(f"            ({meaning})", style=styles["muted"]))
+        if report.cover is not None:
+            cover = report.cover
+            lines.append(Text(f"4b cover    the pool was empty: covering wrote {cover.rule} "
+                              f"over rule {cover.replaced} (strength {cover.strength:.2f})"))
     lines.append(Text(header_line(noise), style="bold"))
     for row in report.rows:
         kind = ("fired" if row.winner and phase >= 3 else
@@ -146,8 +150,12 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                     f"{report.life_tax_total:.3f} in all")
         out.append(Text(text))
     if phase >= 5 and winner >= 0:
-        to = (f"▶{report.payee}, last cycle's winner (bucket brigade)" if report.payee >= 0
-              else "nobody (no previous winner): it leaves the system")
+        if report.payee >= 0:
+            to = f"▶{report.payee}, last cycle's winner (bucket brigade)"
+        elif params.bucket_brigade:
+            to = "nobody (no previous winner): it leaves the system"
+        else:
+            to = "nobody (bucket brigade off): it leaves the system"
         out.append(Text(f"7 clearing  ▶{winner} pays its bid {report.payment:.2f} to {to}"))
     if phase >= 6:
         if report.correct is None:

@@ -1,12 +1,18 @@
 """The five classifier systems as their three levels, top (the action) down.
 
-Each LCS shows its input message, its output, the size of its matching pool
-and the rule that just fired (condition -> action, strength, bid). Between
-the levels a flow line names the lower outputs the level above reads, so the
-path from the sensors to the robot's action can be followed upwards. The
-strength is the winner's at the end of its cycle, before a GA event; if the
-GA then replaced the rule, ``†GA`` says so. Narrow panels (80 columns) get
-shorter labels, so no line needs cutting.
+The top says what the robot did, whether that was the correct move, which
+behaviour the trainer put in control and why (its priority: escaping, then
+avoiding, then chasing or approaching), and how far off a heading may be.
+Each LCS shows its input message (in words for the selected one), its output,
+for a selector coordinator the input it passed up, the size of its matching
+pool and the rule that just fired (condition -> action, strength, bid).
+Between the levels a flow line names the lower outputs the level above reads.
+The strength is the winner's at the end of its cycle, before a GA event; if
+the GA then replaced the rule, ``†GA`` says so.
+
+Every line has a priority; when the box is too short the least important
+lines are left out (never the LCSs themselves), and narrow boxes get short
+labels, so no line needs cutting.
 """
 
 from __future__ import annotations
@@ -16,49 +22,65 @@ from textual.widget import Widget
 
 from dhlcs_edu.environments.robot.hierarchy import StepRecord
 
+from ..palette import palette
 from ..session import Session
+from ..words import (
+    COMPASS,
+    approach_line,
+    chase_or_approach,
+    describe_features,
+    describe_output,
+)
+from .cycle_view import _group_at
 
-COMPASS = ("E", "NE", "N", "NW", "W", "SW", "S", "SE")
-"""Heading octants 0..7 as compass points (0 = east, counter-clockwise)."""
 FIRED = "bold reverse yellow"
 SELECTED = "bold reverse"
+NARROW_BELOW = 56
+"""Panels narrower than this many cells get the short labels."""
+MUST, WHY, SELECTED_POOL, POOL, FLOW, EXTRA = range(6)
+"""Line priorities, most important first."""
+
+__all__ = ["COMPASS", "HierarchyPanel", "describe_output", "hierarchy_lines"]
 
 
-def describe_output(bits: str | None) -> str:
-    """A 4-bit output as words: heading octant and the active/move bit."""
-    if bits is None:
-        return "none (empty pool)"
-    heading, active = COMPASS[int(bits[:3], 2)], bits[3] == "1"
-    return f"{heading} {'move' if active else 'idle'}"
-
-
-def verdict(ok: bool | None) -> Text:
+def verdict(ok: bool | None, styles) -> Text:
     """A tick or a cross that also reads without colour."""
     if ok is None:
         return Text("")
-    return Text(" ✓", style="bold green") if ok else Text(" ✗", style="bold red")
+    return Text(" ✓", style=styles["good"]) if ok else Text(" ✗", style=styles["bad"])
 
 
-NARROW_BELOW = 56
-"""Panels narrower than this many cells get the short labels."""
-
-
-def node_lines(session: Session, index: int, selected: bool, narrow: bool = False
-               ) -> list[Text]:
-    """Two lines for LCS ``index``: what it read and wrote, and its pool and winner."""
+def node_lines(session: Session, index: int, selected: bool, narrow: bool,
+               styles) -> list[tuple[int, Text]]:
+    """Lines for LCS ``index``: what it read and wrote, and its pool and winner."""
     node = session.controller.wiring.nodes[index]
     record = session.record
     head = Text(f"L{node.level} ")
     head.append(f"[{index + 1}] {node.name}", style=SELECTED if selected else "bold")
     if record is None:
-        return [head, Text("     (not stepped yet)", style="dim")]
+        return [(MUST, head), (POOL, Text("     (not stepped yet)", style=styles["muted"]))]
     out = record.outputs[node.name]
-    head.append_text(verdict(record.node_correct[node.name]))
+    head.append_text(verdict(record.node_correct[node.name], styles))
     inputs = "·".join(record.inputs[node.name])
-    head.append(f" {inputs}→{out or '----'} " if narrow else
-                f" in {inputs} → {out or '----'} ")
+    head.append(f" {inputs}→{out or '----'} " if narrow else f" in {inputs} → {out or '----'} ")
     head.append(describe_output(out), style="italic")
-    return [head, pool_line(record, node.name, narrow)]
+    lines = [(MUST, head)]
+    chosen = getattr(record, "chosen", {}).get(node.name, "absent")
+    if chosen != "absent":
+        wanted = getattr(record, "right_choice", {}).get(node.name)
+        passed = Text("     passed up: " if not narrow else "    up: ")
+        passed.append(chosen or "nothing", style="bold")
+        if wanted is not None:
+            passed.append(f" (trainer: {wanted})" if not narrow else f" (want {wanted})",
+                          style=styles["muted"])
+        lines.append((SELECTED_POOL if selected else POOL, passed))
+    elif selected and node.inputs[0].startswith("env:"):
+        group = _group_at(session.controller.encoding, int(node.inputs[0].split(":")[1]))
+        if group:
+            words = describe_features(group, record.inputs[node.name][0])
+            lines.append((SELECTED_POOL, Text(f"     = {words}", style="italic")))
+    lines.append((SELECTED_POOL if selected else POOL, pool_line(record, node.name, narrow)))
+    return lines
 
 
 def pool_line(record: StepRecord, name: str, narrow: bool = False) -> Text:
@@ -84,7 +106,7 @@ def pool_line(record: StepRecord, name: str, narrow: bool = False) -> Text:
     return line
 
 
-def flow_line(session: Session, level: int) -> Text | None:
+def flow_line(session: Session, level: int, styles) -> Text | None:
     """What the nodes of ``level`` read from the level below (None: only sensors)."""
     record = session.record
     feeds = [spec for node in session.controller.wiring.nodes if node.level == level
@@ -92,56 +114,106 @@ def flow_line(session: Session, level: int) -> Text | None:
     if not feeds:
         return None
     line = Text()
-    line.append("   ▲ ", style="bold cyan")
+    line.append("   ▲ ", style=styles["flow"])
     line.append("  ".join(f"{spec} ⇒ {(record.outputs[spec] if record else None) or '----'}"
                           for spec in feeds))
     return line
 
 
-def action_line(session: Session) -> Text:
-    """The top: what the robot does, and whether it was the correct move."""
+def activity_of(record: StepRecord) -> str:
+    """The paper's word for the behaviour in control (the robot branch's field if present)."""
+    word = getattr(record, "activity", "")
+    if word:
+        return word
+    if record.behaviour == "chase":
+        return "chasing" if chase_or_approach(record.percept.object_visible) == "chase" \
+            else "approaching"
+    return {"escape": "escaping", "avoid": "avoiding"}.get(record.behaviour, record.behaviour)
+
+
+def reason_of(record: StepRecord) -> str:
+    """Why that behaviour is in control (the trainer's priority)."""
+    reason = getattr(record, "reason", "")
+    if reason:
+        return reason
+    p = record.percept
+    if p.emergency:
+        return "emergency heard: escaping has priority 1"
+    if p.too_close:
+        return "obstacle too close: avoiding has priority 2"
+    if p.object_visible:
+        return "object visible, no danger: chasing (priority 3)"
+    return "object out of sight, no danger: approaching the goal (priority 3)"
+
+
+def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text]]:
+    """What the robot does and whether it was right; who is in control and why."""
     record = session.record
     line = Text()
     line.append("ACTION ", style="bold")
     if record is None:
-        return line.append("(press n to step)", style="dim")
+        return [(MUST, line.append("(press n to step)", style=styles["muted"]))]
     if record.action is None:
-        line.append("none: the top LCS had an empty pool")
+        line.append("none (empty pool)")
     else:
         heading, move = record.action
-        line.append(f"→ {COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
-    line.append_text(verdict(record.correct))
+        line.append(f"{COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
+    line.append_text(verdict(record.correct, styles))
     wanted = COMPASS[record.correct_move >> 1]
-    line.append(f"  (trainer: {record.behaviour} → {wanted})", style="dim")
-    return line
+    tolerance = session.controller.tolerance
+    ok = f"±{tolerance}" if tolerance else "exact"
+    line.append(f"  trainer: {activity_of(record).upper()} → {wanted} move ({ok})")
+    why = Text("  why: " if narrow else "   why: ", style=styles["muted"])
+    why.append(reason_of(record), style=styles["muted"])
+    control = getattr(record, "in_control", None)
+    lines = [(MUST, line), (WHY, why)]
+    if control is not None or getattr(record, "chosen", None):
+        drove = Text("   drove the robot: " if not narrow else "  drove: ")
+        drove.append(control or "nothing", style="bold")
+        lines.append((WHY, drove))
+    return lines
 
 
 def hierarchy_lines(session: Session, selected: int, compact: bool = False,
-                    narrow: bool = False) -> list[Text]:
-    """The whole panel, top level first, with a flow line under each level.
-
-    ``compact`` leaves out the two lines that repeat what the LCS lines say
-    (the top output and the sensor message), for short terminals; ``narrow``
-    uses the short labels, for narrow ones.
-    """
+                    narrow: bool = False, styles=None) -> list[tuple[int, Text]]:
+    """The whole panel, top level first, with a flow line under each level, as
+    (priority, line) pairs. ``compact`` leaves out the lines that repeat what the
+    LCS lines say (the top output and the sensor message); ``narrow`` uses the
+    short labels."""
+    styles = styles or palette(None)
     nodes = session.controller.wiring.nodes
-    lines = [action_line(session)]
+    lines = action_lines(session, narrow, styles)
     top = nodes[-1].name
     top_bits = (session.record.outputs[top] if session.record else None) or "----"
     if not compact:
-        lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"{top} ⇒ {top_bits}"))
+        lines.append((EXTRA, Text.assemble(("   ▲ ", styles["flow"]), f"{top} ⇒ {top_bits}")))
     for level in sorted({node.level for node in nodes}, reverse=True):
         for index, node in enumerate(nodes):
             if node.level == level:
-                lines.extend(node_lines(session, index, index == selected, narrow))
-        flow = flow_line(session, level)
+                lines.extend(node_lines(session, index, index == selected, narrow, styles))
+        flow = flow_line(session, level, styles)
         if flow is not None:
-            lines.append(flow)
+            lines.append((FLOW, flow))
     message = session.record.message if session.record else "-" * session.controller.message_bits
     chunks = "·".join(message[i:i + 4] for i in range(0, len(message), 4))
     if not compact:
-        lines.append(Text.assemble(("   ▲ ", "bold cyan"), f"sensors: message {chunks}"))
+        lines.append((EXTRA, Text.assemble(("   ▲ ", styles["flow"]),
+                                           f"sensors: message {chunks}")))
+        lines.append((EXTRA, Text(f"pool {approach_line(session.approach)}",
+                                  style=styles["muted"])))
     return lines
+
+
+def fit(lines: list[tuple[int, Text]], height: int) -> list[Text]:
+    """The most important lines that fit in ``height`` rows, in their order."""
+    keep = len(lines)
+    for level in (EXTRA, FLOW, POOL, WHY, SELECTED_POOL):
+        if keep <= height:
+            break
+        drop = [i for i, (p, _) in enumerate(lines) if p == level]
+        lines = [item for i, item in enumerate(lines) if i not in set(drop)]
+        keep = len(lines)
+    return [text for _, text in lines]
 
 
 class HierarchyPanel(Widget):
@@ -158,9 +230,17 @@ class HierarchyPanel(Widget):
     def show(self, session: Session, selected: int) -> None:
         """Redraw for the session's latest step."""
         self.session, self.selected = session, selected
-        self.refresh()  # same number of lines every step: no new layout needed
+        self.refresh()  # the box's height bounds the lines: no new layout needed
 
-    def render(self) -> Text:
+    def lines(self) -> list[Text]:
         compact = self.app.size.height < self.COMPACT_BELOW
         narrow = self.size.width < NARROW_BELOW
-        return Text("\n").join(hierarchy_lines(self.session, self.selected, compact, narrow))
+        height = self.parent.content_size.height if self.parent is not None else 99
+        return fit(hierarchy_lines(self.session, self.selected, compact, narrow,
+                                   palette(self)), max(1, height))
+
+    def render(self) -> Text:
+        text = Text("\n").join(self.lines())
+        text.no_wrap = True
+        text.overflow = "ellipsis"
+        return text

@@ -1,10 +1,13 @@
-"""Eq. (1) and the moving window as two live sparklines on a fixed 0..1 scale.
+"""Eq. (1) and the moving window, each on its own 0/1 axis, with the random floor.
 
 The library's own ``Sparkline`` rescales to the data's maximum; a proportion
-needs a fixed scale, or 0.02 and 0.9 would look the same. One sample per
+needs a fixed scale, or 0.02 and 0.9 would look the same. The top half shows
+eq. (1), correct moves since the start; the bottom half the share correct
+among the last ``window`` moves, which shows what is happening now (and a
+collapse eq. (1) would hide). A dashed line ``┈`` in both marks the floor: the
+share a uniformly random output gets right, computed from the trainer's
+tolerance (:func:`dhlcs_tui.session.random_policy_floor`). One sample per
 column; the plot spans the whole run, cycle 0 at the left, now at the right.
-The widget keeps the run's :class:`~dhlcs_tui.session.History`, so it can
-resample for a new width by itself when it is resized.
 """
 
 from __future__ import annotations
@@ -16,15 +19,16 @@ from rich.style import Style
 from textual.strip import Strip
 from textual.widget import Widget
 
+from ..palette import palette
 from ..session import History
 
 BARS = " ▁▂▃▄▅▆▇█"
 """Eighths of a cell, for bar heights."""
-SERIES = (
-    ("eq.(1)", Style(color="bright_cyan")),
-    ("window", Style(color="bright_green")),
-)
-LABEL_WIDTH = 14
+SERIES = ("eq.(1)", "last50")
+SERIES_STYLES = ("eq1", "window")
+LABEL_WIDTH = 8
+"""Six characters of label, the axis mark (1 or 0) and the axis line."""
+FLOOR_MARK = "┈"
 BOLD = Style(bold=True)
 
 
@@ -39,8 +43,19 @@ def bar_row(heights: Sequence[int], row_from_top: int, rows: int) -> str:
     return "".join(BARS[min(8, max(0, h - floor))] for h in heights)
 
 
+def floor_row(floor: float, rows: int) -> int:
+    """The row (from the top) that holds the level ``floor`` of a ``rows``-row chart."""
+    return rows - 1 - min(rows - 1, int(floor * rows))
+
+
+def split_rows(height: int) -> tuple[int, int]:
+    """Rows for eq. (1) and for the window: every row is used (the window gets the odd one)."""
+    top = max(1, height // 2)
+    return top, max(1, height - top)
+
+
 class PerformancePlot(Widget):
-    """Two stacked sparklines: eq.(1) since the start, and the last-50-moves window."""
+    """Two bar charts on a 0..1 scale: eq.(1) since the start, and the recent window."""
 
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
@@ -49,11 +64,16 @@ class PerformancePlot(Widget):
         """What is drawn: one sample per column of bars."""
         self.cycles = 0
         self.window = 50
+        self.floor = 0.0
         self._heights: dict[tuple[int, int], list[int]] = {}
 
-    def show(self, history: History, window: int) -> None:
+    def show(self, history: History, window: int, floor: float = 0.0) -> None:
         """Plot the run so far, resampled to the width."""
-        self.history, self.window = history, window
+        self.history, self.window, self.floor = history, window, floor
+        wide = self.size.width >= 40
+        self.border_title = (f"Performance · {FLOOR_MARK} random floor {floor:.2f}" if wide
+                             else f"Perf · {FLOOR_MARK}floor {floor:.2f}")
+        self.border_subtitle = f"cycles 0..{history.steps}"
         self._resample()
 
     def on_resize(self) -> None:
@@ -75,26 +95,47 @@ class PerformancePlot(Widget):
             self._heights[key] = column_heights([s[series] for s in self.samples], rows)
         return self._heights[key]
 
-    def _rows_per_series(self) -> int:
-        return max(1, self.size.height // 2)
+    def label(self, series: int, row: int, rows: int) -> str:
+        """The left margin: name, current value, and the axis marks 1 (top) and 0 (bottom)."""
+        now = f"{self.samples[-1][series]:.3f}" if self.samples else "-"
+        name = SERIES[series] if series == 0 else f"last{self.window}"[:6]
+        words = {0: name, 1: now}.get(row, "") if rows > 2 else (name if row == 0 else now)
+        if rows == 1:
+            words = f"{name[:3]}{now[1:]}"
+        mark = "1" if row == 0 else "0" if row == rows - 1 else " "
+        axis = "┤" if mark != " " else "│"
+        return f"{words:<6}"[:6] + mark + axis
 
     def render_line(self, y: int) -> Strip:
-        """Row ``y``: series 0 fills the top half, series 1 the bottom half."""
-        rows = self._rows_per_series()
-        series, row = divmod(y, rows)
+        """Row ``y``: eq. (1) fills the top rows, the window the rest."""
+        top, bottom = split_rows(self.size.height)
+        series, row = (0, y) if y < top else (1, y - top)
+        rows = top if series == 0 else bottom
         width = self.size.width
         base = self.visual_style.rich_style  # every segment needs a style (NO_COLOR)
-        if series > 1:
+        if row >= rows:
             return Strip.blank(width, base)
-        name, style = SERIES[series]
-        label = " " * LABEL_WIDTH
-        if row == 0:
-            now = f"{self.samples[-1][series]:.3f}" if self.samples else "-"
-            title = name if series == 0 else f"last {self.window}"
-            label = f"{title:<8}{now:>5} "
-        elif row == rows - 1 and series == 1:
-            label = f"0..{self.cycles}"
-        label = label[:LABEL_WIDTH].ljust(LABEL_WIDTH)
+        styles = palette(self)
         bars = bar_row(self.heights(series, rows), row, rows)
-        segments = [Segment(label, BOLD), Segment(bars, style)]
+        segments = [Segment(self.label(series, row, rows), BOLD)]
+        if row == floor_row(self.floor, rows):
+            floor_style = styles["floor"]
+            style = styles[SERIES_STYLES[series]]
+            for blank, run in _runs(bars):
+                segments.append(Segment(FLOOR_MARK * len(run), floor_style) if blank
+                                else Segment(run, style))
+        else:
+            segments.append(Segment(bars, styles[SERIES_STYLES[series]]))
         return Strip(segments).extend_cell_length(width, base).crop(0, width)
+
+
+def _runs(text: str) -> list[tuple[bool, str]]:
+    """``text`` cut into runs of blanks and non-blanks."""
+    out: list[tuple[bool, str]] = []
+    for char in text:
+        blank = char == " "
+        if out and out[-1][0] == blank:
+            out[-1] = (blank, out[-1][1] + char)
+        else:
+            out.append((blank, char))
+    return out

@@ -1,13 +1,16 @@
-"""The rules of one classifier system, strongest first.
+"""The rules of one classifier system: sortable, filterable, with a cursor.
 
-One row per rule: rank, index, condition -> action, strength, σ (its
-specificity), and flags: ``#`` for a default rule (it has a '#'), ``m`` when
-it matched the last message, ``a`` when the current approach admitted it to
-the matching pool, ``▶`` for the rule that fired and ``+`` for a rule the GA
-created at the end of the cycle (it replaced an older rule, perhaps the one
-that fired; then no row is marked ▶). The rows are drawn with the Line API and
-built only when they come into view. Colour repeats the flags: fired (yellow
-bar), admitted (green), matched only (yellow), newborn (magenta), other (dim).
+One row per rule: its place in the table, its id, flags, condition -> action,
+strength and σ (its specificity). Flags (column ``dmp``): ``d`` a default rule
+(its condition has a don't-care '#'), ``m`` it matched the last message, ``p``
+the approach admitted it to the matching pool; then ``▶`` for the rule that
+fired and ``+`` for a rule the GA created at the end of the cycle (it replaced
+an older rule, perhaps the one that fired; then no row is marked ▶). Sort by
+strength, σ or id (``o``), show all, matched or pool rules only (``m``), move
+with the arrow keys and jump to the fired rule (``f``). The rows are drawn with
+the Line API and built only when they come into view. Colour repeats the
+flags: fired (yellow bar), pool (green), matched only (yellow), newborn
+(magenta), other (dim); the cursor row is reversed.
 """
 
 from __future__ import annotations
@@ -20,24 +23,24 @@ from textual.geometry import Size
 from textual.scroll_view import ScrollView
 from textual.strip import Strip
 
+from ..palette import DARK, palette
 from ..session import Session
 
-HEADER = f"{'#':>3} {'id':>3} {'dma':<3}   {'condition → action':<21} {'strength':>8} {'σ':>4}"
+HEADER = f"{'no':>3} {'id':>3} {'dmp':<3}   {'condition → action':<21} {'strength':>8} {'σ':>4}"
 """Column titles, aligned with :func:`row_text`."""
-STYLES = {
-    "fired": Style(color="black", bgcolor="yellow", bold=True),
-    "admitted": Style(color="bright_green"),
-    "matched": Style(color="yellow"),
-    "born": Style(color="bright_magenta", italic=True),
-    "other": Style(dim=True),
-}
+FLAG_KEY = "d default(#) m matched p pool ▶ fired + GA-new"
+"""What the flags mean (the rules box's subtitle)."""
+STYLES = DARK
 MARKS = {"fired": "▶", "born": "+"}
+SORTS = ("strength", "σ", "id")
+FILTERS = ("all", "matched", "pool")
+CURSOR = Style(reverse=True)
 
 
 def row_text(rank: int, index: int, rule: str, strength: float, sigma: float,
              default: bool, matched: bool, admitted: bool, mark: str = " ") -> str:
     """One rule as a fixed-width row; ``mark`` is ▶ (fired), + (newborn) or blank."""
-    flags = ("#" if default else "-") + ("m" if matched else "-") + ("a" if admitted else "-")
+    flags = ("d" if default else "-") + ("m" if matched else "-") + ("p" if admitted else "-")
     return (f"{rank:>3} {index:>3} {flags} {mark} "
             f"{rule.replace(':', ' → '):<21} {strength:>8.2f} {sigma:>4.2f}")
 
@@ -54,9 +57,10 @@ def ga_replaced_winner(session: Session, name: str) -> int:
 
 
 class RuleRows:
-    """The rows of one LCS after one step, built on demand (rank 0 is the strongest)."""
+    """The rows of one LCS after one step, in ``sort`` order and kept by ``only``."""
 
-    def __init__(self, session: Session, name: str) -> None:
+    def __init__(self, session: Session, name: str, sort: str = "strength",
+                 only: str = "all") -> None:
         cs = session.controller.systems[name]
         self.cs, self.store = cs, cs.store
         n = cs.store.n
@@ -66,14 +70,27 @@ class RuleRows:
         none = np.zeros(n, dtype=bool)
         self.matched = cs.matched if cs.matched is not None else none
         self.admitted = cs.admitted if cs.admitted is not None else none
-        self.order = np.argsort(-cs.store.strength, kind="stable")
+        store = cs.store
+        if sort == "σ":
+            order = np.lexsort((np.arange(n), -store.strength, -store.specificity))
+        elif sort == "id":
+            order = np.arange(n)
+        else:
+            order = np.argsort(-store.strength, kind="stable")
+        if only != "all":
+            keep = self.matched if only == "matched" else self.admitted
+            born = np.zeros(n, dtype=bool)
+            born[list(self.born)] = True
+            order = order[(keep & ~born)[order]]
+        self.order = order
+        self.position = {int(i): p for p, i in enumerate(order)}
         self._cache: dict[int, tuple[str, str]] = {}
 
     def __len__(self) -> int:
         return len(self.order)
 
     def __getitem__(self, rank: int) -> tuple[str, str]:
-        """(row text, style key) of the ``rank``-th strongest rule (0-based)."""
+        """(row text, style key) of the ``rank``-th row (0-based)."""
         if rank not in self._cache:
             i = int(self.order[rank])
             born = i in self.born  # a newborn neither matched nor bid this cycle
@@ -89,14 +106,15 @@ class RuleRows:
         return self._cache[rank]
 
 
-def rule_rows(session: Session, name: str) -> list[tuple[str, str]]:
-    """Every rule of LCS ``name`` as (row text, style key), sorted by strength."""
-    rows = RuleRows(session, name)
+def rule_rows(session: Session, name: str, sort: str = "strength",
+              only: str = "all") -> list[tuple[str, str]]:
+    """Every row of LCS ``name`` as (row text, style key)."""
+    rows = RuleRows(session, name, sort, only)
     return [rows[rank] for rank in range(len(rows))]
 
 
-def summary(session: Session, name: str) -> Text:
-    """The title line: how many rules and defaults, matched and admitted.
+def summary(session: Session, name: str, table: RuleTable | None = None) -> Text:
+    """The title line: rules and defaults, matched and pool, and the table's state.
 
     The box's title names the LCS already, so the line is short enough for the
     52 columns the box gets at 80 x 24.
@@ -107,28 +125,92 @@ def summary(session: Session, name: str) -> Text:
     replaced = ga_replaced_winner(session, name)
     text = Text(f"{cs.store.n} rules", style="bold")
     if replaced < 0:
-        text.append(f" ({int(cs.store.has_hash.sum())} with #)")
-    text.append(f" · matched {matched} · pool {admitted}")
+        text.append(f" ({int(cs.store.has_hash.sum())} d)")
+    text.append(f" · m {matched} · p {admitted}")
     if replaced >= 0:
         text.append(f" · GA replaced ▶{replaced}", style="bold")
+    if table is not None:
+        text.append(f" · by {table.sort}")
+        if table.only != "all":
+            text.append(f" · {table.only} only", style="bold")
     return text
 
 
 class RuleTable(ScrollView):
-    """A scrollable, strength-sorted table of the selected LCS's rules."""
+    """A scrollable table of the selected LCS's rules with a keyboard cursor."""
 
     can_focus = False
 
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
         self.rows: RuleRows | list[tuple[str, str]] = []
+        self.sort = SORTS[0]
+        self.only = FILTERS[0]
+        self.cursor_rule: int | None = None
+        """The id of the rule under the cursor (it follows the rule as rows re-sort)."""
+        self.styles_ = DARK
+
+    @property
+    def cursor(self) -> int | None:
+        """The cursor's row (0-based) in the current table, None if there is none."""
+        if self.cursor_rule is None or not isinstance(self.rows, RuleRows):
+            return None
+        return self.rows.position.get(self.cursor_rule)
+
+    def restyle(self) -> None:
+        self.styles_ = palette(self)
+        self.refresh()
 
     def show(self, session: Session, name: str) -> None:
         """New rows for LCS ``name`` after a step (each is built when first drawn)."""
-        self.rows = RuleRows(session, name)
-        width = len(self.rows[0][0]) if len(self.rows) else 0  # fixed-width rows
+        self.rows = RuleRows(session, name, self.sort, self.only)
+        width = len(self.rows[0][0]) if len(self.rows) else len(HEADER)
         self.virtual_size = Size(width, len(self.rows))
         self.refresh()
+
+    def home(self) -> None:
+        """Back to the top, no cursor (a new run or another LCS)."""
+        self.cursor_rule = None
+        self.scroll_to(y=0, animate=False, immediate=True)
+
+    def move_cursor(self, rows: int) -> None:
+        """Move the cursor ``rows`` rows (clamped) and keep it in view."""
+        if not isinstance(self.rows, RuleRows) or not len(self.rows):
+            return
+        now = self.cursor
+        if now is None:
+            now = int(self.scroll_offset.y) - (1 if rows > 0 else 0)
+        target = max(0, min(len(self.rows) - 1, now + rows))
+        self.cursor_rule = int(self.rows.order[target])
+        self.reveal(target)
+
+    def jump_to_fired(self) -> bool:
+        """Put the cursor on the rule that fired; False if none did (or it is filtered out)."""
+        if not isinstance(self.rows, RuleRows) or self.rows.fired < 0:
+            return False
+        position = self.rows.position.get(self.rows.fired)
+        if position is None:
+            return False
+        self.cursor_rule = self.rows.fired
+        self.reveal(position)
+        return True
+
+    def reveal(self, row: int) -> None:
+        """Scroll just enough to show ``row``."""
+        top, height = int(self.scroll_offset.y), max(1, self.size.height)
+        if row < top:
+            top = row
+        elif row >= top + height:
+            top = row - height + 1
+        self.scroll_to(y=top, animate=False, immediate=True)
+        self.refresh()
+
+    def next_sort(self) -> None:
+        self.sort = SORTS[(SORTS.index(self.sort) + 1) % len(SORTS)]
+
+    def next_filter(self) -> None:
+        self.only = FILTERS[(FILTERS.index(self.only) + 1) % len(FILTERS)]
+        self.scroll_to(y=0, animate=False, immediate=True)
 
     def render_line(self, y: int) -> Strip:
         """Visible row ``y``, shifted by the scroll position."""
@@ -139,5 +221,8 @@ class RuleTable(ScrollView):
         if row >= len(self.rows):
             return Strip.blank(width, base)
         text, kind = self.rows[row]
-        strip = Strip([Segment(text, STYLES[kind])], len(text))
+        style = self.styles_[kind]
+        if row == self.cursor:
+            style = style + CURSOR
+        strip = Strip([Segment(text, style)], len(text))
         return strip.crop(scroll_x, scroll_x + width).extend_cell_length(width, base)

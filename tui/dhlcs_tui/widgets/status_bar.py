@@ -1,4 +1,7 @@
-"""One line of state: playing or paused, cycle, episode, approach, seed, speed, fps.
+"""One line of state: playing or paused, cycle, episode, pool approach, seed, speed, fps.
+
+"pool approach", not "approach": the paper's approaches A-E decide who enters
+the matching pool, and "approaching" is also one of the robot's behaviours.
 
 Most important first, so a narrow terminal cuts from the end: the frame rate,
 then the speed. The seed comes before them; with the longest approach name
@@ -20,7 +23,7 @@ def status_text(session: Session, playing: bool, speed: int, fps: int) -> Text:
     text = Text()
     text.append("▶ PLAYING" if playing else "⏸ PAUSED", style="bold reverse")
     text.append(f"  cycle {session.cycle}  episode {snap.episode}  ")
-    text.append(f"approach {session.approach}", style="bold")
+    text.append(f"pool approach {session.approach}", style="bold")
     text.append(f"  seed {session.seed}  speed {speed}/tick  {fps} fps")
     return text
 

@@ -3,7 +3,8 @@
 Each new snapshot is rendered with :func:`dhlcs_edu.environments.robot.world.render_ascii` at the
 widget's size; only the rows whose text changed are repainted. Colour is added
 per glyph, but every thing already has its own character, so the picture
-reads the same without colour (``NO_COLOR``).
+reads the same without colour (``NO_COLOR``). On a small screen the robot's
+body is smaller than a cell and only its heading arrow shows; the legend says so.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from itertools import groupby
 
 from rich.segment import Segment
 from rich.style import Style
+from rich.text import Text
 from textual.geometry import Region
 from textual.strip import Strip
 from textual.widget import Widget
@@ -20,37 +22,41 @@ from textual.widget import Widget
 from dhlcs_edu.environments.robot.world import Snapshot, render_ascii
 from dhlcs_edu.environments.robot.world.render import MIN_HEIGHT, MIN_WIDTH, ROBOT_ARROWS
 
-_ROBOT = Style(color="bright_white", bgcolor="blue", bold=True)
-GLYPH_STYLES: dict[str, Style] = {
-    "#": Style(color="grey50"),
-    "%": Style(color="yellow"),
-    "G": Style(color="bright_green", bold=True),
-    "L": Style(color="magenta", bold=True),
-    "o": Style(color="bright_cyan", bold=True),
-    "@": _ROBOT,
-    ".": Style(color="bright_red", bold=True),
-    **{arrow: _ROBOT for arrow in ROBOT_ARROWS},
-}
-"""Glyph -> colour; anything else (blank floor) is unstyled."""
-BANNER_STYLE = Style(color="bright_white", bgcolor="red", bold=True)
-"""Letters and '!' written into the top wall: the emergency banner."""
-LEGEND_TEXT = "#:wall %:obstacle @:robot o:object G:goal L:lair .:hearing"
-"""A one-line key for the glyphs, shown under the world (the full one is ``LEGEND``).
-58 cells: one line in the world box at 120 columns (the heading arrows are in the help)."""
+from ..palette import DARK, LIGHT, palette
+
+LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@>", "robot (arrow: heading)"),
+                ("o", "object"), ("G", "goal"), ("L", "lair"), (".", "hearing"))
+"""Glyph -> meaning for the key under the world (the full one is in the help)."""
+LEGEND_TEXT = "  ".join(f"{glyph} {words}" for glyph, words in LEGEND_ITEMS)
 
 
-def glyph_style(glyph: str, top_row: bool) -> Style:
+def legend_text(widget=None) -> Text:
+    """The key, each glyph in the colour it has in the world."""
+    styles = palette(widget) if widget is not None else DARK
+    text = Text()
+    for n, (glyph, words) in enumerate(LEGEND_ITEMS):
+        if n:
+            text.append("  ")
+        text.append(glyph, style=styles.get(glyph[0]))
+        text.append(f" {words}")
+    return text
+
+
+def glyph_style(glyph: str, top_row: bool, styles: dict[str, Style]) -> Style:
     """The style of one character; in the top wall letters belong to the banner."""
     if top_row and glyph != "#":
-        return BANNER_STYLE
-    return GLYPH_STYLES.get(glyph, Style())
+        return styles["banner"]
+    if glyph in ROBOT_ARROWS:
+        return styles["@"]
+    return styles.get(glyph, Style()) if glyph != " " else Style()
 
 
-@lru_cache(maxsize=4096)
-def line_strip(text: str, top_row: bool = False) -> Strip:
+@lru_cache(maxsize=8192)
+def line_strip(text: str, top_row: bool = False, dark: bool = True) -> Strip:
     """One rendered row as a Strip, one segment per run of same-styled glyphs."""
+    styles = DARK if dark else LIGHT
     segments = [Segment("".join(run), style) for style, run in
-                groupby(text, key=lambda glyph: glyph_style(glyph, top_row))]
+                groupby(text, key=lambda glyph: glyph_style(glyph, top_row, styles))]
     return Strip(segments, len(text))
 
 
@@ -63,6 +69,12 @@ class WorldView(Widget):
         self.lines: list[str] = []
         self.dirty_rows: list[int] = []
         """The rows repainted by the last :meth:`show` (for tests and curiosity)."""
+        self.dark = True
+
+    def restyle(self) -> None:
+        """The theme changed: repaint everything in its colours."""
+        self.dark = palette(self) is DARK
+        self.refresh()
 
     def show(self, snapshot: Snapshot) -> None:
         """Render ``snapshot`` and repaint only the rows that changed."""
@@ -94,4 +106,4 @@ class WorldView(Widget):
         """Row ``y`` of the current picture (blank past it)."""
         if y >= len(self.lines):  # a styled blank: NO_COLOR's filter needs a style
             return Strip.blank(self.size.width, self.visual_style.rich_style)
-        return line_strip(self.lines[y], y == 0)
+        return line_strip(self.lines[y], y == 0, self.dark)
