@@ -29,7 +29,7 @@ from .widgets import (
     StatusBar,
     WorldView,
 )
-from .widgets.rule_table import HEADER, summary
+from .widgets.rule_table import FLAG_KEY, HEADER, summary
 from .widgets.world_view import legend_text
 
 MIN_WIDTH, MIN_HEIGHT = 60, 20
@@ -140,6 +140,7 @@ class DhlcsApp(App[None]):
         self.hierarchy_box.border_title = "Hierarchy (top level first)"
         self.plot.border_title = "Performance"
         self.cycle_box.border_title = "Cycle"
+        self.rules_box.border_subtitle = FLAG_KEY
         self.timer = self.set_interval(1 / self.fps, self.on_tick, pause=not self.playing)
         self.show_state()
 

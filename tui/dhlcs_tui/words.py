@@ -28,14 +28,14 @@ FEATURE_WORDS = {
 
 APPROACH_MEANING = {
     "baseline": "no condition: every matching rule enters the pool",
-    "A": "as printed: threshold Mean#(σ)/n ≈ 0.003, so only all-# rules (σ=0) enter",
-    "B": "as printed: threshold Mean(σ)/n, so only all-# rules (σ=0) enter",
+    "A": "as printed Mean#(σ)/n ≈ 0.003: only all-# rules (σ=0) enter",
+    "B": "as printed Mean(σ)/n: only all-# rules (σ=0) enter",
     "C": "rules up to 25% more specific than the average #-rule enter",
     "D": "like C with ≤, and the mean over the whole store",
-    "E": "as printed the threshold is 1: every matching rule enters (= baseline)",
-    "A-intended": "our reading of A: rules more general than the average #-rule enter",
-    "B-intended": "our reading of B: rules more general than the average rule enter",
-    "E-intended": "our reading of E: rules up to one STDEV above the mean σ enter",
+    "E": "as printed the threshold is 1: every matching rule enters",
+    "A-intended": "our reading of A: rules more general than the average #-rule",
+    "B-intended": "our reading of B: rules more general than the average rule",
+    "E-intended": "our reading of E: rules up to one STDEV above the mean σ",
 }
 """One line per matching-pool approach: what its printed condition does."""
 
@@ -45,7 +45,7 @@ APPROACH_FORMULA = {
     "B": "σ < Mean(σ) / n",
     "C": "σ < Mean#(σ) · X",
     "D": "σ ≤ Mean(σ) · X",
-    "E": "σ ≤ (Mean(σ)+STDEV(σ)) / (Mean(σ)+STDEV(σ))",
+    "E": "σ ≤ (Mean+STDEV)/(Mean+STDEV)",
     "A-intended": "σ < Mean#(σ)",
     "B-intended": "σ < Mean(σ)",
     "E-intended": "σ ≤ Mean(σ) + STDEV(σ)",

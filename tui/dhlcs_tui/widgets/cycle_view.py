@@ -29,51 +29,54 @@ def _num(value: float | None, width: int = 6, signed: bool = False) -> str:
     return f"{value:+{width}.2f}" if signed else f"{value:{width}.2f}"
 
 
-def header_line(noise: bool) -> str:
+def header_line(noise: bool, rule_width: int) -> str:
     """Column titles (shown from the first phase; the numbers fill in as phases pass)."""
-    ebid = f" {'ebid':>6}" if noise else ""
-    return (f"  {'id':>3} {'condition→action':<18}{'σ':>5} {'pool':<4}{'bid':>7}{ebid}"
-            f"{'tax':>7}{'bucket':>7}{'reward':>7} {'S before → after':>17}")
+    ebid = f"{'ebid':>7}" if noise else ""
+    return (f"  {'id':>3} {'rule':<{rule_width}}{'σ':>5} {'pool':<4}{'bid':>6}{ebid}"
+            f"{'tax':>6}{'bucket':>7}{'reward':>7} {'S before → after':>15}")
 
 
-def row_line(row: Row, phase: int, noise: bool) -> str:
+def row_line(row: Row, phase: int, noise: bool, rule_width: int) -> str:
     """One rule's row with the columns revealed so far."""
     show = {name: phase >= PHASES.index(name) for name in PHASES}
     mark = "▶" if row.winner and show["auction"] else " "
     pool = ("yes" if row.admitted else "no") if show["admit"] else "·"
     if not row.matched:
         pool = "—"
-    bid = _num(row.bid if show["auction"] else None, 7)
+    bid = _num(row.bid if show["auction"] else None, 6)
     ebid = (" " + _num(row.effective_bid if show["auction"] else None)) if noise else ""
-    tax = _num(row.tax if show["taxes"] else None, 7)
+    tax = _num(row.tax if show["taxes"] else None, 6)
     bucket = _num(row.received - row.paid if show["clearinghouse"] else None, 7, signed=True)
     reward = _num(row.reward if show["reinforce"] else None, 7, signed=True)
-    after = f"{row.after:7.2f}" if show["reinforce"] else "      ·"
+    after = f"{row.after:6.2f}" if show["reinforce"] else "     ·"
     gone = "†GA" if row.replaced and show["GA"] else ""
-    return (f"{mark} {row.index:>3} {row.rule.replace(':', '→'):<18}{row.sigma:5.2f} {pool:<4}"
-            f"{bid}{ebid}{tax}{bucket}{reward} {row.before:7.2f} → {after}{gone}")
+    rule = row.rule.replace(":", "→")
+    return (f"{mark} {row.index:>3} {rule:<{rule_width}}{row.sigma:5.2f} {pool:<4}"
+            f"{bid}{ebid}{tax}{bucket}{reward} {row.before:6.2f} → {after}{gone}")
 
 
 def threshold_text(report: CycleReport) -> str:
     sign = "≤" if report.inclusive else "<"
     formula = APPROACH_FORMULA.get(report.approach, report.approach)
-    return f"{formula}: σ {sign} {report.threshold:.3f}"
+    if report.threshold == float("inf"):
+        return f"{formula} (no threshold)"
+    return f"{formula}; now σ {sign} {report.threshold:.3f}"
 
 
 def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
     """The whole view for LCS ``index`` up to ``phase`` (0..7)."""
     name = session.node_names[index]
-    head = Text(f"Cycle view: [{index + 1}] {name}", style="bold")
+    head = Text()
     report = cycle_report(session, name)
     if report is None:
-        return [head, Text("(no cycle yet: press n to step)", style=styles["muted"])]
+        return [Text("(no cycle yet: press n to step)", style=styles["muted"])]
     noise = session.controller.params.bid_noise > 0
-    head.append(f" · cycle {report.cycle} · phase {phase + 1}/{len(PHASES)} "
-                f"{PHASES[phase]} (step {PHASE_STEPS[phase]})")
-    head.append("  , . phases  n step  c close", style=styles["muted"])
+    head.append(f"cycle {report.cycle} · phase {phase + 1}/{len(PHASES)}: {PHASES[phase]} "
+                f"(step {PHASE_STEPS[phase]})", style="bold")
+    head.append("  keys: , . phases · n step · c close", style=styles["muted"])
     lines = [head]
     node = session.controller.wiring.nodes[index]
-    lines.append(Text(f"1 message   {' '.join(report.messages)}  =  "
+    lines.append(Text(f"1 message   {' '.join(report.messages)} = "
                       f"{message_words(session, node, report.messages)}"))
     if phase >= 1:
         matched = sum(r.matched for r in report.rows)
@@ -81,24 +84,26 @@ def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
                           "(0/1 equal, # either)"))
     if phase >= 2:
         admitted = sum(r.admitted for r in report.rows)
+        matched = sum(r.matched for r in report.rows)
         meaning = APPROACH_MEANING.get(report.approach, "")
-        lines.append(Text(f"2+4 admit   approach {report.approach}: {threshold_text(report)}"
-                          f" → {admitted} admitted to the pool"))
+        lines.append(Text(f"2+4 admit   approach {report.approach}: {threshold_text(report)}"))
+        lines.append(Text(f"            {admitted} of the {matched} matched enter the pool"))
         lines.append(Text(f"            ({meaning})", style=styles["muted"]))
         if report.cover is not None:
             cover = report.cover
-            lines.append(Text(f"4b cover    the pool was empty: covering wrote {cover.rule} "
-                              f"over rule {cover.replaced} (strength {cover.strength:.2f})"))
-    lines.append(Text(header_line(noise), style="bold"))
+            lines.append(Text(f"4b cover    empty pool: covering wrote {cover.rule} over rule "
+                              f"{cover.replaced} (S {cover.strength:.2f})"))
+    lines.extend(phase_sentences(session, report, phase, styles))
+    width = max([9] + [len(r.rule) for r in report.rows]) + 1
+    lines.append(Text(header_line(noise, width), style="bold"))
     for row in report.rows:
         kind = ("fired" if row.winner and phase >= 3 else
                 "payee" if row.received and phase >= 5 else
                 "admitted" if row.admitted and phase >= 2 else
                 "matched" if row.matched else "other")
-        lines.append(Text(row_line(row, phase, noise), style=styles[kind]))
+        lines.append(Text(row_line(row, phase, noise, width), style=styles[kind]))
     if not report.rows:
         lines.append(Text("  (no rule matched)", style=styles["muted"]))
-    lines.extend(phase_sentences(session, report, phase, styles))
     return lines
 
 
@@ -136,27 +141,28 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
         else:
             row = next(r for r in report.rows if r.winner)
             out.append(Text(f"5 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
-                            f"{row.bid:.2f}; the highest bid wins: ▶{winner} → action "
-                            f"{report.action} ({describe_output(report.action)})"))
+                            f"{row.bid:.2f}; the highest bid wins: ▶{winner}"))
+            out.append(Text(f"            its action {report.action} "
+                            f"({describe_output(report.action)}) goes to the effectors"))
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
         if report.tax_scheme == "paper":
-            text = (f"6 taxes     Tax_bid {params.tax_bid}·S on the pool but the winner: "
-                    f"{pool_tax:.3f}; Tax_life {params.tax_life}·S on the "
-                    f"{report.life_taxed} unmatched: {report.life_tax_total:.3f}")
+            out.append(Text(f"6 taxes     Tax_bid {params.tax_bid}·S on the pool but the "
+                            f"winner: {pool_tax:.2f} in all"))
+            out.append(Text(f"            Tax_life {params.tax_life}·S on the "
+                            f"{report.life_taxed} unmatched rules: "
+                            f"{report.life_tax_total:.2f} in all"))
         else:
-            text = (f"6 taxes     Goldberg: Tax_life {params.tax_life}·S on all, Tax_bid "
-                    f"{params.tax_bid}·S on the matched; unmatched pay "
-                    f"{report.life_tax_total:.3f} in all")
-        out.append(Text(text))
+            out.append(Text(f"6 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
+                            f"Tax_bid {params.tax_bid}·S on the matched"))
     if phase >= 5 and winner >= 0:
         if report.payee >= 0:
-            to = f"▶{report.payee}, last cycle's winner (bucket brigade)"
+            to = f" to ▶{report.payee}, the last winner (bucket brigade)"
         elif params.bucket_brigade:
-            to = "nobody (no previous winner): it leaves the system"
+            to = "; no previous winner: it leaves the system"
         else:
-            to = "nobody (bucket brigade off): it leaves the system"
-        out.append(Text(f"7 clearing  ▶{winner} pays its bid {report.payment:.2f} to {to}"))
+            to = "; bucket brigade off: it leaves the system"
+        out.append(Text(f"7 clearing  ▶{winner} pays its bid {report.payment:.2f}{to}"))
     if phase >= 6:
         if report.correct is None:
             pass

@@ -24,6 +24,9 @@ def event_text(session: Session, notice: str, styles) -> Text:
     """The line: GA countdown, then the notice or the latest events."""
     text = Text()
     ga_in = session.ga_in
+    snap = session.snapshot
+    text.append(f"caught {snap.catches} lost {snap.goals_reached}", style="bold")
+    text.append(" · ")
     text.append("GA off" if ga_in is None else f"next GA in {ga_in}", style="bold")
     cycle = session.cycle
     if notice:

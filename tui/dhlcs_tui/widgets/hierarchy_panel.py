@@ -25,8 +25,8 @@ from dhlcs_edu.environments.robot.hierarchy import StepRecord
 from ..palette import palette
 from ..session import Session
 from ..words import (
+    APPROACH_FORMULA,
     COMPASS,
-    approach_line,
     chase_or_approach,
     describe_features,
     describe_output,
@@ -131,19 +131,20 @@ def activity_of(record: StepRecord) -> str:
     return {"escape": "escaping", "avoid": "avoiding"}.get(record.behaviour, record.behaviour)
 
 
-def reason_of(record: StepRecord) -> str:
-    """Why that behaviour is in control (the trainer's priority)."""
-    reason = getattr(record, "reason", "")
-    if reason:
-        return reason
-    p = record.percept
-    if p.emergency:
-        return "emergency heard: escaping has priority 1"
-    if p.too_close:
-        return "obstacle too close: avoiding has priority 2"
-    if p.object_visible:
-        return "object visible, no danger: chasing (priority 3)"
-    return "object out of sight, no danger: approaching the goal (priority 3)"
+REASONS = {
+    "escaping": ("the emergency is heard (priority 1: escaping)", "emergency heard: escape"),
+    "avoiding": ("an obstacle is too close (priority 2: avoiding)", "obstacle too close: avoid"),
+    "chasing": ("object in sight, no danger (priority 3: chasing)", "object in sight: chase"),
+    "approaching": ("object out of sight, no danger (3: approaching)",
+                    "object unseen: approach goal"),
+}
+"""Why the trainer put each behaviour in control (wide, narrow): its priority order."""
+
+
+def reason_of(record: StepRecord, narrow: bool = False) -> str:
+    """Why that behaviour is in control, short enough for the panel."""
+    wide_text, narrow_text = REASONS.get(activity_of(record), (record.behaviour,) * 2)
+    return narrow_text if narrow else wide_text
 
 
 def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text]]:
@@ -154,17 +155,20 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
     if record is None:
         return [(MUST, line.append("(press n to step)", style=styles["muted"]))]
     if record.action is None:
-        line.append("none (empty pool)")
+        line.append("none" if narrow else "none (empty pool)")
     else:
         heading, move = record.action
         line.append(f"{COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
     line.append_text(verdict(record.correct, styles))
     wanted = COMPASS[record.correct_move >> 1]
     tolerance = session.controller.tolerance
-    ok = f"±{tolerance}" if tolerance else "exact"
-    line.append(f"  trainer: {activity_of(record).upper()} → {wanted} move ({ok})")
-    why = Text("  why: " if narrow else "   why: ", style=styles["muted"])
-    why.append(reason_of(record), style=styles["muted"])
+    ok = f"±{tolerance}" if tolerance else " exact"
+    if narrow:
+        line.append(f" want {wanted}{ok} {activity_of(record).upper()}")
+    else:
+        line.append(f"  trainer: {activity_of(record).upper()} → {wanted} move ({ok.strip()})")
+    why = Text("  why: ", style=styles["muted"])
+    why.append(reason_of(record, narrow), style=styles["muted"])
     control = getattr(record, "in_control", None)
     lines = [(MUST, line), (WHY, why)]
     if control is not None or getattr(record, "chosen", None):
@@ -199,8 +203,10 @@ def hierarchy_lines(session: Session, selected: int, compact: bool = False,
     if not compact:
         lines.append((EXTRA, Text.assemble(("   ▲ ", styles["flow"]),
                                            f"sensors: message {chunks}")))
-        lines.append((EXTRA, Text(f"pool {approach_line(session.approach)}",
-                                  style=styles["muted"])))
+        if not narrow:
+            formula = APPROACH_FORMULA.get(session.approach, "")
+            lines.append((EXTRA, Text(f"pool approach {session.approach}: {formula}",
+                                      style=styles["muted"])))
     return lines
 
 

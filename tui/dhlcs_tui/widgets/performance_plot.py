@@ -26,8 +26,8 @@ BARS = " ▁▂▃▄▅▆▇█"
 """Eighths of a cell, for bar heights."""
 SERIES = ("eq.(1)", "last50")
 SERIES_STYLES = ("eq1", "window")
-LABEL_WIDTH = 8
-"""Six characters of label, the axis mark (1 or 0) and the axis line."""
+LABEL_WIDTH = 9
+"""Six characters of label, a space, the axis mark (1 or 0) and the axis line."""
 FLOOR_MARK = "┈"
 BOLD = Style(bold=True)
 
@@ -104,7 +104,7 @@ class PerformancePlot(Widget):
             words = f"{name[:3]}{now[1:]}"
         mark = "1" if row == 0 else "0" if row == rows - 1 else " "
         axis = "┤" if mark != " " else "│"
-        return f"{words:<6}"[:6] + mark + axis
+        return f"{words:<6}"[:6] + " " + mark + axis
 
     def render_line(self, y: int) -> Strip:
         """Row ``y``: eq. (1) fills the top rows, the window the rest."""

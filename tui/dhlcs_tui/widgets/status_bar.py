@@ -24,7 +24,7 @@ def status_text(session: Session, playing: bool, speed: int, fps: int) -> Text:
     text.append("▶ PLAYING" if playing else "⏸ PAUSED", style="bold reverse")
     text.append(f"  cycle {session.cycle}  episode {snap.episode}  ")
     text.append(f"pool approach {session.approach}", style="bold")
-    text.append(f"  seed {session.seed}  speed {speed}/tick  {fps} fps")
+    text.append(f"  seed {session.seed}  speed {speed}  {fps} fps")
     return text
 
 

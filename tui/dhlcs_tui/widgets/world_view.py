@@ -24,9 +24,10 @@ from dhlcs_edu.environments.robot.world.render import MIN_HEIGHT, MIN_WIDTH, ROB
 
 from ..palette import DARK, LIGHT, palette
 
-LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@>", "robot (arrow: heading)"),
-                ("o", "object"), ("G", "goal"), ("L", "lair"), (".", "hearing"))
-"""Glyph -> meaning for the key under the world (the full one is in the help)."""
+LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@>", "robot"),
+                ("o", "object"), ("G", "goal"), ("L", "lair"))
+"""Glyph -> meaning for the key under the world (the full one, with the dots of the
+hearing circle, is in the help)."""
 LEGEND_TEXT = "  ".join(f"{glyph} {words}" for glyph, words in LEGEND_ITEMS)
 
 
