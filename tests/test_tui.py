@@ -20,6 +20,7 @@ from dhlcs_tui.session import SPEEDS, Session
 from dhlcs_tui.widgets import HierarchyPanel, PerformancePlot, RuleTable, StatusBar, WorldView
 from dhlcs_tui.widgets.performance_plot import LABEL_WIDTH
 from dhlcs_tui.widgets.rule_table import rule_rows
+from rich.text import Text
 from textual.geometry import Region
 from textual.widgets import Input, Static, TextArea
 
@@ -175,13 +176,12 @@ async def test_question_mark_opens_help_and_escape_closes_it():
 
 async def test_s_saves_an_svg_screenshot(tmp_path):
     app = paused_app(screenshot_dir=tmp_path / "shots")
-    notes = []
-    app.notify = lambda message, **kwargs: notes.append(message)
     async with app.run_test() as pilot:
         await pilot.press("n", "s")
+        notice = app.events.notice
     svgs = list((tmp_path / "shots").glob("*.svg"))
     assert len(svgs) == 1 and "<svg" in svgs[0].read_text()
-    assert notes == [f"saved {svgs[0]}"]
+    assert notice == f"saved {svgs[0]}"
 
 
 async def test_s_saves_into_out_screenshots_by_default(tmp_path, monkeypatch):
@@ -239,7 +239,7 @@ async def test_emergency_is_unmistakable():
         await pilot.pause()
         assert app.session.snapshot.emergency
         assert app.query_one("#main").has_class("-emergency")
-        assert app.query_one("#emergency").display
+        assert "EMERGENCY" in str(app.query_one("#world-box").border_title)
         world = app.query_one(WorldView)
         assert "EMERGENCY" in world.render_line(0).text
         assert "." in "".join(world.lines)  # the hearing circle
@@ -259,9 +259,9 @@ async def test_rule_table_is_sorted_and_flags_pool_membership():
         for text, kind in rows:
             _, index, flags, *_, strength, sigma = text.split()
             i = int(index)
-            assert (flags[0] == "#") == bool(store.has_hash[i]), text
+            assert (flags[0] == "d") == bool(store.has_hash[i]), text
             assert (flags[1] == "m") == bool(cs.matched[i]), text
-            assert (flags[2] == "a") == bool(cs.admitted[i]), text
+            assert (flags[2] == "p") == bool(cs.admitted[i]), text
             assert float(sigma) == round(float(store.specificity[i]), 2), text
             assert float(strength) == round(float(store.strength[i]), 2), text
             assert ("▶" in text) == (kind == "fired") == (i == cs.winner), text
@@ -291,7 +291,7 @@ async def test_hierarchy_shows_levels_and_the_fired_rules():
         for name, trace in app.session.record.traces.items():
             if trace.winner >= 0:
                 assert trace.winner_rule.replace(":", " → ") in text, name
-        assert "ACTION" in lines[0] and "sensors: message" in lines[-1]
+        assert "ACTION" in lines[0] and any("sensors: message" in ln for ln in lines)
 
 
 # -- sizes ------------------------------------------------------------------------
@@ -305,11 +305,9 @@ async def test_svg_screenshot_holds_every_panel(size, tmp_path):
     assert root.tag.endswith("svg")
     text = "".join(root.itertext()).replace("\xa0", " ")
     for words in ("World", "Hierarchy", "[5] coordinator3", "[1] chase", "Rules of [1] chase",
-                  "Performance", "eq.(1)", "PAUSED", "cycle 2", "approach baseline", "seed 0",
-                  "Play", "Help", "Quit"):
+                  "Perf", "eq.(1)", "PAUSED", "cycle 2", "approach baseline", "seed 0",
+                  "Play", "Help", "Quit", "# wall", "caught 0 lost 0"):
         assert words in text, words
-    if size == (120, 40):  # room for the legend and the world's bottom frame
-        assert "#:wall" in text and "caught 0" in text
 
 
 async def test_resize_tiny_and_huge_then_back():
@@ -483,9 +481,11 @@ async def test_plot_resamples_after_too_small_and_back():
             assert len(bars) == len(plot.samples)
 
 
-@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
-async def test_emergency_banner_does_not_resize_the_world(size):
-    app = paused_app()
+@pytest.mark.parametrize("size", [(80, 24), (120, 40), (200, 60), (70, 22)])
+async def test_emergency_does_not_resize_the_world_or_hide_titles(size):
+    """Glitch: the banner covered the top border (World and Hierarchy titles) and was cut
+    ("ESCAPE to") at 70 x 22; now the World title says it, in a form that fits."""
+    app = paused_app(seed=3)
     async with app.run_test(size=size) as pilot:
         await pilot.pause()
         world = app.query_one(WorldView)
@@ -496,9 +496,11 @@ async def test_emergency_banner_does_not_resize_the_world(size):
         app.show_state()
         await pilot.pause()
         assert app.session.snapshot.emergency
-        banner = app.query_one("#emergency")
-        assert banner.display and banner.region.height == 1
-        assert "EMERGENCY" in screen_text(banner)[0]
+        text = svg_text(app.export_screenshot())
+        assert "Hierarchy" in text and "EMERGENCY" in text
+        title = str(app.query_one("#world-box").border_title)
+        assert "EMERGENCY" in title and len(Text.from_markup(title)) <= world.size.width
+        assert "ESCAPE to" not in text or "ESCAPE to the lair" in text
         assert world.size == before
         await pilot.press("r")
         assert not app.session.snapshot.emergency and world.size == before
@@ -515,7 +517,7 @@ async def test_compact_hierarchy_lines_fit_at_80x24():
         for name, trace in record.traces.items():
             assert trace.winner >= 0
             head = next(i for i, line in enumerate(shown) if f"] {name} " in line)
-            line = shown[head + 1]  # the pool line under the LCS's own line
+            line = next(ln for ln in shown[head + 1:] if "▶" in ln)  # its pool line
             assert trace.winner_rule.replace(":", "→") in line, line
             assert f"S{trace.winner_strength:.1f}" in line, line
             assert f"b{trace.all_bids[trace.winner]:.2f}" in line, line
@@ -563,7 +565,7 @@ async def test_small_print_fits_at_both_sizes():
     app = paused_app("C", 1)
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("n", "4")
-        assert app.query_one("#legend").size.height == 1  # the key does not wrap
+        assert app.query_one("#legend").size.height == 1  # the key does not wrap at 120
         assert "n/→ Step" in svg_text(app.export_screenshot())
         await pilot.resize_terminal(80, 24)
         await pilot.pause()

@@ -10,9 +10,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from textual import events
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.screen import Screen
 from textual.widgets import Footer, Static
 
 from .cycle_report import PHASES
@@ -31,6 +33,7 @@ from .widgets import (
 )
 from .widgets.rule_table import FLAG_KEY, HEADER, summary
 from .widgets.world_view import legend_text
+from .words import APPROACH_FORMULA
 
 MIN_WIDTH, MIN_HEIGHT = 60, 20
 """Below this the panels cannot be drawn; the app says so instead."""
@@ -42,14 +45,21 @@ TOO_SMALL_TEXT = (f"Terminal too small.\nNeeds {MIN_WIDTH} x {MIN_HEIGHT}.\n"
 LAST_PHASE = len(PHASES) - 1
 
 
+class MainScreen(Screen):
+    """The app's default screen; it tells the app about terminal resizes."""
+
+    def on_resize(self, event: events.Resize) -> None:
+        self.app.screen_resized()
+
+
 class DhlcsApp(App[None]):
     """The terminal demo: world, hierarchy, rules, performance, events, status and keys."""
 
     CSS_PATH = "app.tcss"
     TITLE = "dhlcs-tui"
     ENABLE_COMMAND_PALETTE = False  # every shown key must fit the footer at 60 columns
-    HORIZONTAL_BREAKPOINTS = [(0, "-too-narrow"), (MIN_WIDTH, "-narrow"), (110, "-wide"),
-                              (160, "-huge")]
+    HORIZONTAL_BREAKPOINTS = [(0, "-too-narrow"), (MIN_WIDTH, "-cramped"), (80, "-narrow"),
+                              (110, "-wide"), (160, "-huge")]
     VERTICAL_BREAKPOINTS = [(0, "-too-short"), (MIN_HEIGHT, "-short"), (32, "-tall"),
                             (50, "-very-tall")]
     BINDINGS = [
@@ -141,10 +151,14 @@ class DhlcsApp(App[None]):
         self.plot.border_title = "Performance"
         self.cycle_box.border_title = "Cycle"
         self.rules_box.border_subtitle = FLAG_KEY
-        self.timer = self.set_interval(1 / self.fps, self.on_tick, pause=not self.playing)
+        self.timer = self.set_interval(1 / self.fps, self.on_tick, pause=True)
+        self._sync_timer()
         self.show_state()
 
-    def on_resize(self) -> None:
+    def get_default_screen(self) -> Screen:
+        return MainScreen(id="_default")
+
+    def screen_resized(self) -> None:
         """Redraw every panel once the new layout is in place; pause while too small."""
         width, height = self.size
         too_small = width < MIN_WIDTH or height < MIN_HEIGHT
@@ -156,6 +170,8 @@ class DhlcsApp(App[None]):
 
     def _sync_timer(self) -> None:
         """The timer runs only while playing and the panels can be seen."""
+        if not hasattr(self, "timer"):  # a resize before on_mount: on_mount decides
+            return
         if self.playing and not self.too_small:
             self.timer.resume()
         else:
@@ -269,7 +285,9 @@ class DhlcsApp(App[None]):
         self.rules.home()
         self.phase = LAST_PHASE
         self.show_state()
-        self.say(f"approach {self.session.approach} (restarted, seed {self.session.seed})")
+        name = self.session.approach
+        self.say(f"approach {name}: {APPROACH_FORMULA.get(name, '')} "
+                 f"(restarted, seed {self.session.seed})")
 
     def action_reset(self) -> None:
         """r: start the run again from cycle 0."""

@@ -1,10 +1,13 @@
 """Frame-rate benchmark: run the app headless while playing and count what it did.
 
     uv run python -m dhlcs_tui.bench [--size 120x40] [--fps 20] [--speed 1] [--seconds 3]
+                                     [--cycle-view]
 
-The timer drops late ticks, so "ticks/s" is the rate the machine sustains
-(it cannot exceed --fps); "paints/s" counts screen updates the compositor
-actually produced. Prints numbers only; no test depends on them.
+The timer drops late ticks, so "ticks/s" is the rate the machine sustains (it
+cannot exceed --fps). "frames/s" counts the ticks whose new picture reached
+the screen: after each tick the app asks, through the public
+``App.call_after_refresh``, to be told when the screen has been refreshed,
+and counts those calls. Prints numbers only; no test depends on them.
 """
 
 from __future__ import annotations
@@ -13,37 +16,41 @@ import argparse
 import asyncio
 import time
 
-from textual._compositor import Compositor
-
 from .app import DhlcsApp
 from .session import Session
 
 
-async def measure(size: tuple[int, int], fps: int, speed: int, seconds: float) -> dict:
-    """Play for ``seconds`` of wall-clock time; return ticks, paints and steps per second."""
-    paints = 0
-    original = Compositor.render_update
+class CountingApp(DhlcsApp):
+    """The app, counting the screen refreshes that follow a tick."""
 
-    def counting(self, *args, **kwargs):
-        nonlocal paints
-        paints += 1
-        return original(self, *args, **kwargs)
+    frames = 0
 
-    Compositor.render_update = counting
-    try:
-        app = DhlcsApp(Session(), fps=fps, paused=True, speed=speed)
-        async with app.run_test(size=size) as pilot:
-            await pilot.pause()
-            paints, ticks, cycle = 0, app.ticks, app.session.cycle
-            start = time.perf_counter()
-            app.action_toggle_play()
-            await asyncio.sleep(seconds)
-            app.action_toggle_play()
-            elapsed = time.perf_counter() - start
-            ticks, steps = app.ticks - ticks, app.session.cycle - cycle
-    finally:
-        Compositor.render_update = original
-    return {"ticks/s": ticks / elapsed, "paints/s": paints / elapsed, "steps/s": steps / elapsed}
+    def on_tick(self) -> None:
+        super().on_tick()
+        self.call_after_refresh(self._count_frame)
+
+    def _count_frame(self) -> None:
+        self.frames += 1
+
+
+async def measure(size: tuple[int, int], fps: int, speed: int, seconds: float,
+                  cycle_view: bool = False) -> dict:
+    """Play for ``seconds`` of wall-clock time; return ticks, frames and steps per second."""
+    app = CountingApp(Session(), fps=fps, paused=True, speed=speed)
+    async with app.run_test(size=size) as pilot:
+        if cycle_view:
+            await pilot.press("c")
+        await pilot.pause()
+        ticks, cycle = app.ticks, app.session.cycle
+        app.frames = 0
+        start = time.perf_counter()
+        app.action_toggle_play()
+        await asyncio.sleep(seconds)
+        app.action_toggle_play()
+        elapsed = time.perf_counter() - start
+        frames = app.frames
+        ticks, steps = app.ticks - ticks, app.session.cycle - cycle
+    return {"ticks/s": ticks / elapsed, "frames/s": frames / elapsed, "steps/s": steps / elapsed}
 
 
 def main() -> None:
@@ -52,10 +59,13 @@ def main() -> None:
     p.add_argument("--fps", type=int, default=20)
     p.add_argument("--speed", type=int, default=1)
     p.add_argument("--seconds", type=float, default=3.0)
+    p.add_argument("--cycle-view", action="store_true", help="measure with the cycle view open")
     args = p.parse_args()
     width, height = map(int, args.size.split("x"))
-    result = asyncio.run(measure((width, height), args.fps, args.speed, args.seconds))
-    print(f"{width}x{height} fps={args.fps} speed={args.speed}: "
+    result = asyncio.run(measure((width, height), args.fps, args.speed, args.seconds,
+                                 args.cycle_view))
+    view = " cycle-view" if args.cycle_view else ""
+    print(f"{width}x{height} fps={args.fps} speed={args.speed}{view}: "
           + "  ".join(f"{k} {v:.1f}" for k, v in result.items()))
 
 

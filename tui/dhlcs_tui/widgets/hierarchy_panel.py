@@ -37,8 +37,8 @@ FIRED = "bold reverse yellow"
 SELECTED = "bold reverse"
 NARROW_BELOW = 56
 """Panels narrower than this many cells get the short labels."""
-MUST, WHY, SELECTED_POOL, POOL, FLOW, EXTRA = range(6)
-"""Line priorities, most important first."""
+MUST, WHY, SELECTED_POOL, POOL, PASSED, DRIVE, WORDS, FLOW, EXTRA = range(9)
+"""Line priorities, most important first; a short box drops lines from the last."""
 
 __all__ = ["COMPASS", "HierarchyPanel", "describe_output", "hierarchy_lines"]
 
@@ -63,7 +63,8 @@ def node_lines(session: Session, index: int, selected: bool, narrow: bool,
     head.append_text(verdict(record.node_correct[node.name], styles))
     inputs = "·".join(record.inputs[node.name])
     head.append(f" {inputs}→{out or '----'} " if narrow else f" in {inputs} → {out or '----'} ")
-    head.append(describe_output(out), style="italic")
+    empty = "none" if narrow else "empty pool"
+    head.append(describe_output(out) if out is not None else empty, style="italic")
     lines = [(MUST, head)]
     chosen = getattr(record, "chosen", {}).get(node.name, "absent")
     if chosen != "absent":
@@ -73,12 +74,12 @@ def node_lines(session: Session, index: int, selected: bool, narrow: bool,
         if wanted is not None:
             passed.append(f" (trainer: {wanted})" if not narrow else f" (want {wanted})",
                           style=styles["muted"])
-        lines.append((SELECTED_POOL if selected else POOL, passed))
+        lines.append((PASSED, passed))
     elif selected and node.inputs[0].startswith("env:"):
         group = _group_at(session.controller.encoding, int(node.inputs[0].split(":")[1]))
         if group:
             words = describe_features(group, record.inputs[node.name][0])
-            lines.append((SELECTED_POOL, Text(f"     = {words}", style="italic")))
+            lines.append((WORDS, Text(f"     = {words}", style="italic")))
     lines.append((SELECTED_POOL if selected else POOL, pool_line(record, node.name, narrow)))
     return lines
 
@@ -155,7 +156,7 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
     if record is None:
         return [(MUST, line.append("(press n to step)", style=styles["muted"]))]
     if record.action is None:
-        line.append("none" if narrow else "none (empty pool)")
+        line.append("none")
     else:
         heading, move = record.action
         line.append(f"{COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
@@ -174,7 +175,7 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
     if control is not None or getattr(record, "chosen", None):
         drove = Text("   drove the robot: " if not narrow else "  drove: ")
         drove.append(control or "nothing", style="bold")
-        lines.append((WHY, drove))
+        lines.append((DRIVE, drove))
     return lines
 
 
@@ -211,14 +212,15 @@ def hierarchy_lines(session: Session, selected: int, compact: bool = False,
 
 
 def fit(lines: list[tuple[int, Text]], height: int) -> list[Text]:
-    """The most important lines that fit in ``height`` rows, in their order."""
-    keep = len(lines)
-    for level in (EXTRA, FLOW, POOL, WHY, SELECTED_POOL):
-        if keep <= height:
+    """The most important lines that fit in ``height`` rows, in their order: lines
+    are dropped one at a time, the least important (and lowest on screen) first."""
+    lines = list(lines)
+    while len(lines) > height:
+        worst = max(p for p, _ in lines)
+        if worst == MUST:
             break
-        drop = [i for i, (p, _) in enumerate(lines) if p == level]
-        lines = [item for i, item in enumerate(lines) if i not in set(drop)]
-        keep = len(lines)
+        last = max(i for i, (p, _) in enumerate(lines) if p == worst)
+        del lines[last]
     return [text for _, text in lines]
 
 

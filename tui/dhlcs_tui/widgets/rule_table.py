@@ -130,7 +130,8 @@ def summary(session: Session, name: str, table: RuleTable | None = None) -> Text
     if replaced >= 0:
         text.append(f" · GA replaced ▶{replaced}", style="bold")
     if table is not None:
-        text.append(f" · by {table.sort}")
+        if table.sort != SORTS[0]:
+            text.append(f" · by {table.sort}", style="bold")
         if table.only != "all":
             text.append(f" · {table.only} only", style="bold")
     return text
