@@ -20,8 +20,8 @@ def no_cursor_blink(monkeypatch):
     monkeypatch.setattr(TextArea, "cursor_blink", False)
 
 
-def app(approach: str = "baseline", seed: int = 1) -> DhlcsApp:
-    return DhlcsApp(Session(approach=approach, seed=seed), paused=True)
+def app(approach: str = "baseline", seed: int = 1, theme: str = "dark") -> DhlcsApp:
+    return DhlcsApp(Session(approach=approach, seed=seed), paused=True, theme=theme)
 
 
 def test_start_80x24(snap_compare):
@@ -38,3 +38,22 @@ def test_help_screen_80x24(snap_compare):
 
 def test_too_small(snap_compare):
     assert snap_compare(app(), terminal_size=(50, 15))
+
+
+@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
+def test_cycle_view(snap_compare, size):
+    assert snap_compare(app("C", 1), press=["n"] * 12 + ["5", "c"], terminal_size=size)
+
+
+def test_cycle_view_mid_phase_120x40(snap_compare):
+    assert snap_compare(app("C", 1), press=["n"] * 12 + ["c", "full_stop"] + ["full_stop"] * 4,
+                        terminal_size=(120, 40))
+
+
+@pytest.mark.parametrize("size", [(80, 24), (120, 40)])
+def test_light_theme(snap_compare, size):
+    assert snap_compare(app("C", 1, theme="light"), press=["n"] * 12, terminal_size=size)
+
+
+def test_situation_menu_120x40(snap_compare):
+    assert snap_compare(app(), press=["p"], terminal_size=(120, 40))

@@ -247,6 +247,7 @@ async def test_ga_events_and_catches_between_pictures_are_announced():
         app.on_tick()
         assert any(e.kind == "caught" for e in app.session.events)
         assert "CAUGHT" in app.events.text.plain
+        assert app.query_one("#world-box").has_class("-caught")  # the frame flashes
 
 
 async def test_ga_countdown_counts_down():

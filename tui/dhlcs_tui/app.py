@@ -43,6 +43,8 @@ TOO_SMALL_TEXT = (f"Terminal too small.\nNeeds {MIN_WIDTH} x {MIN_HEIGHT}.\n"
                   "Paused until it is larger.\nq quits.")
 """Short lines, so the message does not wrap even at 30 columns."""
 LAST_PHASE = len(PHASES) - 1
+FLASH = 20
+"""Cycles the World frame shows a catch (green) or a loss (red) after it happened."""
 
 
 class MainScreen(Screen):
@@ -153,6 +155,8 @@ class DhlcsApp(App[None]):
         self.rules_box.border_subtitle = FLAG_KEY
         self.timer = self.set_interval(1 / self.fps, self.on_tick, pause=True)
         self._sync_timer()
+        self.mounted = True
+        self.apply_theme()
         self.show_state()
 
     def get_default_screen(self) -> Screen:
@@ -197,6 +201,9 @@ class DhlcsApp(App[None]):
         with self.batch_update():
             self.main.set_class(snap.emergency, "-emergency")
             self.main.set_class(self.cycle_open, "-cycle")
+            recent = {e.kind for e in session.events if session.cycle - e.cycle < FLASH}
+            self.world_box.set_class("caught" in recent, "-caught")
+            self.world_box.set_class("goal" in recent, "-lost")
             self.world_box.border_title = self.world_title(snap)
             self.world_box.border_subtitle = self.counters(snap)
             self.events.show(session)
@@ -335,11 +342,14 @@ class DhlcsApp(App[None]):
 
     def watch_theme(self, theme: str) -> None:
         """The panels' own colours follow the theme."""
-        if self.is_mounted:
-            self.legend.update(legend_text(self))
-            self.world.restyle()
-            self.rules.restyle()
-            self.show_state()
+        if getattr(self, "mounted", False):
+            self.apply_theme()
+
+    def apply_theme(self) -> None:
+        self.legend.update(legend_text(self))
+        self.world.restyle()
+        self.rules.restyle()
+        self.show_state()
 
     def action_situations(self) -> None:
         """p: the menu of prepared situations."""

@@ -126,7 +126,7 @@ class PerformancePlot(Widget):
                                 else Segment(run, style))
         else:
             segments.append(Segment(bars, styles[SERIES_STYLES[series]]))
-        return Strip(segments).extend_cell_length(width, base).crop(0, width)
+        return Strip(segments).apply_style(base).extend_cell_length(width, base).crop(0, width)
 
 
 def _runs(text: str) -> list[tuple[bool, str]]:

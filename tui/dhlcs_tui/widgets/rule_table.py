@@ -225,5 +225,5 @@ class RuleTable(ScrollView):
         style = self.styles_[kind]
         if row == self.cursor:
             style = style + CURSOR
-        strip = Strip([Segment(text, style)], len(text))
+        strip = Strip([Segment(text, base + style)], len(text))
         return strip.crop(scroll_x, scroll_x + width).extend_cell_length(width, base)

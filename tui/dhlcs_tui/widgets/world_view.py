@@ -105,6 +105,7 @@ class WorldView(Widget):
 
     def render_line(self, y: int) -> Strip:
         """Row ``y`` of the current picture (blank past it)."""
+        base = self.visual_style.rich_style  # the theme's background under every glyph
         if y >= len(self.lines):  # a styled blank: NO_COLOR's filter needs a style
-            return Strip.blank(self.size.width, self.visual_style.rich_style)
-        return line_strip(self.lines[y], y == 0, self.dark)
+            return Strip.blank(self.size.width, base)
+        return line_strip(self.lines[y], y == 0, self.dark).apply_style(base)
