@@ -201,12 +201,13 @@ class DhlcsApp(App[None]):
         with self.batch_update():
             self.main.set_class(snap.emergency, "-emergency")
             self.main.set_class(self.cycle_open, "-cycle")
-            recent = {e.kind for e in session.events if session.cycle - e.cycle < FLASH}
+            flash = max(FLASH, self.speed)  # a fast tick must not skip the flash
+            recent = {e.kind for e in session.events if session.cycle - e.cycle < flash}
             self.world_box.set_class("caught" in recent, "-caught")
             self.world_box.set_class("goal" in recent, "-lost")
             self.world_box.border_title = self.world_title(snap)
             self.world_box.border_subtitle = self.counters(snap)
-            self.events.show(session)
+            self.events.show(session, self.speed)
             self.status.show(session, self.playing, self.speed, self.fps)
             if self.cycle_open:
                 self.cycle_box.border_title = f"Cycle of [{self.selected + 1}] {name}"
@@ -247,7 +248,7 @@ class DhlcsApp(App[None]):
     def say(self, text: str) -> None:
         """A notice on the event line (one at a time: nothing stacks over the panels)."""
         self.events.notice = text
-        self.events.show(self.session)
+        self.events.show(self.session, self.speed)
 
     def action_play(self) -> None:
         """Space while paused."""

@@ -20,7 +20,7 @@ FRESH = 40
 KIND_STYLE = {"ga": "ga", "caught": "caught", "goal": "lost", "situation": "event"}
 
 
-def event_text(session: Session, notice: str, styles) -> Text:
+def event_text(session: Session, notice: str, styles, speed: int = 1) -> Text:
     """The line: GA countdown, then the notice or the latest events."""
     text = Text()
     ga_in = session.ga_in
@@ -33,7 +33,7 @@ def event_text(session: Session, notice: str, styles) -> Text:
         text.append("  ")
         text.append(notice, style=styles["event"])
     for event in reversed(session.events):
-        fresh = cycle - event.cycle < FRESH
+        fresh = cycle - event.cycle < max(FRESH, 2 * speed)
         text.append("  ")
         text.append(f"c{event.cycle} {event.text}",
                     style=styles[KIND_STYLE[event.kind]] if fresh else styles["muted"])
@@ -51,11 +51,11 @@ class EventLine(Widget):
         self.notice = ""
         self._cycle = -1
 
-    def show(self, session: Session) -> None:
+    def show(self, session: Session, speed: int = 1) -> None:
         if session.cycle != self._cycle and self._cycle >= 0:
             self.notice = ""  # a notice lasts until the next step
         self._cycle = session.cycle
-        self.text = event_text(session, self.notice, palette(self))
+        self.text = event_text(session, self.notice, palette(self), speed)
         self.refresh()
 
     def render(self) -> Text:
