@@ -280,6 +280,17 @@ class ClassifierSystem:
             self.admit()
         return self.covered
 
+    def _needs_cover(self) -> bool:
+        """An empty pool, or (``cover_below`` = φ > 0) a pool whose total strength is
+        below φ times the store's mean (Wilson's ZCS)."""
+        if len(self._pool) == 0:
+            return True
+        phi = self.params.cover_below
+        if phi == 0:
+            return False
+        strength = self.store.strength  # pool total < φ·mean, without a division
+        return float(strength[self._pool].sum()) * len(strength) < phi * float(strength.sum())
+
     def auction(self) -> int:
         """Step 5: every pool member bids; the highest effective bid wins (-1: none)."""
         p = self.params
@@ -345,7 +356,7 @@ class ClassifierSystem:
         self.compute_statistics()
         self.match()
         self.admit()
-        if self.params.covering and len(self._pool) == 0:
+        if self.params.covering and self._needs_cover():
             self.cover()
         self.auction()
         self.collect_taxes()

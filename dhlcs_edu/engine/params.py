@@ -97,6 +97,11 @@ class Params:
     """Probability that a covered rule's condition position is '#' rather than the
     message's bit. The paper gives no value (it has no covering); we use 0.33, Wilson's
     P_# in ZCS and XCS, so a new rule generalises a little beyond the one message."""
+    cover_below: float = 0.0
+    """φ of Wilson's ZCS: covering also fires when the pool's total strength is below φ
+    times the store's mean strength (a pool of rules that have all lost their strength
+    by being wrong). The paper gives no value; we use 0 (only an empty pool is covered).
+    ZCS uses 0.5. Allowed: [0, 1]."""
 
     def __post_init__(self) -> None:
         validate(self)
@@ -165,3 +170,4 @@ def validate(p: Params) -> None:
     if not isinstance(p.covering, bool):
         raise ParameterError("covering", p.covering, "must be true or false")
     check_probability("p_cover_hash", p.p_cover_hash)
+    _check_number("cover_below", p.cover_below, 0, 1, allowed="φ must lie in [0, 1]")

@@ -236,12 +236,14 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     rows = comparison.summary()
     if args.json:
         print(json.dumps({"steps": exp.steps, "seeds": list(exp.seeds), "wiring": exp.wiring,
-                          "variants": rows, "files": {k: str(v) for k, v in paths.items()},
+                          "wirings": list(exp.wirings), "variants": rows,
+                          "files": {k: str(v) for k, v in paths.items()},
                           "proportion_correct": {r["variant"]: r["mean"] for r in rows}}))
     else:
-        print(f"{exp.wiring} controller, {len(exp.seeds)} seeds x {exp.steps} steps, "
-              f"{len(exp.variants)} variants")
-        print(summary_markdown(rows))
+        print(f"{' vs '.join(exp.wirings)} controller, {len(exp.seeds)} seeds x {exp.steps} "
+              f"steps, {len(exp.labels)} configurations, references: "
+              f"{', '.join(exp.references) or 'none'}")
+        print(summary_markdown(rows, exp.final_window))
         print(f"wrote {', '.join(str(p) for p in paths.values())}")
     return 0
 

@@ -1,23 +1,37 @@
-"""The paper's experiment (section VII, Figs. 4–8): every approach, many seeds.
+"""The paper's experiment (section VII, Figs. 4–8): every approach, many seeds,
+measured honestly.
 
-Each (variant, seed) run is an independent job: a fresh controller, the same
-seed for every variant (so the comparison is paired: the same world starts and
-the same initial rules), ``steps`` controller steps. Jobs run on any
-:class:`concurrent.futures.Executor` — local processes by default, or a
-``dask.distributed`` cluster (``Client.get_executor()``) for classrooms that
-outgrow one machine. Results do not depend on the executor or on job order.
+Each (configuration, seed) run is an independent job: a fresh controller, the
+same seed for every configuration (so the comparison is paired: the same world
+starts and the same initial rules), ``steps`` controller steps. The reference
+policies (:mod:`dhlcs_edu.environments.robot.references`: random = the floor,
+perfect = the ceiling, always-90°-off = a consistently wrong policy) run on the
+same layout and seeds. Jobs run on any :class:`concurrent.futures.Executor` —
+local processes by default, or a ``dask.distributed`` cluster
+(``Client.get_executor()``). Results do not depend on the executor or on job order.
 
-Outputs (:func:`write_outputs`):
+Per configuration the summary reports (:meth:`Comparison.summary`):
 
-* ``performance.csv`` — eq. (1) and the moving window per cycle, variant and seed;
-* ``performance.png`` — one curve per variant: the mean over seeds and a 95% band;
-* ``summary.csv`` / ``summary.md`` — final performance with its 95% CI, and the
-  paired difference to the baseline with its CI (Student t over seeds).
+* eq. (1) at the last step, the paper's measure (since the start: it hides what
+  is happening now, so it is never reported alone);
+* the performance over the last ``final_window`` steps, its worst seed, and the
+  paired difference to the reference configuration (Student t over seeds);
+* the share of *exact* headings and the mean heading error (octants) of the
+  moves, so a policy that is always one octant off shows;
+* catches per run, and as a share of the perfect robot's on the same seeds;
+* the share of steps per behaviour (the trainer's: escaping, avoiding, chasing,
+  approaching), the longest stretch without a move, each LCS's accuracy.
+
+Outputs (:func:`write_outputs`): ``performance.png`` (eq. (1) and the windowed
+curve with 95% bands, references included), ``lcs-accuracy.png`` (each LCS's
+windowed accuracy per configuration), ``performance.csv`` (the curves every
+``CSV_STRIDE`` steps, per configuration and seed), ``summary.csv``, ``summary.md``.
 """
 
 from __future__ import annotations
 
 import csv
+import math
 import os
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -26,48 +40,125 @@ from pathlib import Path
 import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
+from dhlcs_edu.environments.robot.references import run_reference
+from dhlcs_edu.environments.robot.trainer import ACTIVITIES, NO_MOVE
 from dhlcs_edu.experiments.robot import RobotExperiment
 
 CONFIDENCE = 0.95
+CSV_STRIDE = 100
+"""``performance.csv`` keeps every 100th step of each curve (the full per-step table
+of a 20,000-step experiment would be millions of rows)."""
+METRICS = ("final", "heading_error", "activity", "caught")
+"""The per-step arrays every run and reference returns; the rest are per-LCS."""
 
 
-def run_job(exp: RobotExperiment, variant: str, seed: int) -> tuple[str, int, np.ndarray]:
-    """One run: the final-move correctness flags of every step (a top-level
-    function, so process pools and dask workers can import it)."""
-    controller = exp.controller(variant, seed)
-    return variant, seed, controller.run(exp.steps)["final"]
+def run_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
+            seed: int) -> tuple[str, int, dict[str, np.ndarray]]:
+    """One run: its per-step arrays (a top-level function, so process pools and dask
+    workers can import it)."""
+    controller = exp.controller(variant, seed, wiring)
+    return label, seed, controller.run(exp.steps)
+
+
+def reference_job(exp: RobotExperiment, policy: str,
+                  seed: int) -> tuple[str, int, dict[str, np.ndarray]]:
+    """One run of a reference policy on the experiment's layout and seed."""
+    return policy, seed, run_reference(policy, seed, exp.steps, exp.load_layout(),
+                                       exp.heading_tolerance)
+
+
+def longest_still(heading_error: np.ndarray) -> int:
+    """The longest stretch of consecutive steps without a move."""
+    still = np.concatenate([[False], heading_error == NO_MOVE, [False]])
+    edges = np.flatnonzero(np.diff(still.astype(np.int8)))
+    return int((edges[1::2] - edges[::2]).max()) if len(edges) else 0
 
 
 @dataclass
 class Comparison:
-    """``correct[variant]``: (n_seeds, steps) flags, seeds in ``experiment.seeds`` order."""
+    """``runs[label][key]``: (n_seeds, steps) arrays, seeds in ``experiment.seeds``
+    order; ``references[policy]`` likewise. ``correct[label]`` is ``runs[label]["final"]``."""
 
     experiment: RobotExperiment
-    correct: dict[str, np.ndarray]
+    runs: dict[str, dict[str, np.ndarray]]
+    references: dict[str, dict[str, np.ndarray]]
 
-    def curves(self, variant: str) -> np.ndarray:
+    @property
+    def correct(self) -> dict[str, np.ndarray]:
+        return {label: arrays["final"] for label, arrays in self.runs.items()}
+
+    def arrays(self, label: str) -> dict[str, np.ndarray]:
+        return self.runs[label] if label in self.runs else self.references[label]
+
+    def curves(self, label: str) -> np.ndarray:
         """Eq. (1) per seed and cycle, shape (n_seeds, steps)."""
-        return np.stack([proportion_correct(c) for c in self.correct[variant]])
+        return np.stack([proportion_correct(c) for c in self.arrays(label)["final"]])
 
-    def final(self, variant: str) -> np.ndarray:
+    def windows(self, label: str, key: str = "final") -> np.ndarray:
+        """The windowed curve (``experiment.window``) per seed, shape (n_seeds, steps)."""
+        return np.stack([moving_window(c, self.experiment.window)
+                         for c in self.arrays(label)[key]])
+
+    def final(self, label: str) -> np.ndarray:
         """Eq. (1) at the last step, one value per seed."""
-        return self.correct[variant].mean(axis=1)
+        return self.arrays(label)["final"].mean(axis=1)
+
+    def last(self, label: str, key: str = "final") -> np.ndarray:
+        """Performance over the last ``final_window`` steps, one value per seed."""
+        return self.arrays(label)[key][:, -self.experiment.final_window:].mean(axis=1)
+
+    def lcs_names(self, label: str) -> list[str]:
+        return [k for k in self.arrays(label) if k not in METRICS]
+
+    def row(self, label: str, kind: str) -> dict:
+        """The summary of one configuration or reference (see the module docstring)."""
+        a = self.arrays(label)
+        final, last = self.final(label), self.last(label)
+        lo, hi = mean_ci(final)
+        llo, lhi = mean_ci(last)
+        error = a["heading_error"]
+        n = self.experiment.final_window
+        recent = error[:, -n:]
+        moved = recent != NO_MOVE
+        catches = a["caught"].sum(axis=1)
+        row = {"variant": label, "kind": kind, "seeds": len(final),
+               "mean": float(final.mean()), "ci_low": lo, "ci_high": hi,
+               "last": float(last.mean()), "last_low": llo, "last_high": lhi,
+               "last_min": float(last.min()),
+               "exact": float((recent == 0).mean()),
+               "heading_error": float(recent[moved].mean()) if moved.any() else math.nan,
+               "catches": float(catches.mean()),
+               "longest_still": max(longest_still(e) for e in error)}
+        if "perfect" in self.references:
+            ceiling = self.references["perfect"]["caught"].sum(axis=1)
+            row["catch_share"] = float(catches.sum() / max(1, ceiling.sum()))
+        shares = np.bincount(a["activity"].ravel(), minlength=len(ACTIVITIES)) / a[
+            "activity"].size
+        row.update({f"share_{name}": float(s) for name, s in zip(ACTIVITIES, shares,
+                                                                 strict=True)})
+        row["lcs"] = {name: float(self.last(label, name).mean())
+                      for name in self.lcs_names(label)}
+        return row
 
     def summary(self) -> list[dict]:
-        """Per variant: mean final performance, its CI, and the paired difference
-        to the baseline (when the baseline was run) with its CI."""
+        """Per configuration, then per reference: the row of :meth:`row`, plus, for the
+        configurations, the paired differences to ``experiment.reference_label`` of
+        eq. (1) (``diff``) and of the last-window performance (``last_diff``)."""
+        exp = self.experiment
+        base = exp.reference_label
         rows = []
-        base = self.final("baseline") if "baseline" in self.correct else None
-        for v in self.experiment.variants:
-            final = self.final(v)
-            lo, hi = mean_ci(final)
-            row = {"variant": v, "mean": float(final.mean()), "ci_low": lo, "ci_high": hi,
-                   "seeds": len(final)}
-            if base is not None and v != "baseline":
-                diff = final - base
+        for label in exp.labels:
+            row = self.row(label, "run")
+            if label != base:
+                diff = self.final(label) - self.final(base)
                 dlo, dhi = mean_ci(diff)
-                row.update(diff=float(diff.mean()), diff_low=dlo, diff_high=dhi)
+                ldiff = self.last(label) - self.last(base)
+                llo, lhi = mean_ci(ldiff)
+                row.update(diff=float(diff.mean()), diff_low=dlo, diff_high=dhi,
+                           last_diff=float(ldiff.mean()), last_diff_low=llo,
+                           last_diff_high=lhi)
             rows.append(row)
+        rows += [self.row(policy, "reference") for policy in self.references]
         return rows
 
 
@@ -97,120 +188,218 @@ def band(curves: np.ndarray, confidence: float = CONFIDENCE) -> tuple[np.ndarray
 
 def compare(exp: RobotExperiment, executor: Executor | None = None,
             progress: bool = True) -> Comparison:
-    """Run every (variant, seed) job of ``exp`` on ``executor`` (default: a local
-    process pool with ``exp.workers`` or all cores)."""
+    """Run every (configuration, seed) job of ``exp`` and its references on
+    ``executor`` (default: a local process pool with ``exp.workers`` or all cores)."""
     from tqdm import tqdm
 
     own = executor is None
     if own:
         executor = ProcessPoolExecutor(max_workers=exp.workers or os.cpu_count() or 1)
-    jobs = [(v, s) for v in exp.variants for s in exp.seeds]
-    results: dict[tuple[str, int], np.ndarray] = {}
+    results: dict[tuple[str, int], dict[str, np.ndarray]] = {}
+    refs: dict[tuple[str, int], dict[str, np.ndarray]] = {}
     try:
-        futures = [executor.submit(run_job, exp, v, s) for v, s in jobs]
+        futures = [executor.submit(run_job, exp, label, w, v, s)
+                   for label, w, v in exp.runs() for s in exp.seeds]
+        futures += [executor.submit(reference_job, exp, p, s)
+                    for p in exp.references for s in exp.seeds]
         bar = tqdm(total=len(futures), desc="runs", unit="run", disable=None if progress else True)
         for future in as_completed(futures):
-            variant, seed, flags = future.result()
-            results[(variant, seed)] = flags
+            label, seed, arrays = future.result()
+            (refs if label in exp.references and label not in exp.labels
+             else results)[(label, seed)] = arrays
             bar.update(1)
         bar.close()
     finally:
         if own:
             executor.shutdown()
-    correct = {v: np.stack([results[(v, s)] for s in exp.seeds]) for v in exp.variants}
-    return Comparison(exp, correct)
+    return Comparison(exp, _stack(results, exp.labels, exp.seeds),
+                      _stack(refs, exp.references, exp.seeds))
+
+
+def _stack(results, labels, seeds) -> dict[str, dict[str, np.ndarray]]:
+    out = {}
+    for label in labels:
+        per_seed = [results[(label, s)] for s in seeds]
+        out[label] = {k: np.stack([r[k] for r in per_seed]) for k in per_seed[0]}
+    return out
 
 
 def write_csv(comparison: Comparison, path: Path) -> None:
-    """``variant, seed, cycle, correct, performance, moving_window`` for every step."""
+    """Every ``CSV_STRIDE``-th step of each configuration's and reference's curves:
+    eq. (1), the windowed performance, the windowed share of exact headings, and
+    each LCS's windowed accuracy (``lcs_<name>``, empty where a wiring lacks it)."""
     exp = comparison.experiment
+    labels = list(exp.labels) + list(comparison.references)
+    names = sorted({n for label in labels for n in comparison.lcs_names(label)})
+    steps = np.arange(CSV_STRIDE, exp.steps + 1, CSV_STRIDE) - 1
+    if exp.steps % CSV_STRIDE:
+        steps = np.append(steps, exp.steps - 1)
     with path.open("w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["variant", "seed", "cycle", "correct", "performance", "moving_window"])
-        for v in exp.variants:
-            for seed, flags in zip(exp.seeds, comparison.correct[v], strict=True):
-                perf, win = proportion_correct(flags), moving_window(flags, exp.window)
-                cycles = range(1, len(flags) + 1)
-                w.writerows(zip([v] * len(flags), [seed] * len(flags), cycles,
-                                flags.astype(int), np.round(perf, 5), np.round(win, 5),
-                                strict=True))
+        w.writerow(["variant", "seed", "cycle", "performance", "windowed", "exact_windowed",
+                    *(f"lcs_{n}" for n in names)])
+        for label in labels:
+            a = comparison.arrays(label)
+            perf = comparison.curves(label)[:, steps]
+            win = comparison.windows(label)[:, steps]
+            exact = np.stack([moving_window(e == 0, exp.window)
+                              for e in a["heading_error"]])[:, steps]
+            lcs = {n: comparison.windows(label, n)[:, steps] for n in names if n in a}
+            for k, seed in enumerate(exp.seeds):
+                for j, t in enumerate(steps):
+                    w.writerow([label, seed, t + 1, f"{perf[k, j]:.5f}", f"{win[k, j]:.5f}",
+                                f"{exact[k, j]:.5f}",
+                                *(f"{lcs[n][k, j]:.5f}" if n in lcs else "" for n in names)])
 
 
 def identical_to(comparison: Comparison) -> dict[str, str]:
-    """Variants whose every run equals an earlier variant's (e.g. E as printed and the
-    baseline), so the plot can say so instead of hiding one curve under another."""
+    """Configurations whose every run equals an earlier one's (e.g. E as printed and
+    the baseline), so the plot can say so instead of hiding one curve under another."""
     same: dict[str, str] = {}
-    variants = comparison.experiment.variants
-    for k, v in enumerate(variants):
-        for u in variants[:k]:
-            if u not in same and np.array_equal(comparison.correct[v], comparison.correct[u]):
+    labels = comparison.experiment.labels
+    correct = comparison.correct
+    for k, v in enumerate(labels):
+        for u in labels[:k]:
+            if u not in same and np.array_equal(correct[v], correct[u]):
                 same[v] = u
                 break
     return same
 
 
-def write_png(comparison: Comparison, path: Path) -> None:
-    """Top: mean eq. (1) over seeds with its 95% band, one curve per variant.
-    Bottom: the mean moving-window performance, which shows learning sooner."""
+def _figure(size):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    fig = Figure(figsize=size, dpi=110)  # no pyplot: the caller's backend is untouched
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def write_png(comparison: Comparison, path: Path) -> None:
+    """Top: mean eq. (1) over seeds with its 95% band, one curve per configuration.
+    Bottom: the mean windowed performance with its band, and the references (grey)."""
     exp = comparison.experiment
     same = identical_to(comparison)
-    fig = Figure(figsize=(9, 8), dpi=110)  # no pyplot: the caller's backend is untouched
-    FigureCanvasAgg(fig)
-    ax, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    fig = _figure((9, 8))
+    ax, ax2 = fig.subplots(2, 1, sharex=True)
     x = np.arange(1, exp.steps + 1)
-    for v in exp.variants:
-        curves = comparison.curves(v)
-        lo, hi = band(curves)
+    for v in exp.labels:
         style = (0, (2, 3)) if v in same else ("--" if v.endswith("-intended") else "-")
         label = f"{v} (identical to {same[v]})" if v in same else v
-        (line,) = ax.plot(x, curves.mean(axis=0), linestyle=style, lw=1.6, label=label)
+        curves = comparison.curves(v)
+        lo, hi = band(curves)
+        (line,) = ax.plot(x, curves.mean(axis=0), linestyle=style, lw=1.4, label=label)
         ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.12, lw=0)
-        windows = np.stack([moving_window(c, exp.window) for c in comparison.correct[v]])
-        ax2.plot(x, windows.mean(axis=0), linestyle=style, lw=0.8, color=line.get_color())
+        windows = comparison.windows(v)
+        lo, hi = band(windows)
+        ax2.plot(x, windows.mean(axis=0), linestyle=style, lw=1.0, color=line.get_color())
+        ax2.fill_between(x, lo, hi, color=line.get_color(), alpha=0.10, lw=0)
+    greys = {"random": "0.55", "perfect": "0.2", "wrong": "0.75"}
+    for policy in comparison.references:
+        mean = comparison.windows(policy).mean(axis=0)
+        for a in (ax, ax2):
+            a.plot(x, comparison.curves(policy).mean(axis=0) if a is ax else mean,
+                   color=greys.get(policy, "0.5"), lw=0.9, linestyle=":",
+                   label=f"reference: {policy}" if a is ax else None)
     ax.set_ylabel("eq. (1): correct moves / total moves")
-    ax.set_title(f"{exp.wiring} controller: mean of {len(exp.seeds)} seeds "
+    ax.set_title(f"{' vs '.join(exp.wirings)} controller: mean of {len(exp.seeds)} seeds "
                  f"and {CONFIDENCE:.0%} band")
     ax2.set_ylabel(f"last {exp.window} moves (mean)")
     ax2.set_xlabel("cycle")
     for a in (ax, ax2):
-        a.set_ylim(0, 1)
+        a.set_ylim(-0.02, 1.02)
         a.grid(alpha=0.3)
-    ax.legend(ncol=2, fontsize=8, loc="upper right")
+    ax.legend(ncol=3, fontsize=7, loc="lower right")
     fig.tight_layout()
     fig.savefig(path)
 
 
-def summary_markdown(rows: list[dict]) -> str:
-    """The summary as a Markdown table (Student-t intervals over seeds; near 0 or 1 a
-    t-interval of a proportion can extend past the [0, 1] range — we report it as is)."""
-    lines = ["| variant | final eq. (1) | 95% CI | Δ vs baseline | 95% CI of Δ |",
-             "|---|---|---|---|---|"]
+def write_lcs_png(comparison: Comparison, path: Path) -> None:
+    """One panel per configuration: each LCS's windowed accuracy (mean over seeds)."""
+    exp = comparison.experiment
+    labels = exp.labels
+    cols = min(3, len(labels))
+    rows = math.ceil(len(labels) / cols)
+    fig = _figure((4 * cols, 2.6 * rows))
+    axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, sharey=True, squeeze=False))
+    x = np.arange(1, exp.steps + 1)
+    for ax, label in zip(axes.ravel(), labels, strict=False):
+        for name in comparison.lcs_names(label):
+            ax.plot(x, comparison.windows(label, name).mean(axis=0), lw=0.9, label=name)
+        ax.plot(x, comparison.windows(label).mean(axis=0), lw=1.2, color="black",
+                linestyle="--", label="final move")
+        ax.set_title(label, fontsize=9)
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, loc="lower right")
+    for ax in axes.ravel()[len(labels):]:
+        ax.set_visible(False)
+    fig.suptitle(f"each LCS's accuracy against its own trainer target "
+                 f"(last {exp.window} cycles, mean of {len(exp.seeds)} seeds)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+
+
+def _ci(lo: float, hi: float, sign: str = "") -> str:
+    return f"[{lo:{sign}.3f}, {hi:{sign}.3f}]"
+
+
+def summary_markdown(rows: list[dict], final_window: int = 1000) -> str:
+    """Two Markdown tables: performance (with paired differences) and behaviour."""
+    n = f"{final_window:,}"
+    base = next((r["variant"] for r in rows if r["kind"] == "run" and "diff" not in r), "")
+    lines = [f"| variant | eq. (1) at the end | 95% CI | last {n} steps | 95% CI | "
+             f"worst seed | Δ last {n} vs {base} | 95% CI of Δ | Δ eq. (1) | 95% CI of Δ |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        diff = (f"{r['diff']:+.4f} | [{r['diff_low']:+.4f}, {r['diff_high']:+.4f}]"
-                if "diff" in r else "— | —")
-        lines.append(f"| {r['variant']} | {r['mean']:.4f} | "
-                     f"[{r['ci_low']:.4f}, {r['ci_high']:.4f}] | {diff} |")
+        name = r["variant"] if r["kind"] == "run" else f"*reference: {r['variant']}*"
+        diff = (f"{r['last_diff']:+.3f} | {_ci(r['last_diff_low'], r['last_diff_high'], '+')}"
+                f" | {r['diff']:+.3f} | {_ci(r['diff_low'], r['diff_high'], '+')}"
+                if "diff" in r else "— | — | — | —")
+        lines.append(f"| {name} | {r['mean']:.3f} | {_ci(r['ci_low'], r['ci_high'])} | "
+                     f"{r['last']:.3f} | {_ci(r['last_low'], r['last_high'])} | "
+                     f"{r['last_min']:.3f} | {diff} |")
+    lines += ["", f"| variant | exact headings (last {n}) | mean heading error (octants) | "
+              "catches per run | of the perfect robot's | escaping / avoiding / chasing / "
+              "approaching | longest stretch without a move | each LCS right "
+              f"(last {n}) |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        name = r["variant"] if r["kind"] == "run" else f"*reference: {r['variant']}*"
+        shares = " / ".join(f"{r['share_' + a]:.2f}" for a in ACTIVITIES)
+        lcs = ", ".join(f"{k} {v:.3f}" for k, v in r["lcs"].items()) or "—"
+        share = f"{r['catch_share']:.0%}" if "catch_share" in r else "—"
+        lines.append(f"| {name} | {r['exact']:.3f} | {r['heading_error']:.2f} | "
+                     f"{r['catches']:.1f} | {share} | {shares} | {r['longest_still']} | "
+                     f"{lcs} |")
     return "\n".join(lines)
 
 
+SUMMARY_KEYS = ["variant", "kind", "seeds", "mean", "ci_low", "ci_high", "last", "last_low",
+                "last_high", "last_min", "diff", "diff_low", "diff_high", "last_diff",
+                "last_diff_low", "last_diff_high", "exact", "heading_error", "catches",
+                "catch_share", "longest_still", *(f"share_{a}" for a in ACTIVITIES), "lcs"]
+
+
 def write_outputs(comparison: Comparison, directory: str | Path) -> dict[str, Path]:
-    """Write the CSV, the PNG and the summary tables into ``directory``."""
+    """Write the CSVs, the two PNGs and the summary tables into ``directory``."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = {name: directory / name for name in
-             ("performance.csv", "performance.png", "summary.csv", "summary.md")}
+             ("performance.csv", "performance.png", "lcs-accuracy.png", "summary.csv",
+              "summary.md")}
     write_csv(comparison, paths["performance.csv"])
     write_png(comparison, paths["performance.png"])
+    write_lcs_png(comparison, paths["lcs-accuracy.png"])
     rows = comparison.summary()
-    keys = ["variant", "seeds", "mean", "ci_low", "ci_high", "diff", "diff_low", "diff_high"]
     with paths["summary.csv"].open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
+        w = csv.DictWriter(f, fieldnames=SUMMARY_KEYS)
         w.writeheader()
-        w.writerows(rows)
+        w.writerows({**r, "lcs": " ".join(f"{k}={v:.4f}" for k, v in r["lcs"].items())}
+                    for r in rows)
+    exp = comparison.experiment
     paths["summary.md"].write_text(
-        summary_markdown(rows) + "\n\nIntervals: Student t over the seeds (paired for Δ); "
-        "near 0 or 1 they can extend past [0, 1] and are reported as computed.\n")
+        summary_markdown(rows, exp.final_window) +
+        f"\n\n{len(exp.seeds)} seeds x {exp.steps:,} steps. Intervals: Student t over the "
+        "seeds (paired for Δ); near 0 or 1 they can extend past [0, 1] and are reported as "
+        "computed. References run on the same layout and seeds.\n")
     return paths

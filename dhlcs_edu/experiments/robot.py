@@ -2,25 +2,38 @@
 
 Schema (flat keys; every key optional):
 
-=================  ==========================================================
-key                meaning
-=================  ==========================================================
-environment        must be "robot" (this is how ``dhlcs run`` tells the kinds)
-wiring             "hierarchical" (default, the paper's), "flat" or "monolithic"
-layout             "default" or a path to a layout TOML (relative to the file)
-variants           approaches to compare (default: baseline, A–E, and the
-                   "-intended" readings)
-seeds              number of seeds (seeds 0..n-1) or a list of seeds (default 10)
-steps              controller steps per run (default 10,000)
-window             moving-window length (default 50)
-workers            worker processes for the local executor (default: all cores)
-heading_tolerance  octants a heading may be off and still be "toward" (default 1;
-                   see :mod:`dhlcs_edu.environments.robot.trainer`)
-coordinator_target how the trainer judges coordinators: "input" (default),
-                   "exact" or "truth" (see :mod:`dhlcs_edu.environments.robot.trainer`)
-c_bid ...          every field of :class:`~dhlcs_edu.engine.params.Params`, applied to
-                   all five LCSs (``approach`` is set per variant)
-=================  ==========================================================
+==================  ==========================================================
+key                 meaning
+==================  ==========================================================
+environment         must be "robot" (this is how ``dhlcs run`` tells the kinds)
+wiring              "hierarchical" (default, the paper's), "flat" or "monolithic",
+                    or a list of them to compare architectures on the same seeds
+layout              "default" or a path to a layout TOML (relative to the file)
+variants            approaches to compare (default: baseline, A–E, and the
+                    "-intended" readings)
+seeds               number of seeds (seeds 0..n-1) or a list of seeds (default 10)
+steps               controller steps per run (default 20,000)
+window              length of the windowed performance curve (default 500)
+final_window        the summary's "last N steps" performance (default 1,000)
+references          reference policies run on the same seeds: any of "random",
+                    "perfect", "wrong" (default all three; [] for none)
+workers             worker processes for the local executor (default: all cores)
+coordinators        "selector" (default: a coordinator chooses which input to
+                    pass up) or "pass_through" (the printed configuration's)
+coordinator_target  how the trainer judges coordinators: "choice" (default,
+                    selector only), "input", "exact" or "truth"
+heading_tolerance   octants a heading may be off and still be "toward" (default 1)
+reward_grades       the reward's share for a right heading 0, 1, ... octants off
+                    (default [1.0, 0.5]; [1.0] pays every right move in full)
+c_bid ...           every field of :class:`~dhlcs_edu.engine.params.Params`, applied to
+                    all five LCSs (``approach`` is set per variant)
+==================  ==========================================================
+
+The trainer's keys are explained in :mod:`dhlcs_edu.environments.robot.trainer`,
+the coordinators in :mod:`dhlcs_edu.environments.robot.hierarchy`.
+``experiments/paper_printed.toml`` keeps the configuration before any of our
+learning choices (pass-through coordinators, ``coordinator_target = "input"``,
+no covering, a flat reward).
 """
 
 from __future__ import annotations
@@ -30,21 +43,34 @@ from pathlib import Path
 
 from dhlcs_edu.engine.approaches import APPROACHES, INTENDED, PRINTED
 from dhlcs_edu.engine.params import PARAM_NAMES, Params
-from dhlcs_edu.engine.performance import WINDOW
-from dhlcs_edu.environments.robot.hierarchy import WIRINGS, Controller
-from dhlcs_edu.environments.robot.trainer import HEADING_TOLERANCE
+from dhlcs_edu.environments.robot.hierarchy import COORDINATORS, WIRINGS, Controller, check_grades
+from dhlcs_edu.environments.robot.references import REFERENCES
+from dhlcs_edu.environments.robot.trainer import COORDINATOR_TARGETS, HEADING_TOLERANCE
 from dhlcs_edu.environments.robot.world import Layout, load_layout
 from dhlcs_edu.errors import ParameterError, check_choice, check_int, check_keys
 from dhlcs_edu.files import read_toml
 
 ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
-              "workers", "heading_tolerance", "coordinator_target")
+              "final_window", "references", "workers", "heading_tolerance",
+              "coordinator_target", "coordinators", "reward_grades")
 KEYS = ROBOT_KEYS + PARAM_NAMES
 DEFAULT_VARIANTS = PRINTED + INTENDED
+DEFAULT_STEPS = 20000
+DEFAULT_WINDOW = 500
+"""The windowed curve's length: long enough for a smooth mean curve, short next to
+20,000 steps, so a collapse shows within a few hundred steps."""
+FINAL_WINDOW = 1000
+"""The summary's "last 1,000 steps" performance: what the robot does *now*."""
+REWARD_GRADES = (1.0, 0.5)
+"""Default graded reward: a right heading pays the full reward when exact and half of it
+one octant off. The paper gives no reward scheme; with a flat reward a rule one octant
+off earns as much as an exact one, the robot's headings stay sloppy and it catches few
+objects (course notes, 5.9)."""
 
-ROBOT_PARAMS = Params(bucket_brigade=False, punishment=5.0, ga_period=5000)
-"""Defaults for the robot's five LCSs: the paper's values (164 rules, strength 50,
-C_bid 0.45, GA 0.5 / 0.5 / 0.008) plus three choices of ours, none given by the paper:
+PRINTED_PARAMS = Params(bucket_brigade=False, punishment=5.0, ga_period=5000)
+"""The robot's five LCSs before our learning choices (``experiments/paper_printed.toml``):
+the paper's values (164 rules, strength 50, C_bid 0.45, GA 0.5 / 0.5 / 0.008) plus
+three choices of ours, none given by the paper:
 
 * ``bucket_brigade = False``: an LCS's output is not its own next input, so there is
   no chain of messages to pass credit along; and with it on, a rule that wins
@@ -52,27 +78,53 @@ C_bid 0.45, GA 0.5 / 0.5 / 0.008) plus three choices of ours, none given by the 
   exempt from Tax_bid) such a rule then loses nothing when it is wrong and can never
   be displaced (see course_notes). Set it to true to see this happen.
 * ``punishment = 5.0``: the paper mentions "penalties"; a small one (under a quarter
-  of the reward of 22.5) speeds up the removal of wrong winners without driving every rule to 0.
+  of the reward of 22.5) speeds up the removal of wrong winners without driving every
+  rule to 0.
 * ``ga_period = 5000``: each GA event replaces half of the store (p_select 0.5), so it
-  runs twice in a 10,000-cycle run; more often, the store collapses into clones.
+  runs four times in a 20,000-cycle run; more often, the store collapses into clones.
+"""
+
+ROBOT_PARAMS = PRINTED_PARAMS.replace(covering=True, cover_below=0.2, p_hash=0.33)
+"""Defaults for the robot's five LCSs: :data:`PRINTED_PARAMS` plus three choices the
+measurements of issue 8 justify (the paper gives none of them):
+
+* ``covering = True``: an input no admitted rule matches gets a rule made from it
+  (:mod:`dhlcs_edu.engine.covering`). Without it an LCS with an empty pool proposes
+  nothing, learns nothing from that input, and after a GA event a coordinator can
+  stay empty and freeze the robot.
+* ``cover_below = 0.2`` (Wilson's ZCS φ; ZCS uses 0.5): covering also fires when the
+  pool's total strength is below 0.2 × the store's mean. Without it a pool whose rules
+  all propose the wrong choice loses its strength and still wins: measured, a seed's
+  robot stood still for 205 steps, the top coordinator passing up a silent escape LCS.
+  Seeds 0-9, 20,000 steps: φ = 0 gives 0.958 (worst seed 0.873) over the last 1,000
+  steps, φ = 0.5 gives 0.983 (0.953), φ = 0.2 gives 0.993 (0.984) and the most catches.
+* ``p_hash = 0.33`` (initial rules '#' with probability 0.33, the covering's
+  ``p_cover_hash``, Wilson's P#) instead of Goldberg's 0.5: a lower LCS needs one rule
+  per octant with all three octant bits specified to give an *exact* heading; at
+  0.5 only one rule in eight is that specific, at 0.33 one in three.
 """
 
 
 @dataclass(frozen=True)
 class RobotExperiment:
-    """A validated robot experiment."""
+    """A validated robot experiment. ``wiring`` is the first of ``wirings``."""
 
     params: Params = ROBOT_PARAMS
     wiring: str = "hierarchical"
     layout: str = "default"
     variants: tuple[str, ...] = DEFAULT_VARIANTS
     seeds: tuple[int, ...] = tuple(range(10))
-    steps: int = 10000
-    window: int = WINDOW
+    steps: int = DEFAULT_STEPS
+    window: int = DEFAULT_WINDOW
     workers: int | None = None
     base_dir: str = "."
     heading_tolerance: int = HEADING_TOLERANCE
-    coordinator_target: str = "input"
+    coordinator_target: str = "choice"
+    coordinators: str = "selector"
+    reward_grades: tuple[float, ...] = REWARD_GRADES
+    wirings: tuple[str, ...] = ("hierarchical",)
+    final_window: int = FINAL_WINDOW
+    references: tuple[str, ...] = REFERENCES
 
     def load_layout(self) -> Layout:
         """The layout named by ``layout`` (a path is relative to the experiment file)."""
@@ -88,16 +140,58 @@ class RobotExperiment:
         except ValueError as err:
             raise ParameterError("layout", self.layout, str(err)) from None
 
-    def controller(self, approach: str | None = None, seed: int | None = None) -> Controller:
-        """The controller of one run (``approach`` defaults to the first variant)."""
+    def runs(self) -> list[tuple[str, str, str]]:
+        """``(label, wiring, variant)`` of every compared configuration. The label is
+        the variant; with several wirings it is the wiring (one variant) or
+        ``wiring/variant``."""
+        out = []
+        for w in self.wirings:
+            for v in self.variants:
+                if len(self.wirings) == 1:
+                    label = v
+                else:
+                    label = w if len(self.variants) == 1 else f"{w}/{v}"
+                out.append((label, w, v))
+        return out
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(label for label, _, _ in self.runs())
+
+    @property
+    def reference_label(self) -> str:
+        """What the others are compared with: "baseline" if run, else the first label."""
+        return "baseline" if "baseline" in self.labels else self.labels[0]
+
+    def controller(self, approach: str | None = None, seed: int | None = None,
+                   wiring: str | None = None) -> Controller:
+        """The controller of one run (defaults: the first variant, seed and wiring)."""
         params = self.params.replace(approach=approach or self.variants[0])
-        return Controller(params, self.wiring, self.seeds[0] if seed is None else seed,
+        wiring = wiring or self.wiring
+        coordinators, target = self.coordinators, self.coordinator_target
+        return Controller(params, wiring, self.seeds[0] if seed is None else seed,
                           self.load_layout(), tolerance=self.heading_tolerance,
-                          coordinator_target=self.coordinator_target)
+                          coordinator_target=target, coordinators=coordinators,
+                          reward_grades=self.reward_grades)
 
 
 def _positive_int(name, value, lo=1):
     return check_int(name, value, lo)
+
+
+def _names(key: str, value, allowed, default, empty_ok: bool = False) -> tuple[str, ...]:
+    """A string or a list of strings, each one of ``allowed``."""
+    value = default if value is None else value
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list | tuple) or (not value and not empty_ok):
+        raise ParameterError(key, value, "name at least one of " + ", ".join(allowed)
+                             if not empty_ok else "a list of " + ", ".join(allowed))
+    for v in value:
+        check_choice(key, v, list(allowed))
+    if len(set(value)) != len(value):
+        raise ParameterError(key, list(value), "each name at most once")
+    return tuple(value)
 
 
 def robot_experiment_from_dict(data: dict, source: str = "experiment",
@@ -107,21 +201,19 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
         raise ParameterError(f"{source}: environment", data["environment"],
                              "this is not a robot experiment (environment = \"robot\")")
     check_keys(data, KEYS, source)
-    wiring = data.get("wiring", "hierarchical")
-    check_choice("wiring", wiring, list(WIRINGS))
-    variants = data.get("variants", list(DEFAULT_VARIANTS))
-    if isinstance(variants, str):
-        variants = [variants]
-    if not variants:
-        raise ParameterError("variants", variants, "name at least one approach")
-    for v in variants:
-        check_choice("variants", v, list(APPROACHES))
+    wirings = _names("wiring", data.get("wiring"), list(WIRINGS), ["hierarchical"])
+    variants = _names("variants", data.get("variants"), list(APPROACHES),
+                      list(DEFAULT_VARIANTS))
+    references = _names("references", data.get("references"), REFERENCES,
+                        list(REFERENCES), empty_ok=True)
     seeds = data.get("seeds", 10)
     if isinstance(seeds, int) and not isinstance(seeds, bool):
         seeds = list(range(_positive_int("seeds", seeds)))
     if not isinstance(seeds, list) or not seeds or not all(
             isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds):
         raise ParameterError("seeds", seeds, "a count >= 1 or a list of integers >= 0")
+    if len(set(seeds)) != len(seeds):
+        raise ParameterError("seeds", seeds, "each seed at most once (the seeds are paired)")
     workers = data.get("workers")
     if workers is not None:
         _positive_int("workers", workers)
@@ -129,12 +221,24 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     layout = data.get("layout", "default")
     if not isinstance(layout, str):
         raise ParameterError("layout", layout, "'default' or a path to a layout TOML")
-    exp = RobotExperiment(params, wiring, layout, tuple(variants), tuple(seeds),
-                          _positive_int("steps", data.get("steps", 10000)),
-                          _positive_int("window", data.get("window", WINDOW)), workers,
-                          base_dir, data.get("heading_tolerance", HEADING_TOLERANCE),
-                          data.get("coordinator_target", "input"))
-    exp.controller()  # bad values (e.g. heading_tolerance) are reported now
+    steps = _positive_int("steps", data.get("steps", DEFAULT_STEPS))
+    final_window = _positive_int("final_window", data.get("final_window", FINAL_WINDOW))
+    if final_window > steps:
+        raise ParameterError("final_window", final_window,
+                             f"must be at most steps ({steps})")
+    coordinators = data.get("coordinators", "selector")
+    check_choice("coordinators", coordinators, COORDINATORS)
+    target = data.get("coordinator_target", "choice")
+    check_choice("coordinator_target", target, COORDINATOR_TARGETS)
+    exp = RobotExperiment(params, wirings[0], layout, variants, tuple(seeds), steps,
+                          _positive_int("window", data.get("window", DEFAULT_WINDOW)),
+                          workers, base_dir,
+                          data.get("heading_tolerance", HEADING_TOLERANCE), target,
+                          coordinators, check_grades(data.get("reward_grades",
+                                                              list(REWARD_GRADES))),
+                          wirings, final_window, references)
+    for w in wirings:
+        exp.controller(wiring=w)  # bad values (e.g. heading_tolerance) are reported now
     return exp
 
 
