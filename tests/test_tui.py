@@ -524,19 +524,19 @@ async def test_compact_hierarchy_lines_fit_at_80x24():
 
 
 async def test_a_winner_the_ga_replaced_is_shown_as_replaced():
-    app = paused_app("A", 2)  # at cycle 5000 the GA replaces chase's winner
+    app = paused_app("A", 2)  # at cycle 5000 the GA replaces escape's winner
     async with app.run_test(size=(120, 40)) as pilot:
         app.session.step(4999)
-        await pilot.press("n")
-        trace = app.session.record.traces["chase"]
-        store = app.session.controller.systems["chase"].store
+        await pilot.press("n", "3")
+        trace = app.session.record.traces["escape"]
+        store = app.session.controller.systems["escape"].store
         assert trace.winner in {birth.replaced for birth in trace.ga}
         assert store.strength[trace.winner] != trace.winner_strength  # a newborn now
         text = app.query_one(HierarchyPanel).render().plain
         line = next(line for line in text.splitlines() if trace.winner_rule.replace(":", " → ")
                     in line)
         assert f"S {trace.winner_strength:.1f}" in line and "†GA" in line
-        rows = rule_rows(app.session, "chase")
+        rows = rule_rows(app.session, "escape")
         assert "fired" not in [kind for _, kind in rows] and not any("▶" in t for t, _ in rows)
         born = {birth.replaced for birth in trace.ga}
         for text, kind in rows:  # newborns are marked, and did not take part in the cycle
