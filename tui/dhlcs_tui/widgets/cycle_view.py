@@ -13,6 +13,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual.widget import Widget
 
+from dhlcs_edu.environments.robot.hierarchy import choose
 from dhlcs_edu.environments.robot.sensors import FEATURES
 
 from ..cycle_report import PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
@@ -130,6 +131,16 @@ def _group_at(encoding, start: int) -> tuple[str, ...] | None:
     return None
 
 
+def action_words(session: Session, report: CycleReport) -> str:
+    """A basic LCS's action is a move; a selector coordinator's action picks an input."""
+    record = session.record
+    if report.action is not None and report.name in getattr(record, "chosen", {}):
+        node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
+        pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]
+        return f"selector: pass up {pick}"
+    return describe_output(report.action)
+
+
 def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -> list[Text]:
     """One sentence per phase reached, under the table."""
     out = []
@@ -143,7 +154,7 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             out.append(Text(f"5 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins: ▶{winner}"))
             out.append(Text(f"            its action {report.action} "
-                            f"({describe_output(report.action)}) goes to the effectors"))
+                            f"({action_words(session, report)}) goes to the effectors"))
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
         if report.tax_scheme == "paper":
