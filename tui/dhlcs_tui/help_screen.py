@@ -74,10 +74,13 @@ class HelpScreen(ModalScreen[None]):
         Binding("q", "app.quit", "Quit"),
         Binding("up", "scroll(-1)", show=False),
         Binding("down", "scroll(1)", show=False),
+        Binding("pageup", "scroll(-10)", show=False),
+        Binding("pagedown", "scroll(10)", show=False),
     ]
 
     def compose(self) -> ComposeResult:
-        with VerticalScroll(id="help-box"):
+        with VerticalScroll(id="help-box") as box:
+            box.border_title = "Help · ↑ ↓ scroll · escape or ? closes · q quits"
             yield Static(HELP_TEXT, id="help-text")
 
     def action_scroll(self, rows: int) -> None:
