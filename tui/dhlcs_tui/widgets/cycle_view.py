@@ -137,7 +137,7 @@ def action_words(session: Session, report: CycleReport) -> str:
     if report.action is not None and report.name in getattr(record, "chosen", {}):
         node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
         pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]
-        return f"selector: pass up {pick}"
+        return f"selector: passes up {pick}"
     return describe_output(report.action)
 
 
@@ -153,8 +153,8 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             row = next(r for r in report.rows if r.winner)
             out.append(Text(f"5 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins: ▶{winner}"))
-            out.append(Text(f"            its action {report.action} "
-                            f"({action_words(session, report)}) goes to the effectors"))
+            out.append(Text(f"            its action {report.action}: "
+                            f"{action_words(session, report)}"))
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
         if report.tax_scheme == "paper":
@@ -205,13 +205,20 @@ class CycleView(Widget):
         self.session = session
         self.index = 0
         self.phase = ALL
+        self._lines: list[Text] | None = None
+        self._count = -1
 
     def show(self, session: Session, index: int, phase: int) -> None:
+        """Redraw; a new layout only when the number of lines changes."""
         self.session, self.index, self.phase = session, index, phase
-        self.refresh(layout=True)
+        self._lines = cycle_lines(session, index, phase, palette(self))
+        self.refresh(layout=len(self._lines) != self._count)
+        self._count = len(self._lines)
 
     def lines(self) -> list[Text]:
-        return cycle_lines(self.session, self.index, self.phase, palette(self))
+        if self._lines is None:
+            self._lines = cycle_lines(self.session, self.index, self.phase, palette(self))
+        return self._lines
 
     def render(self) -> Text:
         text = Text("\n").join(self.lines())

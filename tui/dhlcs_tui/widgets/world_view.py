@@ -53,12 +53,15 @@ def glyph_style(glyph: str, top_row: bool, styles: dict[str, Style]) -> Style:
 
 
 @lru_cache(maxsize=8192)
-def line_strip(text: str, top_row: bool = False, dark: bool = True) -> Strip:
-    """One rendered row as a Strip, one segment per run of same-styled glyphs."""
+def line_strip(text: str, top_row: bool = False, dark: bool = True,
+               base: Style | None = None) -> Strip:
+    """One rendered row as a Strip, one segment per run of same-styled glyphs, over
+    ``base`` (the widget's own style: the theme's background)."""
     styles = DARK if dark else LIGHT
     segments = [Segment("".join(run), style) for style, run in
                 groupby(text, key=lambda glyph: glyph_style(glyph, top_row, styles))]
-    return Strip(segments, len(text))
+    strip = Strip(segments, len(text))
+    return strip.apply_style(base) if base is not None else strip
 
 
 class WorldView(Widget):
@@ -108,4 +111,4 @@ class WorldView(Widget):
         base = self.visual_style.rich_style  # the theme's background under every glyph
         if y >= len(self.lines):  # a styled blank: NO_COLOR's filter needs a style
             return Strip.blank(self.size.width, base)
-        return line_strip(self.lines[y], y == 0, self.dark).apply_style(base)
+        return line_strip(self.lines[y], y == 0, self.dark, base)
