@@ -7,7 +7,10 @@ The timer drops late ticks, so "ticks/s" is the rate the machine sustains (it
 cannot exceed --fps). "frames/s" counts the ticks whose new picture reached
 the screen: after each tick the app asks, through the public
 ``App.call_after_refresh``, to be told when the screen has been refreshed,
-and counts those calls. Prints numbers only; no test depends on them.
+and counts those calls. "cpu ms/frame" is the process's CPU time per frame
+(``time.process_time``): on a machine shared with others it is a steadier
+guide than the rates, since 20 fps needs under 50 ms per frame. Prints numbers
+only; no test depends on them.
 """
 
 from __future__ import annotations
@@ -43,14 +46,15 @@ async def measure(size: tuple[int, int], fps: int, speed: int, seconds: float,
         await pilot.pause()
         ticks, cycle = app.ticks, app.session.cycle
         app.frames = 0
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         app.action_toggle_play()
         await asyncio.sleep(seconds)
         app.action_toggle_play()
-        elapsed = time.perf_counter() - start
+        elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
         frames = app.frames
         ticks, steps = app.ticks - ticks, app.session.cycle - cycle
-    return {"ticks/s": ticks / elapsed, "frames/s": frames / elapsed, "steps/s": steps / elapsed}
+    return {"ticks/s": ticks / elapsed, "frames/s": frames / elapsed, "steps/s": steps / elapsed,
+            "cpu ms/frame": 1000 * cpu / max(1, frames)}
 
 
 def main() -> None:
