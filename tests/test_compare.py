@@ -24,12 +24,44 @@ def small():
 def test_small_comparison_shapes_and_findings(small):
     assert set(small.correct) == {"baseline", "A", "C", "E"}
     assert small.correct["C"].shape == (3, 400)
+    assert set(small.references) == {"random", "perfect", "wrong"}
     assert identical_to(small) == {"E": "baseline"}  # E as printed is the baseline
     rows = {r["variant"]: r for r in small.summary()}
-    assert rows["E"]["diff"] == 0.0
+    assert rows["E"]["diff"] == 0.0 and rows["E"]["last_diff"] == 0.0
     assert rows["A"]["mean"] < rows["baseline"]["mean"]
     for r in rows.values():
         assert r["ci_low"] <= r["mean"] <= r["ci_high"]
+        assert r["last_low"] <= r["last"] <= r["last_high"]
+    assert rows["perfect"]["mean"] == 1.0 and rows["perfect"]["exact"] == 1.0
+    assert rows["perfect"]["catch_share"] == 1.0
+    assert rows["wrong"]["mean"] == 0.0 and rows["wrong"]["heading_error"] == 2.0
+    assert rows["baseline"]["mean"] > rows["random"]["mean"]
+    assert set(rows["baseline"]["lcs"]) == {"chase", "avoid", "escape", "coordinator2",
+                                            "coordinator3"}
+    shares = [rows["baseline"][f"share_{a}"] for a in ("escaping", "avoiding", "chasing",
+                                                       "approaching")]
+    assert sum(shares) == pytest.approx(1.0)
+
+
+def test_the_summary_counts_what_the_runs_did(small):
+    exp = small.experiment
+    base = small.runs["baseline"]
+    rows = {r["variant"]: r for r in small.summary()}
+    assert rows["baseline"]["catches"] == base["caught"].sum(axis=1).mean()
+    recent = base["heading_error"][:, -exp.final_window:]
+    assert rows["baseline"]["exact"] == (recent == 0).mean()
+    assert rows["baseline"]["last"] == pytest.approx(base["final"][:, -exp.final_window:].mean())
+
+
+def test_architectures_share_seeds_and_labels():
+    exp = load_robot_experiment("experiments/architectures.toml",
+                                {"seeds": 2, "steps": 300, "references": []})
+    assert exp.labels == ("hierarchical", "flat", "monolithic")
+    result = compare(exp, ThreadPoolExecutor(2), progress=False)
+    assert set(result.runs["flat"]) >= {"coordinator", "final"}
+    assert set(result.runs["monolithic"]) >= {"monolithic", "final"}
+    rows = {r["variant"]: r for r in result.summary()}
+    assert "diff" in rows["flat"] and "diff" not in rows["hierarchical"]
 
 
 def test_process_pool_gives_the_same_results(small):
@@ -52,12 +84,13 @@ def test_dask_local_cluster_gives_the_same_results(small):
 def test_outputs(small, tmp_path):
     paths = write_outputs(small, tmp_path)
     rows = paths["performance.csv"].read_text().splitlines()
-    assert rows[0] == "variant,seed,cycle,correct,performance,moving_window"
-    assert len(rows) == 1 + 4 * 3 * 400
-    assert paths["performance.png"].read_bytes()[:4] == b"\x89PNG"
+    assert rows[0].startswith("variant,seed,cycle,performance,windowed,exact_windowed,lcs_")
+    assert len(rows) == 1 + (4 + 3) * 3 * (400 // 100)
+    for name in ("performance.png", "lcs-accuracy.png"):
+        assert paths[name].read_bytes()[:4] == b"\x89PNG"
     md = paths["summary.md"].read_text()
-    assert "| baseline |" in md and "| E |" in md
-    assert "variant,seeds,mean" in paths["summary.csv"].read_text()
+    assert "| baseline |" in md and "| E |" in md and "*reference: perfect*" in md
+    assert "variant,kind,seeds,mean" in paths["summary.csv"].read_text()
 
 
 def test_mean_ci():
@@ -82,6 +115,10 @@ def test_cli_robot_run_json(tmp_path, capsys):
     (["--set", "wiring=round"], "wiring"),
     (["--set", "layot=x"], "did you mean 'layout'"),
     (["--executor", "spark"], "--executor"),
+    (["--set", "coordinators=vote"], "coordinators"),
+    (["--set", "reward_grades=[3]"], "reward_grades"),
+    (["--set", "cover_below=-1"], "cover_below"),
+    (["--set", "references=['floor']"], "references"),
 ])
 def test_cli_robot_bad_input(args, fragment):
     out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run",

@@ -6,7 +6,15 @@ import numpy as np
 import pytest
 
 from dhlcs_edu.environments.robot import trainer
-from dhlcs_edu.environments.robot.hierarchy import FLAT, MONOLITHIC, Controller, Node, Wiring
+from dhlcs_edu.environments.robot.hierarchy import (
+    FLAT,
+    MONOLITHIC,
+    Controller,
+    Node,
+    Wiring,
+    activity_index,
+    choose,
+)
 from dhlcs_edu.environments.robot.sensors import encode, slice_lengths
 from dhlcs_edu.environments.robot.world import Percept
 from dhlcs_edu.errors import ParameterError
@@ -62,14 +70,103 @@ def test_octant_difference_wraps():
     assert trainer.octant_difference(6, 2) == 4
 
 
-def test_coordinator_targets_pass_the_right_input_through():
-    c = Controller(ROBOT_PARAMS, seed=0)
+def judge(c, node, percept, values, output=None, choice=None):
+    """The trainer's verdict for one coordinator of controller ``c``."""
+    below = tuple(c._behaviours[spec] for spec in node.inputs)
+    target = trainer.node_target(node.role, c.coordinator_target, below, percept, values)
+    return target, trainer.node_right(node.role, c.coordinator_target, output, choice, target,
+                                      below, percept, c.tolerance)
+
+
+def test_pass_through_coordinator_targets_are_the_right_input():
+    c = Controller(ROBOT_PARAMS, seed=0, coordinators="pass_through",
+                   coordinator_target="input")
     c2, c3 = c.wiring.nodes[3], c.wiring.nodes[4]
     chase_out, avoid_out, escape_out = 0b0101, 0b0011, 0b1110
-    assert c.target(c2, situation(), [chase_out, avoid_out]) == (chase_out, trainer.ALL)
-    assert c.target(c2, situation(too_close=True), [chase_out, avoid_out])[0] == avoid_out
-    assert c.target(c3, situation(too_close=True), [avoid_out, escape_out])[0] == avoid_out
-    assert c.target(c3, situation(emergency=True), [avoid_out, escape_out])[0] == escape_out
+    assert judge(c, c2, situation(), [chase_out, avoid_out])[0] == (chase_out, trainer.ALL)
+    assert judge(c, c2, situation(too_close=True), [chase_out, avoid_out])[0][0] == avoid_out
+    assert judge(c, c3, situation(too_close=True), [avoid_out, escape_out])[0][0] == avoid_out
+    assert judge(c, c3, situation(emergency=True), [avoid_out, escape_out])[0][0] == escape_out
+
+
+@pytest.mark.parametrize("changes, c2_choice, c3_choice", [
+    ({}, 0, 0), ({"too_close": True}, 1, 0), ({"emergency": True}, 0, 1),
+    ({"emergency": True, "too_close": True}, 1, 1),
+])
+def test_selector_coordinators_are_judged_by_their_choice(changes, c2_choice, c3_choice):
+    c = Controller(ROBOT_PARAMS, seed=0)
+    p = situation(**changes)
+    for node, right in ((c.wiring.nodes[3], c2_choice), (c.wiring.nodes[4], c3_choice)):
+        assert judge(c, node, p, [0, 0], choice=right) == (None, True)
+        assert judge(c, node, p, [0, 0], choice=1 - right)[1] is False
+        assert judge(c, node, p, [0, 0], choice=None)[1] is False   # no winner
+
+
+def test_choose_reads_the_last_bits():
+    assert [choose(a, 2) for a in (0b0000, 0b1111, 0b0110, 0b1001)] == [0, 1, 0, 1]
+    assert [choose(a, 3) for a in range(4)] == [0, 1, 2, 0]
+
+
+def test_a_selector_passes_the_chosen_input_up_unchanged():
+    c = Controller(ROBOT_PARAMS, seed=3)
+    for _ in range(300):
+        r = c.step()
+        for name in ("coordinator2", "coordinator3"):
+            node = c.wiring.nodes[3 if name == "coordinator2" else 4]
+            action = r.traces[name].action
+            if action is None:
+                assert r.outputs[name] is None and r.chosen[name] is None
+                continue
+            k = choose(int(action, 2), 2)
+            assert r.chosen[name] == node.inputs[k]
+            assert r.outputs[name] == r.inputs[name][k]
+            assert r.node_correct[name] == (r.chosen[name] == r.right_choice[name])
+            assert r.targets[name] == f"choose {r.right_choice[name]}"
+        if r.in_control is not None:
+            assert r.outputs["coordinator3"] == (r.outputs[r.in_control] or "0000")
+
+
+def test_step_record_says_what_the_trainer_wanted():
+    c = Controller(ROBOT_PARAMS, seed=1)
+    for _ in range(200):
+        r = c.step()
+        assert r.activity == trainer.activity(r.percept)
+        assert r.correct_heading == r.correct_move >> 1
+        assert r.reason
+        if r.action is None or not r.action[1]:
+            assert r.heading_error == trainer.NO_MOVE
+        else:
+            assert r.heading_error == trainer.octant_difference(r.action[0], r.correct_heading)
+            assert r.correct == (r.heading_error <= c.tolerance)
+        assert r.event == r.snapshot.last_event
+
+
+@pytest.mark.parametrize("changes, word", [
+    ({}, "chasing"), ({"object_visible": False}, "approaching"),
+    ({"too_close": True}, "avoiding"), ({"too_close": True, "emergency": True}, "escaping"),
+])
+def test_activity_uses_the_papers_words(changes, word):
+    p = situation(**changes)
+    assert trainer.activity(p) == word
+    assert trainer.ACTIVITIES[activity_index(p)] == word
+
+
+def test_graded_reward_pays_an_exact_heading_more():
+    target = (trainer.move_code(3), trainer.ALL)
+    grades = (1.0, 0.5)
+    assert trainer.reward_for(trainer.move_code(3), target, grades) == 1.0
+    assert trainer.reward_for(trainer.move_code(4), target, grades) == 0.5
+    assert trainer.reward_for(trainer.move_code(2), target, grades) == 0.5
+    assert trainer.reward_for(0b0000, (0, trainer.ACTIVE_ONLY), grades) == 1.0
+    c = Controller(ROBOT_PARAMS, seed=2, reward_grades=grades)
+    paid = set()
+    for _ in range(400):
+        r = c.step()
+        for name in ("chase", "avoid", "escape"):
+            if r.node_correct[name] and r.traces[name].winner >= 0:
+                paid.add(r.rewards[name])
+    assert paid <= {ROBOT_PARAMS.reward, ROBOT_PARAMS.reward / 2}
+    assert ROBOT_PARAMS.reward / 2 in paid and ROBOT_PARAMS.reward in paid
 
 
 def test_level_inputs_are_the_concatenated_lower_outputs():
@@ -120,12 +217,14 @@ def test_recording_does_not_change_the_trajectory():
         [t[:3] for t in trajectory(3, record=False)]
 
 
-def test_controller_learns_above_chance():
-    """Chance: 3 of 8 headings (tolerance 1) and the move bit -> about 0.19."""
+def test_controller_learns_far_above_chance():
+    """Chance: 3 of 8 headings (tolerance 1) and the move bit -> about 0.19; the
+    printed configuration reached about 0.43 in 10,000 steps."""
     c = RobotExperiment().controller("baseline", 1)
     flags = c.run(6000)
-    assert flags["final"][-2000:].mean() > 0.3
-    assert flags["chase"][-2000:].mean() > 0.9
+    assert flags["final"][-2000:].mean() > 0.85
+    assert flags["coordinator3"][-2000:].mean() > 0.9
+    assert (flags["heading_error"][-2000:] == trainer.NO_MOVE).mean() < 0.05
 
 
 @pytest.mark.parametrize("wiring, names", [(FLAT, 4), (MONOLITHIC, 1)])
@@ -157,6 +256,15 @@ def test_bad_wiring_and_settings_are_rejected():
     ({"layout": "missing.toml"}, "missing.toml"),
     ({"heading_tolerance": -1}, "tolerance"),
     ({"c_bid": 3}, "c_bid"),
+    ({"coordinators": "vote"}, "coordinators = 'vote'"),
+    ({"coordinator_target": "choice", "coordinators": "pass_through"}, "needs coordinators"),
+    ({"reward_grades": [1.0, 2.0]}, "reward_grades"),
+    ({"reward_grades": []}, "reward_grades"),
+    ({"references": ["floor"]}, "references = 'floor'"),
+    ({"wiring": ["flat", "flat"]}, "at most once"),
+    ({"final_window": 0}, "final_window"),
+    ({"seeds": [1, 1]}, "at most once"),
+    ({"cover_below": 2}, "cover_below"),
 ])
 def test_bad_robot_configs(data, fragment):
     with pytest.raises((ValueError, OSError), match=fragment):
@@ -167,33 +275,43 @@ def test_robot_defaults_are_documented_choices():
     exp = robot_experiment_from_dict({"environment": "robot"})
     assert exp.params == ROBOT_PARAMS
     assert not exp.params.bucket_brigade and exp.params.punishment == 5.0
+    assert exp.params.covering and exp.params.cover_below == 0.2
+    assert exp.coordinators == "selector" and exp.coordinator_target == "choice"
+    assert exp.reward_grades == (1.0, 0.5)
     assert exp.variants[:6] == ("baseline", "A", "B", "C", "D", "E")
-    assert exp.seeds == tuple(range(10)) and exp.steps == 10000
+    assert exp.seeds == tuple(range(10)) and exp.steps == 20000
     assert np.isclose(exp.params.c_bid, 0.45)
 
 
 def test_coordinator_target_modes():
     percept = situation(too_close=True)   # avoid in control, heading (5 + 4) % 8 = 1
     chase_out, avoid_out = trainer.move_code(2), trainer.move_code(7)
-    node = Controller(ROBOT_PARAMS, seed=0).wiring.nodes[3]
-    targets = {mode: Controller(ROBOT_PARAMS, seed=0, coordinator_target=mode).target(
-        node, percept, [chase_out, avoid_out]) for mode in trainer.COORDINATOR_TARGETS}
+    targets = {}
+    for mode in ("input", "exact", "truth"):
+        c = Controller(ROBOT_PARAMS, seed=0, coordinators="pass_through", coordinator_target=mode)
+        targets[mode] = judge(c, c.wiring.nodes[3], percept, [chase_out, avoid_out])[0]
     assert targets["input"] == targets["exact"] == (avoid_out, trainer.ALL)
     assert targets["truth"] == (trainer.move_code(1), trainer.ALL)
     with pytest.raises(ParameterError, match="coordinator_target"):
         Controller(coordinator_target="vote")
+    with pytest.raises(ParameterError, match="needs coordinators = 'selector'"):
+        Controller(coordinators="pass_through", coordinator_target="choice")
+    with pytest.raises(ParameterError, match="coordinators"):
+        Controller(coordinators="vote")
 
 
 def test_exact_coordinators_use_no_heading_tolerance():
     for mode, tolerance in (("exact", 0), ("input", 1)):
-        c = Controller(ROBOT_PARAMS, seed=2, coordinator_target=mode)
+        c = Controller(ROBOT_PARAMS, seed=2, coordinators="pass_through",
+                       coordinator_target=mode)
         for _ in range(150):
             r = c.step()
             for node in c.wiring.nodes[3:]:
                 values = [int(v, 2) for v in r.inputs[node.name]]
                 out = r.outputs[node.name]
-                expected = trainer.is_right(None if out is None else int(out, 2),
-                                            c.target(node, r.percept, values), tolerance)
+                target = judge(c, node, r.percept, values)[0]
+                expected = trainer.is_right(None if out is None else int(out, 2), target,
+                                            tolerance)
                 assert r.node_correct[node.name] == expected
 
 

@@ -238,7 +238,10 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
         print(json.dumps({"steps": exp.steps, "seeds": list(exp.seeds), "wiring": exp.wiring,
                           "wirings": list(exp.wirings), "variants": rows,
                           "files": {k: str(v) for k, v in paths.items()},
-                          "proportion_correct": {r["variant"]: r["mean"] for r in rows}}))
+                          "proportion_correct": {r["variant"]: r["mean"] for r in rows
+                                                 if r["kind"] == "run"},
+                          "references": {r["variant"]: r["mean"] for r in rows
+                                         if r["kind"] == "reference"}}))
     else:
         print(f"{' vs '.join(exp.wirings)} controller, {len(exp.seeds)} seeds x {exp.steps} "
               f"steps, {len(exp.labels)} configurations, references: "

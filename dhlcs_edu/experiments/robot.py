@@ -14,7 +14,8 @@ variants            approaches to compare (default: baseline, A–E, and the
 seeds               number of seeds (seeds 0..n-1) or a list of seeds (default 10)
 steps               controller steps per run (default 20,000)
 window              length of the windowed performance curve (default 500)
-final_window        the summary's "last N steps" performance (default 1,000)
+final_window        the summary's "last N steps" performance (default 1,000;
+                    a run shorter than that uses all its steps)
 references          reference policies run on the same seeds: any of "random",
                     "perfect", "wrong" (default all three; [] for none)
 workers             worker processes for the local executor (default: all cores)
@@ -222,10 +223,8 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     if not isinstance(layout, str):
         raise ParameterError("layout", layout, "'default' or a path to a layout TOML")
     steps = _positive_int("steps", data.get("steps", DEFAULT_STEPS))
-    final_window = _positive_int("final_window", data.get("final_window", FINAL_WINDOW))
-    if final_window > steps:
-        raise ParameterError("final_window", final_window,
-                             f"must be at most steps ({steps})")
+    final_window = min(steps, _positive_int("final_window",
+                                            data.get("final_window", FINAL_WINDOW)))
     coordinators = data.get("coordinators", "selector")
     check_choice("coordinators", coordinators, COORDINATORS)
     target = data.get("coordinator_target", "choice")
