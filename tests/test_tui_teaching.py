@@ -32,6 +32,7 @@ from textual.widgets._toast import Toast
 
 from dhlcs_edu.engine.approaches import APPROACHES
 from dhlcs_edu.environments.robot import trainer
+from dhlcs_edu.environments.robot.references import run_reference
 from dhlcs_edu.environments.robot.world.situations import SITUATIONS
 
 
@@ -200,16 +201,9 @@ def test_random_floor_is_computed_and_matches_a_measured_random_policy():
     assert random_policy_floor(1) == 0.5 * 3 / 8
     assert random_policy_floor(0) == 1 / 16 and random_policy_floor(4) == 0.5
     session = Session(seed=5)
-    rng = np.random.default_rng(0)
-    right, n = 0, 4000
-    for _ in range(n):  # random moves in the real world, judged by the trainer
-        world = session.controller.world
-        percept = world.percept()
-        output = int(rng.integers(16))
-        move, _ = trainer.correct_move(percept)
-        right += trainer.is_right(output, (move, trainer.ALL), 1)
-        world.step(output >> 1, bool(output & 1))
-    share = right / n
+    n = 4000  # the robot experiment's own random reference, on the same layout
+    share = run_reference("random", 5, n, session.controller.world.layout,
+                          session.controller.tolerance)["final"].mean()
     sd = (0.1875 * 0.8125 / n) ** 0.5
     assert abs(share - session.floor) < 4 * sd
 
