@@ -252,6 +252,7 @@ async def test_rule_table_is_sorted_and_flags_pool_membership():
         name = app.session.node_names[0]
         cs = app.session.controller.systems[name]
         store = cs.store
+        trace = app.session.record.traces[name]
         rows = rule_rows(app.session, name)
         assert len(rows) == store.n
         strengths = [float(text.split()[-2]) for text, _ in rows]
@@ -260,14 +261,14 @@ async def test_rule_table_is_sorted_and_flags_pool_membership():
             _, index, flags, *_, strength, sigma = text.split()
             i = int(index)
             assert (flags[0] == "d") == bool(store.has_hash[i]), text
-            assert (flags[1] == "m") == bool(cs.matched[i]), text
-            assert (flags[2] == "p") == bool(cs.admitted[i]), text
+            assert (flags[1] == "m") == bool(trace.matched_mask[i]), text
+            assert (flags[2] == "p") == bool(trace.admitted_mask[i]), text
             assert float(sigma) == round(float(store.specificity[i]), 2), text
             assert float(strength) == round(float(store.strength[i]), 2), text
-            assert ("▶" in text) == (kind == "fired") == (i == cs.winner), text
+            assert ("▶" in text) == (kind == "fired") == (i == trace.winner), text
         kinds = [kind for _, kind in rows]
         assert kinds.count("fired") == 1
-        assert kinds.count("admitted") + 1 == int(cs.admitted.sum())
+        assert kinds.count("admitted") + 1 == len(trace.admitted)
         table = app.query_one(RuleTable)
         fired = kinds.index("fired")
         table.scroll_to(y=fired, animate=False, immediate=True)

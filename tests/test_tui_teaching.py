@@ -283,7 +283,7 @@ async def test_rule_table_sorts_and_filters():
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("n")
         table = app.query_one(RuleTable)
-        cs = app.session.controller.systems["chase"]
+        trace = app.session.record.traces["chase"]
         await pilot.press("o")
         assert table.sort == "σ"
         sigmas = [float(table.rows[i][0].split()[-1]) for i in range(len(table.rows))]
@@ -292,9 +292,9 @@ async def test_rule_table_sorts_and_filters():
         ids = [int(table.rows[i][0].split()[1]) for i in range(len(table.rows))]
         assert ids == list(range(164))
         await pilot.press("m")
-        assert len(table.rows) == int(cs.matched.sum())
+        assert len(table.rows) == len(trace.matched)
         await pilot.press("m")
-        assert len(table.rows) == int(cs.admitted.sum())
+        assert len(table.rows) == len(trace.admitted)
         assert "pool only" in str(app.rules_title.content)
         await pilot.press("m", "o")
         assert len(table.rows) == 164 and table.sort == "strength"

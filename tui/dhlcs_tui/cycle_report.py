@@ -5,7 +5,8 @@
 session kept from before the cycle (strengths, σ, texts, effective bids), and
 returns a frozen :class:`CycleReport`. Nothing is recomputed from the engine's
 formulas except the approach's threshold (step 2, from the σ before the
-cycle) and each rule's strength after the cycle for a rule the GA then
+cycle; the steppable engine's ``Admission`` record is read instead when there is one)
+and each rule's strength after the cycle for a rule the GA then
 replaced (before − tax − paid + received + reward, the order the engine applies
 them). Plain Python: no Textual here.
 """
@@ -86,7 +87,9 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
     trace = record.traces[name]
     params = cs.params
     approach = APPROACHES[params.approach]
-    threshold = float(approach.threshold(before.specificity, before.has_hash, params.x))
+    admission = getattr(cs, "admission", None)  # the steppable engine's own record
+    threshold = (float(admission.threshold) if admission is not None else
+                 float(approach.threshold(before.specificity, before.has_hash, params.x)))
     replaced = {b.replaced for b in trace.ga}
     bids = trace.all_bids
     ebids = session.effective_bids.get(name, bids)

@@ -86,6 +86,23 @@ class Before:
     previous_winner: int
 
 
+def effective_bids(cs) -> np.ndarray | None:
+    """The last auction's effective bids: the steppable engine's ``Auction`` record
+    (``cs.bidding``) when there is one, else the running system's ``ebids``."""
+    bidding = getattr(cs, "bidding", None)
+    if bidding is not None:
+        return bidding.effective_bids
+    return getattr(cs, "ebids", None)
+
+
+def births(cs) -> tuple:
+    """The GA's births of the last cycle (``cs.advanced.births``, else ``cs.births``)."""
+    advanced = getattr(cs, "advanced", None)
+    if advanced is not None:
+        return tuple(advanced.births)
+    return tuple(getattr(cs, "births", ()) or ())
+
+
 def random_policy_floor(tolerance: int) -> float:
     """The share of correct moves of a uniformly random 4-bit output, computed.
 
@@ -150,8 +167,9 @@ class Session:
             record = controller.step(record=last)
             self.history.record(perf.proportion, perf.recent)
             self._watch(world, catches, goals)
-        self.effective_bids = {name: np.array(cs.ebids, copy=True)
-                               for name, cs in controller.systems.items() if cs.ebids is not None}
+        self.effective_bids = {name: np.array(bids, copy=True)
+                               for name, cs in controller.systems.items()
+                               if (bids := effective_bids(cs)) is not None}
         self.record = record
         return record
 
@@ -161,7 +179,7 @@ class Session:
             name: Before(cs.store.strength.copy(), cs.store.specificity.copy(),
                          cs.store.has_hash.copy(),
                          tuple(cs.rule_text(i) for i in range(cs.store.n)) if ga_due else None,
-                         cs.previous_winner)
+                         getattr(cs, "previous_winner", -1))
             for name, cs in self.controller.systems.items()}
 
     def _watch(self, world, catches: int, goals: int) -> None:
@@ -172,11 +190,11 @@ class Session:
         if world.goals_reached > goals:
             self.events.append(Event(cycle, "goal", "LOST: the object reached the goal "
                                      f"(loss {world.goals_reached})"))
-        births = {name: cs.births for name, cs in self.controller.systems.items() if cs.births}
-        if births:
-            replaced = sum(len({b.replaced for b in bs}) for bs in births.values())
+        ga = {name: bs for name, cs in self.controller.systems.items() if (bs := births(cs))}
+        if ga:
+            replaced = sum(len({b.replaced for b in bs}) for bs in ga.values())
             self.events.append(Event(cycle, "ga", f"GA event: {replaced} rules replaced in "
-                                     f"{len(births)} LCSs"))
+                                     f"{len(ga)} LCSs"))
 
     @property
     def cycle(self) -> int:

@@ -155,6 +155,9 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                             f"{row.bid:.2f}; the highest bid wins: ▶{winner}"))
             out.append(Text(f"            its action {report.action}: "
                             f"{action_words(session, report)}"))
+            if not params.bid_noise:
+                out.append(Text("            (no bid noise: the effective bid is the bid)",
+                                style=styles["muted"]))
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
         if report.tax_scheme == "paper":

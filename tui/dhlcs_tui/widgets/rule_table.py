@@ -15,6 +15,8 @@ flags: fired (yellow bar), pool (green), matched only (yellow), newborn
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from rich.segment import Segment
 from rich.style import Style
@@ -56,34 +58,68 @@ def ga_replaced_winner(session: Session, name: str) -> int:
     return -1
 
 
+class Row(NamedTuple):
+    """One rule as the table needs it (the fields of the engine's store view)."""
+
+    index: int
+    rule: str
+    strength: float
+    specificity: float
+    has_hash: bool
+    matched: bool
+    admitted: bool
+    fired: bool
+    born: bool
+
+
+def store_rows(session: Session, name: str) -> list[Row]:
+    """Every rule of LCS ``name`` as a plain row, in store order.
+
+    The steppable engine offers these rows itself (``ClassifierSystem.view()``);
+    until it does, they are built from the store and the last cycle's record. A
+    rule the GA wrote at the end of the cycle (a newborn) neither matched nor bid.
+    """
+    cs = session.controller.systems[name]
+    view = getattr(cs, "view", None)
+    if view is not None:
+        return [Row(*row) for row in view()]
+    store = cs.store
+    n = store.n
+    trace = session.record.traces[name] if session.record is not None else None
+    born = {b.replaced for b in trace.ga} if trace is not None else set()
+    none = [False] * n
+    matched = trace.matched_mask.tolist() if trace is not None else none
+    admitted = trace.admitted_mask.tolist() if trace is not None else none
+    winner = trace.winner if trace is not None else -1
+    strength, sigma, hashes = (store.strength.tolist(), store.specificity.tolist(),
+                               store.has_hash.tolist())
+    return [Row(i, cs.rule_text(i), strength[i], sigma[i], hashes[i],
+                matched[i] and i not in born, admitted[i] and i not in born,
+                i == winner and i not in born, i in born) for i in range(n)]
+
+
 class RuleRows:
     """The rows of one LCS after one step, in ``sort`` order and kept by ``only``."""
 
     def __init__(self, session: Session, name: str, sort: str = "strength",
                  only: str = "all") -> None:
-        cs = session.controller.systems[name]
-        self.cs, self.store = cs, cs.store
-        n = cs.store.n
-        trace = session.record.traces[name] if session.record is not None else None
-        self.born = {birth.replaced for birth in trace.ga} if trace is not None else set()
-        self.fired = trace.winner if trace is not None and trace.winner not in self.born else -1
-        none = np.zeros(n, dtype=bool)
-        self.matched = cs.matched if cs.matched is not None else none
-        self.admitted = cs.admitted if cs.admitted is not None else none
-        store = cs.store
+        self.view = store_rows(session, name)
+        n = len(self.view)
+        strength = np.array([row.strength for row in self.view])
         if sort == "σ":
-            order = np.lexsort((np.arange(n), -store.strength, -store.specificity))
+            sigma = np.array([row.specificity for row in self.view])
+            order = np.lexsort((np.arange(n), -strength, -sigma))
         elif sort == "id":
             order = np.arange(n)
         else:
-            order = np.argsort(-store.strength, kind="stable")
+            order = np.argsort(-strength, kind="stable")
         if only != "all":
-            keep = self.matched if only == "matched" else self.admitted
-            born = np.zeros(n, dtype=bool)
-            born[list(self.born)] = True
-            order = order[(keep & ~born)[order]]
+            keep = np.array([row.matched if only == "matched" else row.admitted
+                             for row in self.view], dtype=bool)
+            order = order[keep[order]]
         self.order = order
         self.position = {int(i): p for p, i in enumerate(order)}
+        self.fired = next((row.index for row in self.view if row.fired), -1)
         self._cache: dict[int, tuple[str, str]] = {}
 
     def __len__(self) -> int:
@@ -92,16 +128,11 @@ class RuleRows:
     def __getitem__(self, rank: int) -> tuple[str, str]:
         """(row text, style key) of the ``rank``-th row (0-based)."""
         if rank not in self._cache:
-            i = int(self.order[rank])
-            born = i in self.born  # a newborn neither matched nor bid this cycle
-            matched, admitted = not born and bool(self.matched[i]), not born and bool(
-                self.admitted[i])
-            kind = ("fired" if i == self.fired else "born" if born else
-                    "admitted" if admitted else "matched" if matched else "other")
-            store = self.store
-            text = row_text(rank + 1, i, self.cs.rule_text(i), float(store.strength[i]),
-                            float(store.specificity[i]), bool(store.has_hash[i]),
-                            matched, admitted, MARKS.get(kind, " "))
+            row = self.view[int(self.order[rank])]
+            kind = ("fired" if row.fired else "born" if row.born else
+                    "admitted" if row.admitted else "matched" if row.matched else "other")
+            text = row_text(rank + 1, row.index, row.rule, row.strength, row.specificity,
+                            row.has_hash, row.matched, row.admitted, MARKS.get(kind, " "))
             self._cache[rank] = (text, kind)
         return self._cache[rank]
 
@@ -120,8 +151,9 @@ def summary(session: Session, name: str, table: RuleTable | None = None) -> Text
     52 columns the box gets at 80 x 24.
     """
     cs = session.controller.systems[name]
-    matched = 0 if cs.matched is None else int(cs.matched.sum())
-    admitted = 0 if cs.admitted is None else int(cs.admitted.sum())
+    trace = session.record.traces[name] if session.record is not None else None
+    matched = 0 if trace is None else len(trace.matched)
+    admitted = 0 if trace is None else len(trace.admitted)
     replaced = ga_replaced_winner(session, name)
     text = Text(f"{cs.store.n} rules", style="bold")
     if replaced < 0:
