@@ -151,8 +151,11 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             out.append(Text("5 auction   empty pool: no bid, no winner, no action"))
         else:
             row = next(r for r in report.rows if r.winner)
+            tied = sum(r.admitted and r.effective_bid == row.effective_bid for r in report.rows)
+            tie = f", drawn among {tied} equal bids" if tied > 1 else ""
             out.append(Text(f"5 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
-                            f"{row.bid:.2f}; the highest bid wins: ▶{winner}"))
+                            f"{row.bid:.2f}; the highest bid wins"))
+            out.append(Text(f"            winner ▶{winner}{tie}"))
             out.append(Text(f"            its action {report.action}: "
                             f"{action_words(session, report)}"))
             if not params.bid_noise:
