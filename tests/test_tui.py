@@ -522,7 +522,7 @@ async def test_compact_hierarchy_lines_fit_at_80x24():
 
 
 async def test_a_winner_the_ga_replaced_is_shown_as_replaced():
-    app = paused_app("A", 2)  # at cycle 5000 the GA replaces chase's winner
+    app = paused_app("baseline", 1)  # at cycle 5000 the GA replaces chase's winner
     async with app.run_test(size=(120, 40)) as pilot:
         app.session.step(4999)
         await pilot.press("n")

@@ -95,7 +95,8 @@ def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float,
     seconds = _timed(lambda: compare(exp, progress=False))
     peak_kib = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
                    resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
-    return seconds, peak_kib / 1024, len(exp.variants) * len(exp.seeds)
+    return seconds, peak_kib / 1024, len(exp.labels) * len(exp.seeds), exp.steps, len(
+        exp.references) * len(exp.seeds)
 
 
 def robot_rows(steps: int) -> list[tuple]:
@@ -103,8 +104,9 @@ def robot_rows(steps: int) -> list[tuple]:
              bench_controller(steps, False), "steps/s", ">= 10,000"),
             ("full step (world + 5 LCSs), StepRecord each, best of 3",
              bench_controller(steps // 2, True), "steps/s", "")]
-    seconds, peak_mib, runs = bench_paper_experiment()
-    rows += [(f"paper experiment ({runs} runs x 10,000 steps)", seconds, "s wall", "<= 60"),
+    seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
+    rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
+              seconds, "s wall", "<= 90"),
              ("paper experiment peak memory (largest process)", peak_mib, "MiB", "<= 1,024")]
     return rows
 
