@@ -13,7 +13,6 @@ from __future__ import annotations
 from rich.text import Text
 from textual.widget import Widget
 
-from dhlcs_edu.environments.robot.hierarchy import choose
 from dhlcs_edu.environments.robot.sensors import FEATURES
 
 from ..cycle_report import PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
@@ -135,6 +134,8 @@ def action_words(session: Session, report: CycleReport) -> str:
     """A basic LCS's action is a move; a selector coordinator's action picks an input."""
     record = session.record
     if report.action is not None and report.name in getattr(record, "chosen", {}):
+        from dhlcs_edu.environments.robot.hierarchy import choose  # selectors only
+
         node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
         pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]
         return f"selector: passes up {pick}"
