@@ -517,3 +517,19 @@ def test_bench_measures_through_public_api():
     source = Path(bench.__file__).read_text()
     assert "_compositor" not in source and "textual._" not in source
     assert "call_after_refresh" in source
+
+
+def test_screenshot_command_keys_and_output(tmp_path):
+    from dhlcs_tui.screenshot import keys, shoot
+
+    assert keys("n*3,c,full_stop*2") == ["n", "n", "n", "c", "full_stop", "full_stop"]
+    import asyncio
+
+    path = tmp_path / "shot.svg"
+    asyncio.run(shoot(path, (80, 24), "C", 1, keys("n*2,c"), "light"))
+    assert "cycle 2" in _svg_text(path.read_text()) and "Cycle of [1] chase" in _svg_text(
+        path.read_text())
+
+
+def _svg_text(svg: str) -> str:
+    return "\n".join(_svg_lines(svg))
