@@ -6,7 +6,7 @@ comes from Wilson's ZCS and XCS and from Robertson & Riolo's *create*
 operator; it is off by default (``Params.covering``) so the paper's cycle runs
 as printed.
 
-When it is on and the pool is empty after step 4 (admission), :func:`cover`:
+When it is on and the pool is empty after step 3 (admission), :func:`cover`:
 
 1. builds a condition that matches the current message: each position is the
    message's bit, or '#' with probability ``p_cover_hash``; the action is random;
@@ -101,3 +101,17 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     store.strength[victim] = strength
     store.refresh()
     return Cover(victim, store.rule_text(victim), strength, generalised, threshold)
+
+
+def needed(pool: np.ndarray | None, strength: np.ndarray, cover_below: float = 0.0) -> bool:
+    """Does the pool need a cover? When it is empty; and, with ``cover_below`` = φ > 0
+    (Wilson's ZCS), when its total strength is below φ times the store's mean strength:
+    a pool whose rules have all lost their strength by being wrong."""
+    if pool is None:  # the batched path, which refuses covering
+        return False
+    if len(pool) == 0:
+        return True
+    if cover_below == 0:
+        return False
+    # pool total < φ·mean, without a division
+    return float(strength[pool].sum()) * len(strength) < cover_below * float(strength.sum())
