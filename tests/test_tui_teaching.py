@@ -108,6 +108,7 @@ async def test_cycle_report_numbers_are_the_engines():
         await pilot.press(*["n"] * 30)
         for name in app.session.node_names:
             report = cycle_report(app.session, name)
+            assert report.from_records  # drawn from the engine's step records
             cs = app.session.controller.systems[name]
             trace = app.session.record.traces[name]
             approach = APPROACHES["E-intended"]
@@ -131,16 +132,16 @@ async def test_phases_replay_the_cycle_and_step_past_the_last():
         assert app.session.cycle == 2 and app.phase == 0
         view = app.query_one(CycleView)
         text = "\n".join(line.plain for line in view.lines())
-        assert "phase 1/8: message" in text and "5 auction" not in text
+        assert "phase 1/8: message" in text and "4 auction" not in text
         assert "▶" not in text  # the winner is not told before the auction
         await pilot.press(*["full_stop"] * 3)
         text = "\n".join(line.plain for line in view.lines())
-        assert app.phase == 3 and "5 auction" in text and "6 taxes" not in text
+        assert app.phase == 3 and "4 auction" in text and "5 taxes" not in text
         await pilot.press("comma")
         assert app.phase == 2 and app.session.cycle == 2  # going back never steps
         await pilot.press(*["full_stop"] * 5)
         text = "\n".join(line.plain for line in view.lines())
-        assert app.phase == 7 and "10 GA" in text and "9 reinforce" in text
+        assert app.phase == 7 and "9 GA" in text and "8 reinforce" in text
         await pilot.press("n")
         assert app.session.cycle == 3 and app.phase == 7
 
@@ -151,7 +152,7 @@ async def test_cycle_view_follows_the_selected_lcs_and_tells_a_ga_event():
         app.session.step(4999)
         await pilot.press("n", "c")
         text = "\n".join(line.plain for line in app.query_one(CycleView).lines())
-        assert "10 GA" in text and "offspring replaced" in text and "†GA" in text
+        assert "9 GA" in text and "offspring replaced" in text and "†GA" in text
         await pilot.press("5")
         assert "coordinator3" in str(app.query_one("#cycle-box").border_title)
 

@@ -1,9 +1,12 @@
 """One LCS's last cycle as rows a student can read: credit assignment on screen.
 
-:func:`cycle_report` reads the cycle's :class:`~dhlcs_edu.engine.classifier_system.Trace`
-(matched, admitted, bids, taxes, payments, reward, GA births) plus what the
-session kept from before the cycle (strengths, σ, texts, effective bids), and
-returns a frozen :class:`CycleReport`. Nothing is recomputed from the engine's
+:func:`cycle_report` draws the engine's step records of the cycle
+(:mod:`dhlcs_edu.engine.cycle`: Match, Admission with the approach's threshold,
+Auction with every bid and effective bid, Taxes per rule, Clearing, Reinforcement,
+Advance with the GA's births), falling back on the cycle's
+:class:`~dhlcs_edu.engine.trace.Trace` for an engine without them, plus what the
+session kept from before the cycle (strengths, σ, texts), and returns a frozen
+:class:`CycleReport`. Nothing is recomputed from the engine's
 formulas except the approach's threshold (step 2, from the σ before the
 cycle; the steppable engine's ``Admission`` record is read instead when there is one)
 and each rule's strength after the cycle for a rule the GA then
@@ -23,8 +26,11 @@ from .session import Session
 
 PHASES = ("message", "match", "admit", "auction", "taxes", "clearinghouse", "reinforce", "GA")
 """The phases the cycle view steps through, in the engine's order (steps 1-10)."""
-PHASE_STEPS = ("1", "3", "2+4", "5", "6", "7", "9", "10")
-"""The step numbers of classifier_system.py each phase shows."""
+PHASE_STEPS = ("1", "2", "3", "4", "5", "6", "8", "9")
+"""The engine's step number each phase shows (dhlcs_edu.engine.classifier_system)."""
+PHASE_RECORDS = ("Detectors", "Match", "Admission", "Auction", "Taxes", "Clearing",
+                 "Reinforcement", "Advance")
+"""The engine's record of each step (dhlcs_edu.engine.cycle)."""
 
 
 @dataclass(frozen=True)
@@ -74,7 +80,9 @@ class CycleReport:
     births: tuple
     tax_scheme: str
     cover: object = None
-    """The trace's covering record (None: covering off or not needed)."""
+    """The covering record (None: covering off or not needed)."""
+    from_records: bool = False
+    """Drawn from the engine's step records (else from the Trace)."""
 
 
 def cycle_report(session: Session, name: str) -> CycleReport | None:
@@ -87,31 +95,46 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
     trace = record.traces[name]
     params = cs.params
     approach = APPROACHES[params.approach]
-    admission = getattr(cs, "admission", None)  # the steppable engine's own record
+    records = session.step_records.get(name, {})
+    admission = records.get("admission")
     threshold = (float(admission.threshold) if admission is not None else
                  float(approach.threshold(before.specificity, before.has_hash, params.x)))
-    replaced = {b.replaced for b in trace.ga}
-    bids = trace.all_bids
-    ebids = session.effective_bids.get(name, bids)
-    payee, payment = -1, 0.0
-    for p in trace.payments:
-        if p.kind == "bid":
-            payee, payment = p.payee, p.amount
-    winner = trace.winner
-    cover = getattr(trace, "cover", None)
+    matched_mask = records["matching"].matched if "matching" in records else trace.matched_mask
+    admitted_mask = admission.admitted if admission is not None else trace.admitted_mask
+    bidding = records.get("bidding")
+    bids = bidding.bids if bidding is not None else trace.all_bids
+    ebids = bidding.effective_bids if bidding is not None else session.effective_bids.get(
+        name, bids)
+    winner = bidding.winner if bidding is not None else trace.winner
+    taxes = records["taxation"].amounts if "taxation" in records else trace.taxes
+    clearing = records.get("clearing")
+    if clearing is not None:
+        payee, payment = (clearing.payee, float(clearing.amount)) if clearing.payer >= 0 \
+            else (-1, 0.0)
+    else:
+        payee, payment = -1, 0.0
+        for p in trace.payments:
+            if p.kind == "bid":
+                payee, payment = p.payee, p.amount
+    reinforcement = records.get("reinforcement")
+    reward_change = float(reinforcement.change) if reinforcement is not None else float(
+        trace.reward)
+    births = tuple(records["advanced"].births) if "advanced" in records else tuple(trace.ga)
+    replaced = {b.replaced for b in births}
+    cover = records.get("covered", getattr(trace, "cover", None))
     if cover is not None and cover.replaced < 0:
         cover = None
-    indices = list(trace.matched)
-    if payee >= 0 and payee not in trace.matched_mask.nonzero()[0]:
+    indices = list(np.flatnonzero(matched_mask))
+    if payee >= 0 and not matched_mask[payee]:
         indices.append(payee)
     rows = []
     for i in indices:
         i = int(i)
-        matched, admitted = bool(trace.matched_mask[i]), bool(trace.admitted_mask[i])
+        matched, admitted = bool(matched_mask[i]), bool(admitted_mask[i])
         paid = payment if i == winner else 0.0
         received = payment if i == payee else 0.0
-        reward = trace.reward if i == winner else 0.0
-        tax = float(trace.taxes[i])
+        reward = reward_change if i == winner else 0.0
+        tax = float(taxes[i])
         gone = i in replaced
         text = before.texts[i] if before.texts is not None else cs.rule_text(i)
         start = float(before.strength[i])
@@ -128,12 +151,12 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
             winner=i == winner, replaced=gone, covered=covered))
     rows.sort(key=lambda r: (not r.winner, not r.admitted, not r.matched,
                              -(r.effective_bid or 0.0), -r.sigma, r.index))
-    unmatched = ~trace.matched_mask
-    life = trace.taxes[unmatched]
+    life = np.asarray(taxes)[~np.asarray(matched_mask)]
     return CycleReport(
         name=name, cycle=trace.cycle, messages=trace.messages, approach=params.approach,
         threshold=threshold, inclusive=approach.inclusive, n_rules=cs.store.n,
         rows=tuple(rows), winner=winner, payee=payee, payment=payment,
-        reward=float(trace.reward), correct=trace.correct, action=trace.action,
+        reward=reward_change, correct=trace.correct, action=trace.action,
         life_taxed=int(np.count_nonzero(life)), life_tax_total=float(life.sum()),
-        births=trace.ga, tax_scheme=params.tax_scheme, cover=cover)
+        births=births, tax_scheme=params.tax_scheme, cover=cover,
+        from_records=bool(records))

@@ -86,6 +86,17 @@ class Before:
     previous_winner: int
 
 
+STEP_RECORDS = ("matching", "admission", "covered", "bidding", "taxation", "clearing",
+                "reinforcement", "advanced")
+"""The steppable engine's frozen records of one cycle (ClassifierSystem attributes)."""
+
+
+def step_records(cs) -> dict:
+    """The last cycle's step records by name (empty for an engine without them)."""
+    return {name: record for name in STEP_RECORDS
+            if (record := getattr(cs, name, None)) is not None}
+
+
 def effective_bids(cs) -> np.ndarray | None:
     """The last auction's effective bids: the steppable engine's ``Auction`` record
     (``cs.bidding``) when there is one, else the running system's ``ebids``."""
@@ -135,6 +146,9 @@ class Session:
         self.events: deque[Event] = deque(maxlen=EVENTS)
         self.before: dict[str, Before] = {}
         self.effective_bids: dict[str, np.ndarray] = {}
+        self.step_records: dict[str, dict] = {}
+        """Per LCS, the engine's records of the last recorded cycle (Match, Admission,
+        Auction, Taxes, Clearing, Reinforcement, Advance), when the engine has them."""
         self.situation: str | None = None
 
     def next_approach(self) -> str:
@@ -170,6 +184,7 @@ class Session:
         self.effective_bids = {name: np.array(bids, copy=True)
                                for name, cs in controller.systems.items()
                                if (bids := effective_bids(cs)) is not None}
+        self.step_records = {name: step_records(cs) for name, cs in controller.systems.items()}
         self.record = record
         return record
 

@@ -15,7 +15,7 @@ from textual.widget import Widget
 
 from dhlcs_edu.environments.robot.sensors import FEATURES
 
-from ..cycle_report import PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
+from ..cycle_report import PHASE_RECORDS, PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
 from ..palette import palette
 from ..session import Session
 from ..words import APPROACH_FORMULA, APPROACH_MEANING, describe_features, describe_output
@@ -72,26 +72,26 @@ def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
         return [Text("(no cycle yet: press n to step)", style=styles["muted"])]
     noise = session.controller.params.bid_noise > 0
     head.append(f"cycle {report.cycle} · phase {phase + 1}/{len(PHASES)}: {PHASES[phase]} "
-                f"(step {PHASE_STEPS[phase]})", style="bold")
-    head.append("  keys: , . phases · n step · c close", style=styles["muted"])
+                f"(step {PHASE_STEPS[phase]}, {PHASE_RECORDS[phase]})", style="bold")
+    head.append("  , . phases · n step · c close", style=styles["muted"])
     lines = [head]
     node = session.controller.wiring.nodes[index]
     lines.append(Text(f"1 message   {' '.join(report.messages)} = "
                       f"{message_words(session, node, report.messages)}"))
     if phase >= 1:
         matched = sum(r.matched for r in report.rows)
-        lines.append(Text(f"3 match     {matched} of {report.n_rules} rules match the message "
+        lines.append(Text(f"2 match     {matched} of {report.n_rules} rules match the message "
                           "(0/1 equal, # either)"))
     if phase >= 2:
         admitted = sum(r.admitted for r in report.rows)
         matched = sum(r.matched for r in report.rows)
         meaning = APPROACH_MEANING.get(report.approach, "")
-        lines.append(Text(f"2+4 admit   approach {report.approach}: {threshold_text(report)}"))
+        lines.append(Text(f"3 admit     approach {report.approach}: {threshold_text(report)}"))
         lines.append(Text(f"            {admitted} of the {matched} matched enter the pool"))
         lines.append(Text(f"            ({meaning})", style=styles["muted"]))
         if report.cover is not None:
             cover = report.cover
-            lines.append(Text(f"4b cover    empty pool: covering wrote {cover.rule} over rule "
+            lines.append(Text(f"3b cover    empty pool: covering wrote {cover.rule} over rule "
                               f"{cover.replaced} (S {cover.strength:.2f})"))
     lines.extend(phase_sentences(session, report, phase, styles))
     width = max([9] + [len(r.rule) for r in report.rows]) + 1
@@ -149,12 +149,12 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
     params = session.controller.params
     if phase >= 3:
         if winner < 0:
-            out.append(Text("5 auction   empty pool: no bid, no winner, no action"))
+            out.append(Text("4 auction   empty pool: no bid, no winner, no action"))
         else:
             row = next(r for r in report.rows if r.winner)
             tied = sum(r.admitted and r.effective_bid == row.effective_bid for r in report.rows)
             tie = f", drawn among {tied} equal bids" if tied > 1 else ""
-            out.append(Text(f"5 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
+            out.append(Text(f"4 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins"))
             out.append(Text(f"            winner ▶{winner}{tie}"))
             out.append(Text(f"            its action {report.action}: "
@@ -165,13 +165,13 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
         if report.tax_scheme == "paper":
-            out.append(Text(f"6 taxes     Tax_bid {params.tax_bid}·S on the pool but the "
+            out.append(Text(f"5 taxes     Tax_bid {params.tax_bid}·S on the pool but the "
                             f"winner: {pool_tax:.2f} in all"))
             out.append(Text(f"            Tax_life {params.tax_life}·S on the "
                             f"{report.life_taxed} unmatched rules: "
                             f"{report.life_tax_total:.2f} in all"))
         else:
-            out.append(Text(f"6 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
+            out.append(Text(f"5 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
                             f"Tax_bid {params.tax_bid}·S on the matched"))
     if phase >= 5 and winner >= 0:
         if report.payee >= 0:
@@ -180,26 +180,26 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             to = "; no previous winner: it leaves the system"
         else:
             to = "; bucket brigade off: it leaves the system"
-        out.append(Text(f"7 clearing  ▶{winner} pays its bid {report.payment:.2f}{to}"))
+        out.append(Text(f"6 clearing  ▶{winner} pays its bid {report.payment:.2f}{to}"))
     if phase >= 6:
         if report.correct is None:
             pass
         elif report.correct:
-            out.append(Text.assemble("9 reinforce ", ("✓ right", styles["good"]),
+            out.append(Text.assemble("8 reinforce ", ("✓ right", styles["good"]),
                                      f": reward +{report.reward:.2f} to ▶{winner}"
                                      if winner >= 0 else ": no winner to reward"))
         else:
-            out.append(Text.assemble("9 reinforce ", ("✗ wrong", styles["bad"]),
+            out.append(Text.assemble("8 reinforce ", ("✗ wrong", styles["bad"]),
                                      f": {report.reward:+.2f} (punishment "
                                      f"{params.punishment})"))
     if phase >= 7:
         if report.births:
             replaced = len({b.replaced for b in report.births})
-            out.append(Text(f"10 GA       {len(report.births)} offspring replaced {replaced} "
+            out.append(Text(f"9 GA        {len(report.births)} offspring replaced {replaced} "
                             "rules (marked †GA)", style=styles["ga"]))
         else:
             ga_in = session.ga_in
-            out.append(Text("10 GA       no GA event this cycle" +
+            out.append(Text("9 GA        no GA event this cycle" +
                             (f" (next in {ga_in} cycles)" if ga_in else " (GA off)")))
     return out
 
