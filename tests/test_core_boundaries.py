@@ -25,8 +25,12 @@ LAYERS = {
     "experiments": (["experiments/**/*.py"], UI, {"teaching"}),
 }
 
-# Known crossings (none today; an entry here needs a reason).
-ALLOWED: set[str] = set()
+# Known crossings (an entry here needs a reason).
+ALLOWED: set[str] = {
+    # the `dhlcs check` hook: teaching.checking imports only the standard library at import
+    # time (nbclient when a notebook runs), so `dhlcs run` stays light
+    "experiments/cli.py: dhlcs_edu.teaching.checking",
+}
 
 
 def imported_modules(path: Path) -> set[str]:
