@@ -114,4 +114,5 @@ def needed(pool: np.ndarray | None, strength: np.ndarray, cover_below: float = 0
     if cover_below == 0:
         return False
     # pool total < φ·mean, without a division
-    return float(strength[pool].sum()) * len(strength) < cover_below * float(strength.sum())
+    add = np.add.reduce  # the plain ufunc: no Python-level wrapper per call
+    return float(add(strength.take(pool))) * len(strength) < cover_below * float(add(strength))

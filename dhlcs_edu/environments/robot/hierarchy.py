@@ -241,6 +241,7 @@ class Controller:
         self.world = World(layout, seed=np.random.default_rng(int(seeds[0])))
         self.systems: dict[str, ClassifierSystem] = {}
         self._plans = []
+        self._among: dict[str, frozenset[str]] = {}
         behaviours = self._subtree_behaviours()
         self._behaviours = behaviours
         for node, node_seed in zip(wiring.nodes, seeds[1:], strict=True):
@@ -252,10 +253,12 @@ class Controller:
             below = tuple(behaviours.get(spec, frozenset()) for spec in node.inputs)
             selector = node.role == "coordinator" and coordinators == "selector"
             self._plans.append((node, cs, plan, lengths, below, selector))
+            self._among[node.name] = frozenset().union(*below)
         self.performance = Performance()
         self.cycle = 0
         self.last_correct = False
         self.last_heading_error = trainer.NO_MOVE
+        self.last_activity = 0
 
     def _input_plan(self, spec: str) -> tuple[str | None, int, int]:
         """(source node or None for the message, shift, width) of one input."""
@@ -308,14 +311,15 @@ class Controller:
         correct = trainer.is_right(final, (move, trainer.ALL), self.tolerance)
         self.performance.record(correct)
         self.last_correct = correct
-        self.last_heading_error = trainer.heading_error(final, percept)
+        self.last_heading_error = trainer.heading_error(final, percept, move)
+        self.last_activity = activity_index(percept)
         node_correct, traces, targets = {}, {}, {}
         mode, grades, tolerance = self.coordinator_target, self.reward_grades, self.tolerance
         for node, cs, _, _, below, _ in self._plans:
             name = node.name
             target = trainer.node_target(node.role, mode, below, percept, inputs[name])
             ok = trainer.node_right(node.role, mode, outputs[name], choices.get(name), target,
-                                    below, percept, tolerance)
+                                    below, percept, tolerance, self._among[name])
             reward = None
             if ok and target is not None and len(grades) > 1:
                 reward = cs.params.reward * trainer.reward_for(outputs[name], target, grades)
@@ -380,9 +384,9 @@ class Controller:
         per_node = [(flags[name], cs) for name, cs in self.systems.items()]
         world = self.world
         for t in range(steps):
-            activity[t] = activity_index(world.percept())
             before = world.catches
             self.step(record=False)
+            activity[t] = self.last_activity
             final[t] = self.last_correct
             error[t] = self.last_heading_error
             caught[t] = world.catches != before

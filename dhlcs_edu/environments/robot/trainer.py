@@ -145,18 +145,21 @@ def is_right(output: int | None, target: tuple[int, int],
     return care == ACTIVE_ONLY or octant_difference(output >> 1, value >> 1) <= tolerance
 
 
-def heading_error(final: int | None, p: Percept) -> int:
+def heading_error(final: int | None, p: Percept, correct: int | None = None) -> int:
     """Octants between the robot's move and the correct move (0..4), or
-    :data:`NO_MOVE` when the robot did not move."""
+    :data:`NO_MOVE` when the robot did not move. ``correct``: the correct move's
+    code when the caller has it already."""
     if final is None or not final & 1:
         return NO_MOVE
-    return octant_difference(final >> 1, correct_move(p)[0] >> 1)
+    return octant_difference(final >> 1, (correct_move(p)[0] if correct is None else correct) >> 1)
 
 
-def right_choice(input_behaviours: Sequence[frozenset[str]], p: Percept) -> int:
+def right_choice(input_behaviours: Sequence[frozenset[str]], p: Percept,
+                 among: frozenset[str] | None = None) -> int:
     """Index of the input a selector coordinator should pass up: the one whose
-    behaviours hold the behaviour in control among all of them (suppression)."""
-    control = in_control(frozenset().union(*input_behaviours), p)
+    behaviours hold the behaviour in control among all of them (suppression).
+    ``among``: the union of ``input_behaviours``, when the caller has it already."""
+    control = in_control(frozenset().union(*input_behaviours) if among is None else among, p)
     for k, below in enumerate(input_behaviours):
         if control in below:
             return k
@@ -188,7 +191,8 @@ def node_target(role: str, mode: str, input_behaviours: Sequence[frozenset[str]]
 
 def node_right(role: str, mode: str, output: int | None, choice: int | None,
                target: tuple[int, int] | None, input_behaviours: Sequence[frozenset[str]],
-               p: Percept, tolerance: int = HEADING_TOLERANCE) -> bool:
+               p: Percept, tolerance: int = HEADING_TOLERANCE,
+               among: frozenset[str] | None = None) -> bool:
     """Is one LCS's output right for its role? The single judge of every LCS.
 
     ``role``: "chase", "avoid", "escape", "coordinator" or "monolithic";
@@ -196,7 +200,7 @@ def node_right(role: str, mode: str, output: int | None, choice: int | None,
     :func:`node_target`; ``choice``: the input a selector coordinator chose (None:
     no winner, or a pass-through coordinator)."""
     if target is None:
-        return choice is not None and choice == right_choice(input_behaviours, p)
+        return choice is not None and choice == right_choice(input_behaviours, p, among)
     exact = role == "coordinator" and mode == "exact"
     return is_right(output, target, 0 if exact else tolerance)
 
