@@ -20,10 +20,13 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
+
+from dhlcs_edu.engine.rules import match
 
 X = 1.25
 """X, the parameter of approaches C and D; paper: "in the experiment its value is 1.25"."""
@@ -75,6 +78,58 @@ class Approach:
                  x: float = X) -> np.ndarray:
         """The admitted classifiers: matched and passing the approach's condition."""
         return matched & self.eligible(specificity, has_hash, x)
+
+    @property
+    def comparison(self) -> str:
+        """Step 4's comparison: "≤" or "<"."""
+        return "≤" if self.inclusive else "<"
+
+    def threshold_over(self, store, x: float = X) -> float:
+        """Step 2 over a classifier store (anything with ``specificity`` and
+        ``has_hash`` arrays): the threshold t of step 4's ``σ < t`` (or ``σ ≤ t``)."""
+        return float(self.threshold(store.specificity, store.has_hash, x))
+
+    def eligible_over(self, store, x: float = X) -> np.ndarray:
+        """Which rules of ``store`` would enter the matching pool if they matched."""
+        return self.eligible(store.specificity, store.has_hash, x)
+
+    def pool(self, store, message: int, x: float = X) -> np.ndarray:
+        """Steps 3 and 4 for one (integer) message: the indices of the rules of
+        ``store`` that match it *and* pass the approach, i.e. the matching pool."""
+        matched = match(store.care, store.value, int(message))
+        return np.flatnonzero(self(store.specificity, store.has_hash, matched, x))
+
+
+class SpecificityStatistics(NamedTuple):
+    """Step 2's statistics of a store's σ, as the paper names them."""
+
+    n: int                 # nclassifier
+    n_with_hash: int       # "default hierarchies (those rules with '#')"
+    n_all_hash: int        # fully general rules, σ = 0
+    mean_with_hash: float  # Mean(σ) over the rules with '#' (A, C); NaN if none
+    mean: float            # Mean(σ) over all classifiers (B, D, E)
+    var: float             # VAR(σ), sample variance (E's step 2; never used by E)
+    stdev: float           # STDEV(σ), sample standard deviation (E)
+
+
+def specificity_statistics(store) -> SpecificityStatistics:
+    """The statistics every approach's step 2 draws on, over ``store``."""
+    spec, has_hash = store.specificity, store.has_hash
+    s = stdev(spec)
+    return SpecificityStatistics(len(spec), int(has_hash.sum()), int((spec == 0).sum()),
+                                 mean_over(spec, has_hash), mean_over(spec), s * s, s)
+
+
+def threshold_table(store, names: Sequence[str] | None = None, x: float = X) -> list[dict]:
+    """One plain record per approach over ``store``: name, printed condition,
+    comparison, threshold and how many rules would be admitted if they matched."""
+    rows = []
+    for name in names or list(APPROACHES):
+        a = APPROACHES[name]
+        rows.append({"name": name, "printed": a.printed, "comparison": a.comparison,
+                     "threshold": a.threshold_over(store, x),
+                     "eligible": int(a.eligible_over(store, x).sum()), "n": store.n})
+    return rows
 
 
 def _all(spec, has_hash, x):

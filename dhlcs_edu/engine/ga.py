@@ -73,44 +73,111 @@ def mutate(genome: np.ndarray, n_condition: int, p_mutation: float,
     return out
 
 
+def crowding_candidates(genomes: np.ndarray, strength: np.ndarray, child: np.ndarray,
+                        crowding_factor: int, crowding_subpop: int,
+                        rng: np.random.Generator) -> list[tuple[int, int]]:
+    """De Jong crowding's candidates: for each of ``crowding_factor`` trials, the
+    weakest of ``crowding_subpop`` random members, with its similarity to the child
+    (the number of equal positions). Returns ``[(index, similarity), ...]``."""
+    found = []
+    for _ in range(crowding_factor):
+        sub = rng.integers(0, len(strength), size=crowding_subpop)
+        worst = int(sub[np.argmin(strength[sub])])
+        found.append((worst, int((genomes[worst] == child).sum())))
+    return found
+
+
 def crowding_victim(genomes: np.ndarray, strength: np.ndarray, child: np.ndarray,
                     crowding_factor: int, crowding_subpop: int,
                     rng: np.random.Generator) -> int:
     """De Jong crowding: of ``crowding_factor`` worst-of-``crowding_subpop``
-    candidates, the one most similar (most equal positions) to the child."""
+    candidates, the one most similar (most equal positions) to the child; the
+    first such candidate on a tie."""
+    return most_similar(crowding_candidates(genomes, strength, child, crowding_factor,
+                                            crowding_subpop, rng))
+
+
+def most_similar(candidates: list[tuple[int, int]]) -> int:
+    """The candidate index with the highest similarity (the first one on a tie)."""
     best, best_similarity = -1, -1
-    for _ in range(crowding_factor):
-        sub = rng.integers(0, len(strength), size=crowding_subpop)
-        worst = int(sub[np.argmin(strength[sub])])
-        similarity = int((genomes[worst] == child).sum())
+    for index, similarity in candidates:
         if similarity > best_similarity:
-            best, best_similarity = worst, similarity
+            best, best_similarity = index, similarity
     return best
+
+
+@dataclass(frozen=True)
+class Mating:
+    """Everything one mate pair did, for notebooks: the parents (indices and genomes
+    before the pair), the crossover site (0 = none), the two children after crossover
+    and after mutation, the crowding candidates of each child ``[(index,
+    similarity), ...]`` (empty under "weakest"), whom each child replaced, and the
+    children's strength (the mean of the parents'). Genomes are condition+action
+    code arrays (0, 1, 2 = '#')."""
+
+    parents: tuple[int, int]
+    parent_genomes: tuple[np.ndarray, np.ndarray]
+    site: int
+    crossed: tuple[np.ndarray, np.ndarray]
+    children: tuple[np.ndarray, np.ndarray]
+    candidates: tuple[tuple[tuple[int, int], ...], tuple[tuple[int, int], ...]]
+    replaced: tuple[int, int]
+    strength: float
+
+
+def mate(genomes: np.ndarray, strength: np.ndarray, n_condition: int,
+         rng: np.random.Generator, p_crossover: float, p_mutation: float,
+         replacement: str = "crowding", crowding_factor: int = 3, crowding_subpop: int = 3
+         ) -> Mating:
+    """One mate pair, in place on ``genomes`` (N, L + A) and ``strength`` (N,):
+    roulette selection, crossover, mutation, replacement (steps 1–5 above)."""
+    mates = roulette(strength, 2, rng)
+    a, b = int(mates[0]), int(mates[1])
+    parent_genomes = (genomes[a].copy(), genomes[b].copy())
+    site = int(rng.integers(1, genomes.shape[1])) if rng.random() < p_crossover else 0
+    crossed = crossover(genomes[a], genomes[b], site)
+    child_strength = float((strength[a] + strength[b]) / 2)
+    children, candidates, replaced = [], [], []
+    for child in crossed:
+        child = mutate(child, n_condition, p_mutation, rng)
+        if replacement == "crowding":
+            found = crowding_candidates(genomes, strength, child, crowding_factor,
+                                        crowding_subpop, rng)
+            victim = most_similar(found)
+        else:
+            found = []
+            victim = int(np.argmin(strength))
+        genomes[victim] = child
+        strength[victim] = child_strength
+        children.append(child)
+        candidates.append(tuple(found))
+        replaced.append(victim)
+    return Mating((a, b), parent_genomes, site, crossed, tuple(children), tuple(candidates),
+                  tuple(replaced), child_strength)
 
 
 def run_ga(store: ClassifierStore, rng: np.random.Generator, p_select: float,
            p_crossover: float, p_mutation: float, replacement: str = "crowding",
-           crowding_factor: int = 3, crowding_subpop: int = 3) -> list[Birth]:
-    """One GA event on ``store`` in place; returns the births."""
+           crowding_factor: int = 3, crowding_subpop: int = 3,
+           matings: list[Mating] | None = None) -> list[Birth]:
+    """One GA event on ``store`` in place; returns the births. Pass a list as
+    ``matings`` to receive the full :class:`Mating` record of every pair."""
     genomes = np.concatenate([store.symbols, store.actions], axis=1)
-    n_cond = store.condition_length
     births: list[Birth] = []
     for _ in range(int(round(p_select * store.n)) // 2):
-        mates = roulette(store.strength, 2, rng)
-        site = int(rng.integers(1, genomes.shape[1])) if rng.random() < p_crossover else 0
-        children = crossover(genomes[mates[0]], genomes[mates[1]], site)
-        child_strength = float((store.strength[mates[0]] + store.strength[mates[1]]) / 2)
-        for child in children:
-            child = mutate(child, n_cond, p_mutation, rng)
-            if replacement == "crowding":
-                victim = crowding_victim(genomes, store.strength, child, crowding_factor,
-                                         crowding_subpop, rng)
-            else:
-                victim = int(np.argmin(store.strength))
-            genomes[victim] = child
-            store.strength[victim] = child_strength
-            births.append(Birth((int(mates[0]), int(mates[1])), site, victim, child_strength))
-    store.symbols[:] = genomes[:, :n_cond]
-    store.actions[:] = genomes[:, n_cond:]
+        m = mate(genomes, store.strength, store.condition_length, rng, p_crossover,
+                 p_mutation, replacement, crowding_factor, crowding_subpop)
+        if matings is not None:
+            matings.append(m)
+        births.extend(Birth(m.parents, m.site, victim, m.strength) for victim in m.replaced)
+    store.symbols[:] = genomes[:, :store.condition_length]
+    store.actions[:] = genomes[:, store.condition_length:]
     store.refresh()
     return births
+
+
+def genome_text(genome: np.ndarray, n_condition: int) -> str:
+    """A condition+action genome as rule text ``condition:action`` (one condition)."""
+    symbols = "01#"
+    return ("".join(symbols[int(c)] for c in genome[:n_condition]) + ":"
+            + "".join(str(int(c)) for c in genome[n_condition:]))
