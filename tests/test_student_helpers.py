@@ -122,7 +122,9 @@ def test_sweep_is_the_single_runs_and_does_not_depend_on_chunks():
     assert math.isclose(sweep.mean, sweep.final.mean())
     mean, lo, hi = sweep.band()
     assert mean.shape == (300,) and (lo <= mean + 1e-12).all()
-    assert sweep.strongest[0][0][1] >= sweep.strongest[0][1][1]
+    top = sweep.strongest(0)
+    assert top[0][1] >= top[1][1] and top[0][0] in sweep.stores[0].texts()
+    assert 1 <= sweep.distinct_rules()[0] <= 7
 
 
 def test_sweep_overrides_and_progress():

@@ -16,6 +16,7 @@ import numpy as np
 
 from dhlcs_edu.engine.batch import run_batch
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
+from dhlcs_edu.engine.store import ClassifierStore
 from dhlcs_edu.errors import ParameterError, check_int
 from dhlcs_edu.experiments.compare import CONFIDENCE, band, mean_ci
 from dhlcs_edu.experiments.experiment import ENVIRONMENTS, Experiment, replace
@@ -25,8 +26,7 @@ from dhlcs_edu.experiments.experiment import ENVIRONMENTS, Experiment, replace
 class Sweep:
     """``correct[k, t]``: was move t of seed ``seeds[k]`` correct. ``final`` is eq. (1)
     at the end per seed; ``mean`` and ``ci`` (a ``confidence`` Student-t interval
-    over the seeds) summarise it. ``strongest[k]`` lists seed k's strongest rules
-    as ``(rule text, strength)``."""
+    over the seeds) summarise it. ``stores[k]`` is seed k's final classifier store."""
 
     experiment: Experiment
     seeds: tuple[int, ...]
@@ -34,8 +34,18 @@ class Sweep:
     final: np.ndarray
     mean: float
     ci: tuple[float, float]
-    strongest: tuple[tuple[tuple[str, float], ...], ...]
+    stores: tuple[ClassifierStore, ...]
     confidence: float = CONFIDENCE
+
+    def strongest(self, k: int = 0, keep: int = 5) -> list[tuple[str, float]]:
+        """Seed ``seeds[k]``'s ``keep`` strongest rules as ``(rule text, strength)``."""
+        store = self.stores[k]
+        order = np.argsort(-store.strength, kind="stable")[:keep]
+        return [(store.rule_text(int(i)), float(store.strength[i])) for i in order]
+
+    def distinct_rules(self) -> np.ndarray:
+        """How many different rules each seed's final store holds (the GA's diversity)."""
+        return np.array([len(set(store.texts())) for store in self.stores])
 
     def curves(self) -> np.ndarray:
         """Eq. (1) per seed and cycle, shape (seeds, steps)."""
@@ -62,7 +72,7 @@ class Sweep:
 
 def run_sweep(exp: Experiment, seeds: int | Sequence[int], steps: int | None = None,
               chunk: int = 16, progress: Callable[[int, int], None] | None = None,
-              keep: int = 5, **changes) -> Sweep:
+              **changes) -> Sweep:
     """Run ``exp`` (a multiplexer experiment) with every seed, batched.
 
     ``seeds`` is a count N (seeds 0..N-1) or a list; ``steps`` overrides the
@@ -83,19 +93,16 @@ def run_sweep(exp: Experiment, seeds: int | Sequence[int], steps: int | None = N
         changes["steps"] = steps
     if changes:
         exp = replace(exp, **changes)
-    flags, strongest = [], []
+    flags, stores = [], []
     for start in range(0, len(seeds), chunk):
         part = seeds[start:start + chunk]
         result = run_batch(exp.params, part, exp.steps, rules=exp.rules,
                            address_bits=ENVIRONMENTS[exp.environment])
         flags.append(result.correct)
-        for cs in result.systems:
-            order = np.argsort(-cs.store.strength, kind="stable")[:keep]
-            strongest.append(tuple((cs.store.rule_text(int(i)), float(cs.store.strength[i]))
-                                   for i in order))
+        stores.extend(cs.store.copy() for cs in result.systems)
         if progress is not None:
             progress(start + len(part), len(seeds))
     correct = np.concatenate(flags)
     final = correct.mean(axis=1)
     return Sweep(exp, seeds, correct, final, float(final.mean()), mean_ci(final),
-                 tuple(strongest))
+                 tuple(stores))
