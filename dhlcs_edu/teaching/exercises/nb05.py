@@ -46,11 +46,14 @@ def _crossover_cases() -> list[tuple[str, str, int]]:
              ("000:0", "111:1", 1), ("000:0", "111:1", 3), ("01#:1", "#10:0", 2),
              ("01#:10", "#10:01", 4), ("1#0#:0110", "0#1#:1001", 6)]
     rng = random.Random(5)
+
+    def genome(n: int, k: int) -> str:
+        return ("".join(rng.choice("01#") for _ in range(n)) + ":"
+                + "".join(rng.choice("01") for _ in range(k)))
+
     for _ in range(30):
         n, k = rng.randint(2, 8), rng.randint(1, 3)
-        genome = lambda: ("".join(rng.choice("01#") for _ in range(n)) + ":"  # noqa: E731
-                          + "".join(rng.choice("01") for _ in range(k)))
-        cases.append((genome(), genome(), rng.randint(0, n + k - 1)))
+        cases.append((genome(n, k), genome(n, k), rng.randint(0, n + k - 1)))
     return cases
 
 
