@@ -135,3 +135,43 @@ def test_strength_history_is_the_engine_cycle():
     assert np.isclose(steady_state("goldberg", 0.01, 0.001), 22.5 / 0.461)
     with pytest.raises(ValueError, match="cycles = 0"):
         strength_history(cycles=0)
+
+
+# -- notebook 05: the GA ------------------------------------------------------------------
+def test_roulette_explorer_follows_the_strengths_and_the_spins():
+    from dhlcs_edu.teaching.widgets.ga import roulette_counts, roulette_explorer
+
+    box = roulette_explorer(strengths=(10, 5, 3, 1, 1), draws=100, seed=0)
+    assert "ΣS = 20" in box.html.value and "0.500" in box.html.value
+    assert box.image.layout.display is None
+    box.controls["strengths_text"].value = "1 3"
+    assert "ΣS = 4" in box.html.value and "0.750" in box.html.value
+    box.controls["draws"].value = 2000
+    assert roulette_counts([1, 3], 2000, 0).sum() == 2000
+    drawn = roulette_counts([1, 3], 2000, 0)[1]
+    assert f'<td style="padding:2px 8px; text-align:right">{drawn}</td></tr></table>' \
+        in box.html.value
+    box.controls["strengths_text"].value = "1 x"
+    assert "give numbers" in box.html.value and "Traceback" not in box.html.value
+
+
+def test_ga_step_explorer_shows_the_engines_pairs():
+    from dhlcs_edu.teaching.widgets.ga import GA_RULES, GA_STRENGTHS, ga_event, ga_step_explorer
+
+    box = ga_step_explorer(seed=0)
+    _, _, matings = ga_event(GA_RULES, GA_STRENGTHS, 0, 0.4, 1.0, 0.05)
+    assert "Pair <b>1</b> of 2" in box.html.value
+    assert f"replaces <b>rule {matings[0].replaced[0]}</b>" in box.html.value
+    box.controls["next"].click()
+    assert box.controls["pair"].value == 2 and "Pair <b>2</b> of 2" in box.html.value
+    assert f"replaces <b>rule {matings[1].replaced[1]}</b>" in box.html.value
+    box.controls["next"].click()                               # wraps around
+    assert box.controls["pair"].value == 1
+    box.controls["p_crossover"].value = 0.0
+    assert "no crossover this time" in box.html.value
+    box.controls["replacement"].value = "weakest"
+    assert "the weakest rule" in box.html.value and "replaces <b>rule 5</b>" in box.html.value
+    box.controls["p_select"].value = 1.0
+    assert box.controls["pair"].max == 5 and "of 5" in box.html.value
+    box.controls["rules_text"].value = "###000:0 1#2:1"
+    assert "invalid condition symbol" in box.html.value

@@ -56,9 +56,10 @@ class Sweep:
         w = window or self.experiment.window
         return np.stack([moving_window(c, w) for c in self.correct])
 
-    def band(self, windowed: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def band(self, windowed: bool = False, window: int | None = None
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(mean, low, high) per cycle over the seeds, of eq. (1) or of the window."""
-        curves = self.windows() if windowed else self.curves()
+        curves = self.windows(window) if windowed else self.curves()
         lo, hi = band(curves, self.confidence)
         return curves.mean(axis=0), lo, hi
 

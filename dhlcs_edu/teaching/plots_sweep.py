@@ -9,25 +9,27 @@ from matplotlib.figure import Figure
 from dhlcs_edu.teaching.plots import PALETTE
 
 
-def sweep_curves(sweeps: dict, title: str = "", references: dict[str, float] | None = None
-                 ) -> Figure:
+def sweep_curves(sweeps: dict, title: str = "", references: dict[str, float] | None = None,
+                 window: int | None = None, ylim: tuple[float, float] = (0.0, 1.02)) -> Figure:
     """Two panels sharing the cycle axis: left eq. (1) since the start, right the
     moving window; one colour per sweep, the mean over seeds with a 95% band.
-    ``references`` draws labelled dashed levels (e.g. a random policy's 0.5)."""
+    ``references`` draws labelled dashed levels (e.g. a random policy's 0.5);
+    ``window`` is the moving window's length (default: the experiment's)."""
     fig = Figure(figsize=(9.5, 3.4), dpi=100, layout="constrained")
     left, right = fig.subplots(1, 2, sharey=True)
     for k, (name, s) in enumerate(sweeps.items()):
         colour = PALETTE[k % len(PALETTE)]
         x = np.arange(1, s.correct.shape[1] + 1)
         for ax, windowed in ((left, False), (right, True)):
-            mean, lo, hi = s.band(windowed=windowed)
+            mean, lo, hi = s.band(windowed=windowed, window=window)
             ax.plot(x, mean, color=colour, lw=1.4, label=f"{name} ({len(s.seeds)} seeds)")
             ax.fill_between(x, lo, hi, color=colour, alpha=0.18, lw=0)
     for k, (name, level) in enumerate((references or {}).items()):
         for ax in (left, right):
             ax.axhline(level, ls="--", lw=1, color=PALETTE[(k + 4) % len(PALETTE)],
                        label=name if ax is left else None)
-    window = next(iter(sweeps.values())).experiment.window
+    window = window or next(iter(sweeps.values())).experiment.window
+    left.set_ylim(*ylim)
     left.set_title("eq. (1): correct / moves since the start")
     right.set_title(f"the last {window} moves")
     for ax in (left, right):

@@ -11,7 +11,6 @@ from dhlcs_edu.experiments.experiment import Experiment, load_experiment
 from dhlcs_edu.experiments.sweep import Sweep, run_sweep
 from dhlcs_edu.teaching.widgets import table_html
 
-
 EXPERIMENTS = Path(__file__).resolve().parents[2] / "experiments"
 """The kit's shipped experiment files (``experiments/`` at the repository root)."""
 
@@ -37,12 +36,13 @@ def sweep(exp: Experiment, seeds: int | Sequence[int], label: str = "seeds",
         return run_sweep(exp, seeds, steps=steps, chunk=chunk, progress=progress, **changes)
 
 
-def summary_rows(sweeps: dict[str, Sweep], diversity: bool = False) -> list[list[str]]:
+def summary_rows(sweeps: dict[str, Sweep], diversity: bool = False,
+                 window: int | None = None) -> list[list[str]]:
     """One row per sweep: eq. (1) at the end (mean and 95% CI), the last-window mean,
     and (``diversity``) the mean number of distinct rules in the final stores."""
     rows = []
     for name, s in sweeps.items():
-        last = s.windows()[:, -1].mean()
+        last = s.windows(window)[:, -1].mean()
         row = [name, str(len(s.seeds)), f"{s.mean:.4f}", f"[{s.ci[0]:.4f}, {s.ci[1]:.4f}]",
                f"{last:.3f}"]
         if diversity:
@@ -51,10 +51,11 @@ def summary_rows(sweeps: dict[str, Sweep], diversity: bool = False) -> list[list
     return rows
 
 
-def summary_table(sweeps: dict[str, Sweep], diversity: bool = False) -> str:
+def summary_table(sweeps: dict[str, Sweep], diversity: bool = False,
+                  window: int | None = None) -> str:
     """:func:`summary_rows` as an HTML table."""
-    window = next(iter(sweeps.values())).experiment.window
+    window = window or next(iter(sweeps.values())).experiment.window
     header = ["run", "seeds", "eq. (1) at the end", "95% CI", f"last {window} moves"]
     if diversity:
         header.append("distinct rules")
-    return table_html(header, summary_rows(sweeps, diversity))
+    return table_html(header, summary_rows(sweeps, diversity, window))
