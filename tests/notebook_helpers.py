@@ -16,6 +16,7 @@ TEST_PARAMETERS: dict[str, str] = {
     "04_clearinghouse_bucket_brigade.ipynb": "SEED = 0\nEPISODES = 30",
     "05_genetic_algorithm.ipynb": "SEED = 0\nSEEDS = 3\nSTEPS = 1500\nGA_PERIOD = 500",
     "06_default_hierarchies.ipynb": "SEED = 0\nSEEDS = 3\nSTEPS = 400",
+    "07_five_approaches.ipynb": "SEED = 0\nSEEDS = 3\nSTEPS = 600\nN_STORES = 20",
 }
 """Small sizes for the tests. A notebook without an entry runs its own parameters."""
 

@@ -14,16 +14,26 @@ def sweep_curves(sweeps: dict, title: str = "", references: dict[str, float] | N
     """Two panels sharing the cycle axis: left eq. (1) since the start, right the
     moving window; one colour per sweep, the mean over seeds with a 95% band.
     ``references`` draws labelled dashed levels (e.g. a random policy's 0.5);
-    ``window`` is the moving window's length (default: the experiment's)."""
+    ``window`` is the moving window's length (default: the experiment's). A sweep
+    identical move for move to an earlier one is drawn dotted and labelled so, instead
+    of hiding under it."""
     fig = Figure(figsize=(9.5, 3.4), dpi=100, layout="constrained")
     left, right = fig.subplots(1, 2, sharey=True)
+    seen: dict[str, object] = {}
     for k, (name, s) in enumerate(sweeps.items()):
         colour = PALETTE[k % len(PALETTE)]
         x = np.arange(1, s.correct.shape[1] + 1)
+        same = next((n for n, t in seen.items() if t.correct.shape == s.correct.shape
+                     and np.array_equal(t.correct, s.correct)), None)
+        seen[name] = s
+        label = f"{name} ({len(s.seeds)} seeds)" if same is None else \
+            f"{name} (identical to {same})"
         for ax, windowed in ((left, False), (right, True)):
             mean, lo, hi = s.band(windowed=windowed, window=window)
-            ax.plot(x, mean, color=colour, lw=1.4, label=f"{name} ({len(s.seeds)} seeds)")
-            ax.fill_between(x, lo, hi, color=colour, alpha=0.18, lw=0)
+            ax.plot(x, mean, color=colour, lw=1.4, label=label,
+                    ls="-" if same is None else (0, (2, 3)))
+            if same is None:
+                ax.fill_between(x, lo, hi, color=colour, alpha=0.18, lw=0)
     for k, (name, level) in enumerate((references or {}).items()):
         for ax in (left, right):
             ax.axhline(level, ls="--", lw=1, color=PALETTE[(k + 4) % len(PALETTE)],
