@@ -217,3 +217,45 @@ def test_ga_step_explorer_shows_the_engines_pairs():
     assert box.controls["pair"].max == 5 and "of 5" in box.html.value
     box.controls["rules_text"].value = "###000:0 1#2:1"
     assert "invalid condition symbol" in box.html.value
+
+
+# -- notebook 06: default hierarchies ---------------------------------------------------------
+def test_hierarchy_explorer_follows_the_bids_and_the_rule_set():
+    from dhlcs_edu.teaching.widgets.default_hierarchy import hierarchy_explorer, hierarchy_sweep
+
+    box = hierarchy_explorer(seeds=3, steps=300)
+    weighted = hierarchy_sweep("default hierarchy", True, 0.075, 3, 300)
+    assert f"<b>{weighted.mean:.4f}</b>" in box.html.value and "weighted bids" in box.html.value
+    box.controls["specificity_bids"].value = False
+    plain = hierarchy_sweep("default hierarchy", False, 0.075, 3, 300)
+    assert plain.mean < weighted.mean
+    assert f"<b>{plain.mean:.4f}</b>" in box.html.value and "b1 = 1, b2 = 0" in box.html.value
+    box.controls["rule_set"].value = "perfect rules"
+    assert "perfect rules, plain bids" in box.html.value and "###100:1" in box.html.value
+    box.controls["seeds"].value = 16                 # 16 x 300 is within the cap
+    assert "16 seeds × 300 cycles" in box.html.value
+    assert box.image.layout.display is None
+
+
+# -- notebook 07: the five approaches -------------------------------------------------------
+def test_approach_explorer_follows_the_approach_and_the_store():
+    from dhlcs_edu.engine.approaches import APPROACHES
+    from dhlcs_edu.teaching.widgets.approaches import approach_explorer, robot_store
+
+    box = approach_explorer(approach="A", condition_length=8, seed=0, message="00000000")
+    store = robot_store(8, seed=0)
+    t = APPROACHES["A"].threshold_over(store)
+    assert f"<b>{t:.4f}</b>" in box.html.value
+    pool = APPROACHES["A"].pool(store, 0)
+    assert f"<b>{len(pool)}</b> enter the matching pool" in box.html.value
+    box.controls["approach"].value = "E"
+    assert "<b>1.0000</b>" in box.html.value and "164 of 164 rules" in box.html.value
+    box.controls["condition_length"].value = 4         # the message follows the length
+    assert box.controls["message"].value == "0000"
+    baseline = APPROACHES["baseline"].pool(robot_store(4, seed=0), 0)
+    assert f"{len(baseline)} rules match, <b>{len(baseline)}</b> enter" in box.html.value
+    box.controls["message"].value = "01x1"
+    assert "give 4 bits" in box.html.value
+    box.controls["p_hash"].value = 0.0                  # no '#': A and C have no mean
+    box.controls["approach"].value = "C"
+    assert "<b>NaN</b>" in box.html.value
