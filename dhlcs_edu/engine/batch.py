@@ -119,9 +119,6 @@ class _Rules:
 
 def _check(systems: Sequence[ClassifierSystem]) -> Params:
     p = systems[0].params
-    if p.covering:
-        raise ParameterError("covering", True, "batched mode does not cover yet; run the "
-                             "seeds one by one (ClassifierSystem.run) or set covering = false")
     for cs in systems:
         if cs.params != p or cs.store.n != systems[0].store.n or cs.store.split != \
                 systems[0].store.split:
@@ -148,15 +145,20 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     previous = np.full(len(systems), -1)
     correct = np.zeros((len(systems), steps), dtype=bool)
     noisy = p.bid_noise > 0
+    ties = np.empty((len(systems), BLOCK))
+    noise = np.empty((len(systems), BLOCK, systems[0].store.n) if noisy else 0)
     for t in range(steps):
         i = t % BLOCK
-        if i == 0:
-            ties = np.stack([cs.tie.refill() for cs in systems])
-            if noisy:
-                noise = np.stack([cs.noise.refill() for cs in systems])
+        if i == 0:  # each run draws its next block into its row
+            for k, cs in enumerate(systems):
+                cs.tie.refill(out=ties[k])
+                if noisy:
+                    cs.noise.refill(out=noise[k])
         msg = world.messages(t)                                        # step 1
         admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
                                     rules.admitted[every_run, msg], None, False)
+        if p.covering:                                                 # step 3b
+            admission = _cover(systems, rules, strength, msg, previous, admission)
         bidding = cycle.auction(rules.coefficient, strength, admission,  # step 4
                                 noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
         winner = bidding.winner
@@ -166,11 +168,11 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
         ok = world.judge(cycle.effect(rules.action_code, winner).action)      # step 7
         correct[:, t] = ok
         cycle.reinforce(strength, winner, ok, p.reward, p.punishment)         # step 8
-        previous = winner                                                    # step 9
+        previous = winner.of_run                                             # step 9
         if cycle.ga_due(t + 1, p.ga_period):
             for k, cs in enumerate(systems):
                 cs.store.strength[:] = strength[k]
-                advanced = cycle.advance(t, int(winner[k]), cs.store, cs.rngs["ga"], p)
+                advanced = cycle.advance(t, int(previous[k]), cs.store, cs.rngs["ga"], p)
                 previous[k] = advanced.previous_winner
                 cs.rules_changed()
                 rules.load(k)
@@ -178,6 +180,27 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     _write_back(systems, strength, correct, previous, steps)
     world.finish(steps)
     return BatchResult(correct, list(systems), list(environments))
+
+
+def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
+           previous: np.ndarray, admission: cycle.Admission) -> cycle.Admission:
+    """Covering for the runs whose pool is empty (rare): the single run's step on
+    run k's store, then run k's tables are taken again."""
+    empty = np.flatnonzero(~admission.admitted.any(axis=1)).tolist()
+    for k in empty:
+        cs = systems[k]
+        cs.store.strength[:] = strength[k]
+        record, previous[k] = cycle.cover(cs.store, int(msg[k]), cs.approach, cs.params,
+                                          cs.rngs["cover"], int(previous[k]))
+        if record.replaced >= 0:
+            cs.rules_changed()
+            rules.load(k)
+            strength[k] = cs.store.strength
+    if not empty:
+        return admission
+    every_run = np.arange(len(systems))
+    return cycle.Admission(rules.threshold, rules.eligible, rules.admitted[every_run, msg],
+                           None, False)
 
 
 def _write_back(systems, strength, correct, previous, steps) -> None:
