@@ -3,7 +3,8 @@ mean of eq. (1) with its confidence interval.
 
 This is what ``dhlcs run FILE --seeds N`` prints, as a function returning a
 plain record, for notebooks and scripts. Run k of the sweep is exactly the
-single run with seed k (:mod:`dhlcs_edu.engine.batch`), so a sweep split into
+single run with seed k (:mod:`dhlcs_edu.engine.batch`, through
+:func:`dhlcs_edu.environments.multiplexer.run_batch`), so a sweep split into
 chunks (for a progress bar) gives the same numbers as one batch.
 """
 
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dhlcs_edu.engine.batch import run_batch
+from dhlcs_edu.environments.multiplexer import run_batch
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
 from dhlcs_edu.engine.store import ClassifierStore
 from dhlcs_edu.errors import ParameterError, check_int
