@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dhlcs_edu.environments.multiplexer import run_batch
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
 from dhlcs_edu.engine.store import ClassifierStore
+from dhlcs_edu.environments.multiplexer import run_batch
 from dhlcs_edu.errors import ParameterError, check_int
 from dhlcs_edu.experiments.compare import CONFIDENCE, band, mean_ci
 from dhlcs_edu.experiments.experiment import ENVIRONMENTS, Experiment, replace
