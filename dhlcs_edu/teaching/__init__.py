@@ -13,6 +13,9 @@ the environments never import it.
       widgets/          widget builders, one module per mechanism (matching, auction, ...)
         __init__.py     demo(controls, render): controls + HTML view + PNG image
       plots.py          matplotlib helpers (object-oriented API, return a Figure)
+      plots_sweep.py    seed-sweep curves: eq. (1) and the moving window with 95% bands
+      sweeps.py         seed sweeps in a notebook: progress bar, summary table,
+                        shipped_experiment("goldberg_perfect")
       checking.py       dhlcs check: run notebooks headless, grade, table or CSV
       clean.py          strip outputs and widget state before committing a notebook
 
