@@ -10,9 +10,12 @@ import time
 
 
 def _changes():
+    from dhlcs_edu.teaching.widgets.approaches import approach_explorer
     from dhlcs_edu.teaching.widgets.auction import auction_explorer
     from dhlcs_edu.teaching.widgets.bucket_brigade import bucket_brigade_explorer
     from dhlcs_edu.teaching.widgets.cycle import cycle_stepper
+    from dhlcs_edu.teaching.widgets.default_hierarchy import hierarchy_explorer
+    from dhlcs_edu.teaching.widgets.ga import ga_step_explorer, roulette_explorer
     from dhlcs_edu.teaching.widgets.matching import matching_explorer, rule_set_explorer
     from dhlcs_edu.teaching.widgets.taxes import tax_explorer
 
@@ -24,6 +27,12 @@ def _changes():
         ("tax_explorer: 3000 cycles", tax_explorer, "cycles", 3000),
         ("cycle_stepper: bucket brigade", cycle_stepper, "bucket_brigade", True),
         ("bucket_brigade_explorer: 200 episodes", bucket_brigade_explorer, "episodes", 200),
+        ("roulette_explorer: 2000 spins", roulette_explorer, "draws", 2000),
+        ("ga_step_explorer: seed", ga_step_explorer, "seed", 7),
+        ("hierarchy_explorer: plain bids", hierarchy_explorer, "specificity_bids", False),
+        ("hierarchy_explorer: 16 seeds", hierarchy_explorer, "seeds", 16),
+        ("approach_explorer: approach C", approach_explorer, "approach", "C"),
+        ("approach_explorer: 400 rules", approach_explorer, "n_rules", 400),
     ]
 
 
