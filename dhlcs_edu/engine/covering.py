@@ -101,3 +101,18 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     store.strength[victim] = strength
     store.refresh()
     return Cover(victim, store.rule_text(victim), strength, generalised, threshold)
+
+
+def needed(pool: np.ndarray | None, strength: np.ndarray, cover_below: float = 0.0) -> bool:
+    """Does the pool need a cover? When it is empty; and, with ``cover_below`` = φ > 0
+    (Wilson's ZCS), when its total strength is below φ times the store's mean strength:
+    a pool whose rules have all lost their strength by being wrong."""
+    if pool is None:  # the batched path, which refuses covering
+        return False
+    if len(pool) == 0:
+        return True
+    if cover_below == 0:
+        return False
+    # pool total < φ·mean, without a division
+    add = np.add.reduce  # the plain ufunc: no Python-level wrapper per call
+    return float(add(strength.take(pool))) * len(strength) < cover_below * float(add(strength))
