@@ -103,3 +103,17 @@ def test_each_threshold_function_quotes_or_names_the_paper():
     for approach in APPROACHES.values():
         doc = approach.threshold.__doc__
         assert doc and ("printed" in doc or "reading" in doc or "Baseline" in doc)
+
+
+def test_course_note_3_3_thresholds_on_the_8_bit_store():
+    """course_notes/03 §3.3 quotes these numbers for the 8-bit random store."""
+    import numpy as np
+
+    from dhlcs_edu.engine import store
+    from dhlcs_edu.engine.approaches import APPROACHES as ALL
+
+    s = store.random_store(164, (8,), 4, 0.5, 50.0, np.random.default_rng(0))
+    admitted = {n: int(a.eligible(s.specificity, s.has_hash).sum()) for n, a in ALL.items()}
+    assert admitted["A"] == admitted["B"] == 1
+    assert admitted["C"] == admitted["D"] == 137 and admitted["A-intended"] == 104
+    assert round(float(s.specificity.mean()), 4) == 0.5114
