@@ -26,9 +26,9 @@ LAYERS = {
 }
 
 # Known crossings (an entry here needs a reason).
-ALLOWED = {
-    # the `dhlcs check` hook: teaching.checking imports only the standard library at
-    # import time (nbclient when a notebook runs), so `dhlcs run` stays light
+ALLOWED: set[str] = {
+    # the `dhlcs check` hook: teaching.checking imports only the standard library at import
+    # time (nbclient when a notebook runs), so `dhlcs run` stays light
     "experiments/cli.py: dhlcs_edu.teaching.checking",
 }
 

@@ -168,14 +168,16 @@ class ClassifierSystem:
         return self.admission
 
     def cover(self) -> covering.Cover | None:
-        """Step 3b: with ``covering`` on and an empty pool, a new rule for this message
+        """Step 3b: with ``covering`` on and an empty pool (or, with ``cover_below`` = φ > 0,
+        a pool weaker than φ × the store's mean: :func:`covering.needed`), a new rule for this message
         enters the pool (None: not needed). The derived data are refreshed as after
         the GA, and the match and admission are taken again over the new store."""
         if self._stage != _ADMIT:
             raise self._out_of_order(_COVER, _ADMIT)
         self._stage = _COVER
         p = self.params
-        if not p.covering or len(self.admission.pool):
+        if not p.covering or not covering.needed(self.admission.pool, self.store.strength,
+                                                 p.cover_below):
             return None
         message = self.detectors.message
         self.covered, self.previous_winner = cycle.cover(
@@ -189,7 +191,8 @@ class ClassifierSystem:
     def auction(self) -> cycle.Auction:
         """Step 4: every pool member bids; the highest effective bid wins (-1: none)."""
         p = self.params
-        if self._stage == _ADMIT and not (p.covering and len(self.admission.pool) == 0):
+        if self._stage == _ADMIT and not (p.covering and covering.needed(
+                self.admission.pool, self.store.strength, p.cover_below)):
             self._stage = _COVER  # nothing to cover: step 3b may be skipped
         if self._stage != _COVER:
             raise self._out_of_order(_AUCTION, _COVER if p.covering else _ADMIT)
@@ -227,14 +230,16 @@ class ClassifierSystem:
         self.effector = cycle.effect(self._actions, self.bidding.winner)
         return self.effector
 
-    def reinforce(self, correct: bool) -> cycle.Reinforcement:
-        """Step 8: reward (or punish) the winner; record the move for eq. (1)."""
+    def reinforce(self, correct: bool, reward: float | None = None) -> cycle.Reinforcement:
+        """Step 8: reward (or punish) the winner; record the move for eq. (1).
+        ``reward`` overrides ``params.reward`` for this cycle (the robot's graded reward)."""
         if self._stage != _EFFECT:
             raise self._out_of_order(_REINFORCE, _EFFECT)
         self._stage = _REINFORCE
         p = self.params
         self.reinforcement = cycle.reinforce(self.store.strength, self.bidding.winner, correct,
-                                             p.reward, p.punishment)
+                                             p.reward if reward is None else reward,
+                                             p.punishment)
         self.performance.record(self.reinforcement.correct)
         return self.reinforcement
 
@@ -280,13 +285,13 @@ class ClassifierSystem:
         self.clear()
         return self.effect().action
 
-    def finish(self, correct: bool) -> Trace | None:
+    def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
         """Steps 8-9; returns the trace if ``record`` is on.
 
         If the GA replaced this cycle's winner, the next cycle's bucket-brigade
         payment goes to nobody: the rule that earned it is gone.
         """
-        self.reinforce(correct)
+        self.reinforce(correct, reward)
         self.advance()
         return self.trace() if self.record else None
 

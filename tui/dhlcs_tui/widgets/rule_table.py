@@ -1,16 +1,21 @@
-"""The rules of one classifier system, strongest first.
+"""The rules of one classifier system: sortable, filterable, with a cursor.
 
-One row per rule: rank, index, condition -> action, strength, σ (its
-specificity), and flags: ``#`` for a default rule (it has a '#'), ``m`` when
-it matched the last message, ``a`` when the current approach admitted it to
-the matching pool, ``▶`` for the rule that fired and ``+`` for a rule the GA
-created at the end of the cycle (it replaced an older rule, perhaps the one
-that fired; then no row is marked ▶). The rows are drawn with the Line API and
-built only when they come into view. Colour repeats the flags: fired (yellow
-bar), admitted (green), matched only (yellow), newborn (magenta), other (dim).
+One row per rule: its place in the table, its id, flags, condition -> action,
+strength and σ (its specificity). Flags (column ``dmp``): ``d`` a default rule
+(its condition has a don't-care '#'), ``m`` it matched the last message, ``p``
+the approach admitted it to the matching pool; then ``▶`` for the rule that
+fired and ``+`` for a rule the GA created at the end of the cycle (it replaced
+an older rule, perhaps the one that fired; then no row is marked ▶). Sort by
+strength, σ or id (``o``), show all, matched or pool rules only (``m``), move
+with the arrow keys and jump to the fired rule (``f``). The rows are drawn with
+the Line API and built only when they come into view. Colour repeats the
+flags: fired (yellow bar), pool (green), matched only (yellow), newborn
+(magenta), other (dim); the cursor row is reversed.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 from rich.segment import Segment
@@ -20,24 +25,24 @@ from textual.geometry import Size
 from textual.scroll_view import ScrollView
 from textual.strip import Strip
 
+from ..palette import DARK, palette
 from ..session import Session
 
-HEADER = f"{'#':>3} {'id':>3} {'dma':<3}   {'condition → action':<21} {'strength':>8} {'σ':>4}"
+HEADER = f"{'no':>3} {'id':>3} {'dmp':<3}   {'condition → action':<21} {'strength':>8} {'σ':>4}"
 """Column titles, aligned with :func:`row_text`."""
-STYLES = {
-    "fired": Style(color="black", bgcolor="yellow", bold=True),
-    "admitted": Style(color="bright_green"),
-    "matched": Style(color="yellow"),
-    "born": Style(color="bright_magenta", italic=True),
-    "other": Style(dim=True),
-}
+FLAG_KEY = "d default(#) m matched p pool ▶ fired + GA-new"
+"""What the flags mean (the rules box's subtitle)."""
+STYLES = DARK
 MARKS = {"fired": "▶", "born": "+"}
+SORTS = ("strength", "σ", "id")
+FILTERS = ("all", "matched", "pool")
+CURSOR = Style(reverse=True)
 
 
 def row_text(rank: int, index: int, rule: str, strength: float, sigma: float,
              default: bool, matched: bool, admitted: bool, mark: str = " ") -> str:
     """One rule as a fixed-width row; ``mark`` is ▶ (fired), + (newborn) or blank."""
-    flags = ("#" if default else "-") + ("m" if matched else "-") + ("a" if admitted else "-")
+    flags = ("d" if default else "-") + ("m" if matched else "-") + ("p" if admitted else "-")
     return (f"{rank:>3} {index:>3} {flags} {mark} "
             f"{rule.replace(':', ' → '):<21} {strength:>8.2f} {sigma:>4.2f}")
 
@@ -53,24 +58,75 @@ def ga_replaced_winner(session: Session, name: str) -> int:
     return -1
 
 
-class RuleRows:
-    """The rows of one LCS after one step, from its store view (rank 0 is the strongest).
+class Row(NamedTuple):
+    """One rule as the table needs it (the fields of the engine's store view)."""
 
-    The view (:meth:`ClassifierSystem.view`) is a list of plain records; the
-    row texts are formatted only when they come into view.
+    index: int
+    rule: str
+    strength: float
+    specificity: float
+    has_hash: bool
+    matched: bool
+    admitted: bool
+    fired: bool
+    born: bool
+
+
+def store_rows(session: Session, name: str) -> list[Row]:
+    """Every rule of LCS ``name`` as a plain row, in store order.
+
+    The steppable engine offers these rows itself (``ClassifierSystem.view()``);
+    until it does, they are built from the store and the last cycle's record. A
+    rule the GA wrote at the end of the cycle (a newborn) neither matched nor bid.
     """
+    cs = session.controller.systems[name]
+    view = getattr(cs, "view", None)
+    if view is not None:
+        return [Row(*row) for row in view()]
+    store = cs.store
+    n = store.n
+    trace = session.record.traces[name] if session.record is not None else None
+    born = {b.replaced for b in trace.ga} if trace is not None else set()
+    none = [False] * n
+    matched = trace.matched_mask.tolist() if trace is not None else none
+    admitted = trace.admitted_mask.tolist() if trace is not None else none
+    winner = trace.winner if trace is not None else -1
+    strength, sigma, hashes = (store.strength.tolist(), store.specificity.tolist(),
+                               store.has_hash.tolist())
+    return [Row(i, cs.rule_text(i), strength[i], sigma[i], hashes[i],
+                matched[i] and i not in born, admitted[i] and i not in born,
+                i == winner and i not in born, i in born) for i in range(n)]
 
-    def __init__(self, session: Session, name: str) -> None:
-        self.view = session.controller.systems[name].view()
+
+class RuleRows:
+    """The rows of one LCS after one step, in ``sort`` order and kept by ``only``."""
+
+    def __init__(self, session: Session, name: str, sort: str = "strength",
+                 only: str = "all") -> None:
+        self.view = store_rows(session, name)
+        n = len(self.view)
         strength = np.array([row.strength for row in self.view])
-        self.order = np.argsort(-strength, kind="stable")
+        if sort == "σ":
+            sigma = np.array([row.specificity for row in self.view])
+            order = np.lexsort((np.arange(n), -strength, -sigma))
+        elif sort == "id":
+            order = np.arange(n)
+        else:
+            order = np.argsort(-strength, kind="stable")
+        if only != "all":
+            keep = np.array([row.matched if only == "matched" else row.admitted
+                             for row in self.view], dtype=bool)
+            order = order[keep[order]]
+        self.order = order
+        self.position = {int(i): p for p, i in enumerate(order)}
+        self.fired = next((row.index for row in self.view if row.fired), -1)
         self._cache: dict[int, tuple[str, str]] = {}
 
     def __len__(self) -> int:
         return len(self.order)
 
     def __getitem__(self, rank: int) -> tuple[str, str]:
-        """(row text, style key) of the ``rank``-th strongest rule (0-based)."""
+        """(row text, style key) of the ``rank``-th row (0-based)."""
         if rank not in self._cache:
             row = self.view[int(self.order[rank])]
             kind = ("fired" if row.fired else "born" if row.born else
@@ -81,14 +137,15 @@ class RuleRows:
         return self._cache[rank]
 
 
-def rule_rows(session: Session, name: str) -> list[tuple[str, str]]:
-    """Every rule of LCS ``name`` as (row text, style key), sorted by strength."""
-    rows = RuleRows(session, name)
+def rule_rows(session: Session, name: str, sort: str = "strength",
+              only: str = "all") -> list[tuple[str, str]]:
+    """Every row of LCS ``name`` as (row text, style key)."""
+    rows = RuleRows(session, name, sort, only)
     return [rows[rank] for rank in range(len(rows))]
 
 
-def summary(session: Session, name: str) -> Text:
-    """The title line: how many rules and defaults, matched and admitted.
+def summary(session: Session, name: str, table: RuleTable | None = None) -> Text:
+    """The title line: rules and defaults, matched and pool, and the table's state.
 
     The box's title names the LCS already, so the line is short enough for the
     52 columns the box gets at 80 x 24.
@@ -100,28 +157,93 @@ def summary(session: Session, name: str) -> Text:
     replaced = ga_replaced_winner(session, name)
     text = Text(f"{cs.store.n} rules", style="bold")
     if replaced < 0:
-        text.append(f" ({int(cs.store.has_hash.sum())} with #)")
-    text.append(f" · matched {matched} · pool {admitted}")
+        text.append(f" ({int(cs.store.has_hash.sum())} d)")
+    text.append(f" · m {matched} · p {admitted}")
     if replaced >= 0:
         text.append(f" · GA replaced ▶{replaced}", style="bold")
+    if table is not None:
+        if table.sort != SORTS[0]:
+            text.append(f" · by {table.sort}", style="bold")
+        if table.only != "all":
+            text.append(f" · {table.only} only", style="bold")
     return text
 
 
 class RuleTable(ScrollView):
-    """A scrollable, strength-sorted table of the selected LCS's rules."""
+    """A scrollable table of the selected LCS's rules with a keyboard cursor."""
 
     can_focus = False
 
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
         self.rows: RuleRows | list[tuple[str, str]] = []
+        self.sort = SORTS[0]
+        self.only = FILTERS[0]
+        self.cursor_rule: int | None = None
+        """The id of the rule under the cursor (it follows the rule as rows re-sort)."""
+        self.styles_ = DARK
+
+    @property
+    def cursor(self) -> int | None:
+        """The cursor's row (0-based) in the current table, None if there is none."""
+        if self.cursor_rule is None or not isinstance(self.rows, RuleRows):
+            return None
+        return self.rows.position.get(self.cursor_rule)
+
+    def restyle(self) -> None:
+        self.styles_ = palette(self)
+        self.refresh()
 
     def show(self, session: Session, name: str) -> None:
         """New rows for LCS ``name`` after a step (each is built when first drawn)."""
-        self.rows = RuleRows(session, name)
-        width = len(self.rows[0][0]) if len(self.rows) else 0  # fixed-width rows
+        self.rows = RuleRows(session, name, self.sort, self.only)
+        width = len(self.rows[0][0]) if len(self.rows) else len(HEADER)
         self.virtual_size = Size(width, len(self.rows))
         self.refresh()
+
+    def home(self) -> None:
+        """Back to the top, no cursor (a new run or another LCS)."""
+        self.cursor_rule = None
+        self.scroll_to(y=0, animate=False, immediate=True)
+
+    def move_cursor(self, rows: int) -> None:
+        """Move the cursor ``rows`` rows (clamped) and keep it in view."""
+        if not isinstance(self.rows, RuleRows) or not len(self.rows):
+            return
+        now = self.cursor
+        if now is None:
+            now = int(self.scroll_offset.y) - (1 if rows > 0 else 0)
+        target = max(0, min(len(self.rows) - 1, now + rows))
+        self.cursor_rule = int(self.rows.order[target])
+        self.reveal(target)
+
+    def jump_to_fired(self) -> bool:
+        """Put the cursor on the rule that fired; False if none did (or it is filtered out)."""
+        if not isinstance(self.rows, RuleRows) or self.rows.fired < 0:
+            return False
+        position = self.rows.position.get(self.rows.fired)
+        if position is None:
+            return False
+        self.cursor_rule = self.rows.fired
+        self.reveal(position)
+        return True
+
+    def reveal(self, row: int) -> None:
+        """Scroll just enough to show ``row``."""
+        top, height = int(self.scroll_offset.y), max(1, self.size.height)
+        if row < top:
+            top = row
+        elif row >= top + height:
+            top = row - height + 1
+        self.scroll_to(y=top, animate=False, immediate=True)
+        self.refresh()
+
+    def next_sort(self) -> None:
+        self.sort = SORTS[(SORTS.index(self.sort) + 1) % len(SORTS)]
+
+    def next_filter(self) -> None:
+        self.only = FILTERS[(FILTERS.index(self.only) + 1) % len(FILTERS)]
+        self.scroll_to(y=0, animate=False, immediate=True)
 
     def render_line(self, y: int) -> Strip:
         """Visible row ``y``, shifted by the scroll position."""
@@ -132,5 +254,8 @@ class RuleTable(ScrollView):
         if row >= len(self.rows):
             return Strip.blank(width, base)
         text, kind = self.rows[row]
-        strip = Strip([Segment(text, STYLES[kind])], len(text))
+        style = self.styles_[kind]
+        if row == self.cursor:
+            style = style + CURSOR
+        strip = Strip([Segment(text, base + style)], len(text))
         return strip.crop(scroll_x, scroll_x + width).extend_cell_length(width, base)

@@ -1,0 +1,162 @@
+"""One LCS's last cycle as rows a student can read: credit assignment on screen.
+
+:func:`cycle_report` draws the engine's step records of the cycle
+(:mod:`dhlcs_edu.engine.cycle`: Match, Admission with the approach's threshold,
+Auction with every bid and effective bid, Taxes per rule, Clearing, Reinforcement,
+Advance with the GA's births), falling back on the cycle's
+:class:`~dhlcs_edu.engine.trace.Trace` for an engine without them, plus what the
+session kept from before the cycle (strengths, σ, texts), and returns a frozen
+:class:`CycleReport`. Nothing is recomputed from the engine's
+formulas except the approach's threshold (step 2, from the σ before the
+cycle; the steppable engine's ``Admission`` record is read instead when there is one)
+and each rule's strength after the cycle for a rule the GA then
+replaced (before − tax − paid + received + reward, the order the engine applies
+them). Plain Python: no Textual here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dhlcs_edu.engine.approaches import APPROACHES
+
+from .session import Session
+
+PHASES = ("message", "match", "admit", "auction", "taxes", "clearinghouse", "reinforce", "GA")
+"""The phases the cycle view steps through, in the engine's order (steps 1-10)."""
+PHASE_STEPS = ("1", "2", "3", "4", "5", "6", "8", "9")
+"""The engine's step number each phase shows (dhlcs_edu.engine.classifier_system)."""
+PHASE_RECORDS = ("Detectors", "Match", "Admission", "Auction", "Taxes", "Clearing",
+                 "Reinforcement", "Advance")
+"""The engine's record of each step (dhlcs_edu.engine.cycle)."""
+
+
+@dataclass(frozen=True)
+class Row:
+    """One rule that took part: it matched, or it received the bucket-brigade payment."""
+
+    index: int
+    rule: str
+    sigma: float
+    matched: bool
+    admitted: bool
+    bid: float | None
+    effective_bid: float | None
+    tax: float
+    paid: float
+    received: float
+    reward: float
+    before: float
+    after: float
+    winner: bool
+    replaced: bool
+    """The GA replaced this rule at the end of the cycle (``after`` is the value before)."""
+    covered: bool = False
+    """Covering wrote this rule in this cycle (``before`` is its starting strength)."""
+
+
+@dataclass(frozen=True)
+class CycleReport:
+    """Everything the cycle view shows for one LCS and one cycle."""
+
+    name: str
+    cycle: int
+    messages: tuple[str, ...]
+    approach: str
+    threshold: float
+    inclusive: bool
+    n_rules: int
+    rows: tuple[Row, ...]
+    winner: int
+    payee: int
+    payment: float
+    reward: float
+    correct: bool | None
+    action: str | None
+    life_taxed: int
+    life_tax_total: float
+    births: tuple
+    tax_scheme: str
+    cover: object = None
+    """The covering record (None: covering off or not needed)."""
+    from_records: bool = False
+    """Drawn from the engine's step records (else from the Trace)."""
+
+
+def cycle_report(session: Session, name: str) -> CycleReport | None:
+    """The report of LCS ``name``'s last recorded cycle (None before the first step)."""
+    record = session.record
+    before = session.before.get(name)
+    if record is None or before is None:
+        return None
+    cs = session.controller.systems[name]
+    trace = record.traces[name]
+    params = cs.params
+    approach = APPROACHES[params.approach]
+    records = session.step_records.get(name, {})
+    admission = records.get("admission")
+    threshold = (float(admission.threshold) if admission is not None else
+                 float(approach.threshold(before.specificity, before.has_hash, params.x)))
+    matched_mask = records["matching"].matched if "matching" in records else trace.matched_mask
+    admitted_mask = admission.admitted if admission is not None else trace.admitted_mask
+    bidding = records.get("bidding")
+    bids = bidding.bids if bidding is not None else trace.all_bids
+    ebids = bidding.effective_bids if bidding is not None else session.effective_bids.get(
+        name, bids)
+    winner = bidding.winner if bidding is not None else trace.winner
+    taxes = records["taxation"].amounts if "taxation" in records else trace.taxes
+    clearing = records.get("clearing")
+    if clearing is not None:
+        payee, payment = (clearing.payee, float(clearing.amount)) if clearing.payer >= 0 \
+            else (-1, 0.0)
+    else:
+        payee, payment = -1, 0.0
+        for p in trace.payments:
+            if p.kind == "bid":
+                payee, payment = p.payee, p.amount
+    reinforcement = records.get("reinforcement")
+    reward_change = float(reinforcement.change) if reinforcement is not None else float(
+        trace.reward)
+    births = tuple(records["advanced"].births) if "advanced" in records else tuple(trace.ga)
+    replaced = {b.replaced for b in births}
+    cover = records.get("covered", getattr(trace, "cover", None))
+    if cover is not None and cover.replaced < 0:
+        cover = None
+    indices = list(np.flatnonzero(matched_mask))
+    if payee >= 0 and not matched_mask[payee]:
+        indices.append(payee)
+    rows = []
+    for i in indices:
+        i = int(i)
+        matched, admitted = bool(matched_mask[i]), bool(admitted_mask[i])
+        paid = payment if i == winner else 0.0
+        received = payment if i == payee else 0.0
+        reward = reward_change if i == winner else 0.0
+        tax = float(taxes[i])
+        gone = i in replaced
+        text = before.texts[i] if before.texts is not None else cs.rule_text(i)
+        start = float(before.strength[i])
+        covered = cover is not None and cover.replaced == i
+        if covered:  # the rule that matched is the new one
+            text, start = cover.rule, float(cover.strength)
+        after_cycle = start - tax - paid + received + reward
+        rows.append(Row(
+            index=i, rule=text, sigma=float(before.specificity[i]), matched=matched,
+            admitted=admitted, bid=float(bids[i]) if admitted else None,
+            effective_bid=float(ebids[i]) if admitted else None, tax=tax, paid=paid,
+            received=received, reward=reward, before=start,
+            after=after_cycle if gone else float(cs.store.strength[i]),
+            winner=i == winner, replaced=gone, covered=covered))
+    rows.sort(key=lambda r: (not r.winner, not r.admitted, not r.matched,
+                             -(r.effective_bid or 0.0), -r.sigma, r.index))
+    life = np.asarray(taxes)[~np.asarray(matched_mask)]
+    return CycleReport(
+        name=name, cycle=trace.cycle, messages=trace.messages, approach=params.approach,
+        threshold=threshold, inclusive=approach.inclusive, n_rules=cs.store.n,
+        rows=tuple(rows), winner=winner, payee=payee, payment=payment,
+        reward=reward_change, correct=trace.correct, action=trace.action,
+        life_taxed=int(np.count_nonzero(life)), life_tax_total=float(life.sum()),
+        births=births, tax_scheme=params.tax_scheme, cover=cover,
+        from_records=bool(records))
