@@ -24,7 +24,9 @@ import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
 
+import nbformat
 import pytest
+from notebook_helpers import read, with_test_parameters
 from playwright.sync_api import Browser, Page, sync_playwright
 
 from .lab import ConsoleLog, shut_down_kernels
@@ -163,6 +165,10 @@ def lab_server(chromium_path) -> Iterator[str]:
         root = tmp_path / "root"
         if NOTEBOOKS.is_dir():
             shutil.copytree(NOTEBOOKS, root / "notebooks", ignore=shutil.ignore_patterns(".ipynb_checkpoints"))
+            # The sizes the notebook marks "# tests: X" in its parameters cell, as in the
+            # headless notebook tests: the browser tests check the front end, not long runs.
+            for path in NOTEBOOKS.glob("*.ipynb"):
+                nbformat.write(with_test_parameters(read(path)), root / "notebooks" / path.name)
         shutil.copytree(FIXTURES, root / "fixtures")
         settings = tmp_path / "user-settings"
         write_lab_settings(settings)

@@ -136,12 +136,32 @@ def bucket_brigade(page: Page, panel: Locator) -> Locator:
 
     # The chain A → B → C: drag the episode slider back to 0, then step with the keys.
     chain = lab.output_of(panel, "bucket_brigade_explorer(")
-    expect(chain).to_contain_text("after episode 60 of 60")
+    expect(chain).to_contain_text(re.compile(r"after episode (\d+) of \1\b"))  # the last one
     plot = lab.plot_source(chain)
     episode = lab.slider(chain, "episode")
     lab.drag_slider(episode, 0.0)
-    expect(chain).to_contain_text("after episode 0 of 60", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(chain).to_contain_text(re.compile(r"after episode 0 of \d+"), timeout=lab.CHANGE_TIMEOUT_MS)
     lab.expect_redrawn(chain, plot)
     lab.press_slider(episode, "ArrowRight", times=3)
-    expect(chain).to_contain_text("after episode 3 of 60", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(chain).to_contain_text(re.compile(r"after episode 3 of \d+"), timeout=lab.CHANGE_TIMEOUT_MS)
     return chain
+
+
+@interaction("07_five_approaches")
+def five_approaches(page: Page, panel: Locator) -> Locator:
+    # Approach A as printed: its threshold Mean_#(σ)/n is tiny, one rule can enter the pool.
+    view = lab.output_of(panel, "approach_explorer(")
+    expect(view).to_contain_text(re.compile(r"\b1 of 164 rules can enter the pool"))
+    # Approach C (X = 1.25) admits matching rules up to 25% more specific than the mean.
+    view.get_by_role("combobox", name="approach").select_option("C")
+    expect(view).to_contain_text(re.compile(r"\b137 of 164 rules can enter the pool"),
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(view).to_contain_text(re.compile(r"\b20 enter the matching pool"))
+    # One key press on the seed draws another random store.
+    seed = lab.slider(view, "seed")
+    lab.press_slider(seed, "ArrowRight")
+    expect(lab.slider_readout(seed)).to_have_text("1")
+    expect(view).to_contain_text(re.compile(r"\b111 of 164 rules can enter the pool"),
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(view).to_contain_text(re.compile(r"\b19 enter the matching pool"))
+    return view
