@@ -185,3 +185,51 @@ APPROACHES: dict[str, Approach] = {a.name: a for a in (
 
 PRINTED = ("baseline", "A", "B", "C", "D", "E")
 INTENDED = ("A-intended", "B-intended", "E-intended")
+
+BUILT_IN = tuple(APPROACHES)
+"""The names shipped with the kit; :func:`register` never replaces them."""
+
+
+def register(name: str, threshold: Callable[[np.ndarray, np.ndarray, float], float],
+             inclusive: bool = False, printed: str = "", summary: str = "") -> Approach:
+    """Add your own approach to :data:`APPROACHES` under ``name``, so that
+    ``Params(approach=name)`` and every experiment can use it.
+
+    ``threshold(specificity, has_hash, x) -> float`` is step 2: it receives the σ of
+    every rule in the store (a float array), which rules hold a '#' (a bool array)
+    and X, and returns the threshold; step 4 admits a matching rule when
+    ``σ < threshold`` (``σ ≤`` with ``inclusive``). Registering a name again
+    replaces your earlier version; the built-in names (:data:`BUILT_IN`) are
+    refused. The registry lives in this process only: run experiments with your
+    approach in the same process (``dhlcs_edu.experiments.paired`` does).
+    """
+    if not isinstance(name, str) or not name.strip():
+        raise ValueError(f"approach name = {name!r}: give a non-empty string")
+    if name in BUILT_IN:
+        raise ValueError(f"approach name = {name!r} is built in; choose another name "
+                         f"(built in: {', '.join(BUILT_IN)})")
+    if not callable(threshold):
+        raise ValueError(f"threshold = {threshold!r}: give a function "
+                         "threshold(specificity, has_hash, x) -> float")
+    probe = np.array([0.0, 0.5, 1.0])
+    try:
+        value = float(threshold(probe, np.array([True, True, False]), X))
+    except Exception as err:  # a student's function: report it in one line
+        raise ValueError(f"threshold(specificity, has_hash, x) raised "
+                         f"{type(err).__name__}: {err}") from None
+    if math.isinf(value) and value < 0:
+        raise ValueError("threshold returned -inf: no rule could ever be admitted")
+    approach = Approach(name, printed or f"your approach {name!r}", threshold,
+                        bool(inclusive), summary or "registered in this session")
+    APPROACHES[name] = approach
+    return approach
+
+
+def unregister(name: str) -> None:
+    """Remove an approach added with :func:`register` (the built-in ones stay)."""
+    if name in BUILT_IN:
+        raise ValueError(f"approach name = {name!r} is built in and cannot be removed")
+    if name not in APPROACHES:
+        raise ValueError(f"approach name = {name!r} is not registered (registered: "
+                         f"{', '.join(n for n in APPROACHES if n not in BUILT_IN) or 'none'})")
+    del APPROACHES[name]

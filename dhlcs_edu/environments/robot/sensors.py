@@ -77,3 +77,48 @@ def encode(percept: Percept, encoding: Sequence[Sequence[str]] = DEFAULT_ENCODIN
             bits, fn = FEATURES[name]
             message = (message << bits) | fn(percept)
     return message
+
+
+COMPASS = ("east", "north-east", "north", "north-west", "west", "south-west", "south",
+           "south-east")
+"""The name of each compass octant 0..7 (0 = east, counter-clockwise)."""
+
+MEANINGS = {
+    "target_octant": "direction of the object if visible, else of the goal",
+    "object_visible": "the moving object is visible",
+    "obstacle_octant": "direction of the nearest obstacle or wall",
+    "too_close": "an obstacle is too close",
+    "lair_octant": "direction of the lair",
+    "emergency": "the emergency is heard",
+    "object_octant": "direction of the moving object",
+    "goal_octant": "direction of the goal",
+}
+"""What each detector feature says, in words."""
+
+
+def describe_message(message: int | str,
+                     encoding: Sequence[Sequence[str]] = DEFAULT_ENCODING) -> list[dict]:
+    """The environmental message spelled out, one row per feature: ``slice`` (which
+    lower LCS reads it, from 0), ``bits`` (positions, bit 0 leftmost), ``feature``,
+    ``value`` (its bits), ``number`` and ``words`` (e.g. "octant 5, south-west")."""
+    total = sum(slice_lengths(encoding))
+    if isinstance(message, str):
+        if len(message) != total or set(message) - {"0", "1"}:
+            raise ParameterError("message", message, f"{total} bits of 0 and 1")
+        message = int(message, 2)
+    if not isinstance(message, int) or not 0 <= message < 2 ** total:
+        raise ParameterError("message", message, f"an integer in 0..{2 ** total - 1}")
+    text = format(message, f"0{total}b")
+    rows, start = [], 0
+    for k, group in enumerate(encoding):
+        for name in group:
+            width = FEATURES[name][0]
+            value = text[start:start + width]
+            number = int(value, 2)
+            words = (f"octant {number}, {COMPASS[number]}" if width == 3
+                     else ("yes" if number else "no"))
+            rows.append({"slice": k, "bits": f"{start}-{start + width - 1}" if width > 1
+                         else str(start), "feature": name, "value": value,
+                         "number": number, "words": f"{MEANINGS[name]}: {words}"})
+            start += width
+    return rows

@@ -1,0 +1,133 @@
+"""Paired comparisons for students: two variants on the same seeds, in this process.
+
+:mod:`dhlcs_edu.experiments.compare` runs the paper's whole experiment on a
+process pool. This module is its small, in-process companion for notebooks: it
+runs a few (variant, seed) jobs one after another, so an approach you
+registered in your session (:func:`dhlcs_edu.engine.approaches.register`) is
+used as it is, and it reports what a comparison needs: the per-seed measure of
+each variant and the **paired** difference with its 95% confidence interval
+(Student t over the seeds; the same seed gives both variants the same world
+starts and the same initial rules, so the difference cancels the luck of the
+seed).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from dhlcs_edu.engine.performance import moving_window
+from dhlcs_edu.experiments.compare import CONFIDENCE, mean_ci
+from dhlcs_edu.experiments.robot import RobotExperiment
+
+MEASURES = ("last", "final")
+"""``"last"``: correct moves over the last ``last`` steps (what the robot does now);
+``"final"``: eq. (1) at the last step (the paper's measure, since the start)."""
+
+
+@dataclass(frozen=True)
+class PairedDifference:
+    """``a − b`` per seed, its mean and the t confidence interval of the mean."""
+
+    mean: float
+    low: float
+    high: float
+    differences: tuple[float, ...]
+    confidence: float = CONFIDENCE
+
+    @property
+    def n(self) -> int:
+        return len(self.differences)
+
+    @property
+    def excludes_zero(self) -> bool:
+        """Is 0 outside the interval (a difference the seeds can tell from none)?"""
+        return self.low > 0 or self.high < 0
+
+    def __str__(self) -> str:
+        return (f"{self.mean:+.4f}, {self.confidence:.0%} CI [{self.low:+.4f}, "
+                f"{self.high:+.4f}] over {self.n} seeds")
+
+
+def paired_difference(a: Sequence[float], b: Sequence[float],
+                      confidence: float = CONFIDENCE) -> PairedDifference:
+    """The paired difference ``a − b`` of two measures taken on the same seeds."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape or a.ndim != 1 or len(a) == 0:
+        raise ValueError(f"a and b must be two equally long lists of per-seed values "
+                         f"(got shapes {a.shape} and {b.shape})")
+    diff = a - b
+    low, high = mean_ci(diff, confidence)
+    return PairedDifference(float(diff.mean()), low, high, tuple(diff.tolist()), confidence)
+
+
+def run_variants(variants: Sequence[str], seeds: Sequence[int], steps: int,
+                 experiment: RobotExperiment | None = None, wiring: str | None = None,
+                 progress: bool = False) -> dict[str, dict[str, np.ndarray]]:
+    """Run every (variant, seed) in this process; ``out[variant][key]`` is an
+    ``(n_seeds, steps)`` array of :meth:`Controller.run`'s per-step results
+    (``"final"``: the move was correct, one array per LCS, ...). ``experiment``
+    gives everything else (default: the shipped robot defaults)."""
+    exp = experiment or RobotExperiment()
+    if wiring is not None:
+        exp = dataclasses.replace(exp, wiring=wiring)
+    jobs = [(v, s) for v in variants for s in seeds]
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+        bar = tqdm(total=len(jobs), desc="runs", unit="run")
+    results: dict[str, list[dict[str, np.ndarray]]] = {v: [] for v in variants}
+    for variant, seed in jobs:
+        results[variant].append(exp.controller(variant, seed).run(steps))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return {v: {key: np.stack([run[key] for run in runs]) for key in runs[0]}
+            for v, runs in results.items()}
+
+
+def measure(correct: np.ndarray, how: str = "last", last: int = 1000) -> np.ndarray:
+    """One value per seed from ``(n_seeds, steps)`` correctness flags (see :data:`MEASURES`)."""
+    if how not in MEASURES:
+        raise ValueError(f"measure = {how!r}: use one of {', '.join(MEASURES)}")
+    correct = np.asarray(correct, dtype=float)
+    return correct[:, -last:].mean(axis=1) if how == "last" else correct.mean(axis=1)
+
+
+def windowed(correct: np.ndarray, window: int) -> np.ndarray:
+    """The windowed performance curve of every seed (rows)."""
+    return np.stack([moving_window(c, window) for c in np.asarray(correct)])
+
+
+@dataclass(frozen=True)
+class PairedComparison:
+    """Variant ``a`` against ``b`` on the same seeds."""
+
+    a: str
+    b: str
+    seeds: tuple[int, ...]
+    values_a: tuple[float, ...]
+    values_b: tuple[float, ...]
+    difference: PairedDifference
+    how: str
+
+    def __str__(self) -> str:
+        return (f"{self.a} − {self.b} ({self.how}): {self.difference}; means "
+                f"{np.mean(self.values_a):.4f} vs {np.mean(self.values_b):.4f}")
+
+
+def compare_paired(a: str, b: str = "baseline", seeds: Sequence[int] = range(10),
+                   steps: int = 20000, how: str = "last", last: int = 1000,
+                   experiment: RobotExperiment | None = None,
+                   progress: bool = False) -> PairedComparison:
+    """Run variants ``a`` and ``b`` on the same ``seeds`` and compare them, paired."""
+    seeds = tuple(int(s) for s in seeds)
+    runs = run_variants([a, b], seeds, steps, experiment, progress=progress)
+    va = measure(runs[a]["final"], how, last)
+    vb = measure(runs[b]["final"], how, last)
+    return PairedComparison(a, b, seeds, tuple(va.tolist()), tuple(vb.tolist()),
+                            paired_difference(va, vb), how)
