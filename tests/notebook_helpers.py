@@ -14,6 +14,7 @@ TEST_PARAMETERS: dict[str, str] = {
     # file name -> source that replaces the cell tagged `parameters` in the tests
     "03_taxes.ipynb": "SEED = 0\nCYCLES = 300",
     "04_clearinghouse_bucket_brigade.ipynb": "SEED = 0\nEPISODES = 30",
+    "08_robot_world.ipynb": "SEED = 0\nTICKS = 200",
 }
 """Small sizes for the tests. A notebook without an entry runs its own parameters."""
 
