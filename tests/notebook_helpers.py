@@ -15,6 +15,7 @@ TEST_PARAMETERS: dict[str, str] = {
     "03_taxes.ipynb": "SEED = 0\nCYCLES = 300",
     "04_clearinghouse_bucket_brigade.ipynb": "SEED = 0\nEPISODES = 30",
     "08_robot_world.ipynb": "SEED = 0\nTICKS = 200",
+    "09_distributed_controller.ipynb": "SEED = 0\nSEEDS = 2\nSTEPS = 300\nWINDOW = 50",
 }
 """Small sizes for the tests. A notebook without an entry runs its own parameters."""
 

@@ -90,6 +90,32 @@ def run_variants(variants: Sequence[str], seeds: Sequence[int], steps: int,
             for v, runs in results.items()}
 
 
+def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
+                   experiment: RobotExperiment | None = None,
+                   progress: bool = False) -> dict[str, dict[str, np.ndarray]]:
+    """The reference policies (``"random"``: the floor, ``"perfect"``: the ceiling,
+    ``"wrong"``: always 90° off) on the same layout and seeds as :func:`run_variants`;
+    ``out[policy][key]`` is an ``(n_seeds, steps)`` array."""
+    from dhlcs_edu.environments.robot.references import run_reference
+
+    exp = experiment or RobotExperiment()
+    jobs = [(p, s) for p in policies for s in seeds]
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+        bar = tqdm(total=len(jobs), desc="references", unit="run")
+    results: dict[str, list[dict[str, np.ndarray]]] = {p: [] for p in policies}
+    for policy, seed in jobs:
+        results[policy].append(run_reference(policy, seed, steps, exp.load_layout(),
+                                             exp.heading_tolerance))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return {p: {key: np.stack([run[key] for run in runs]) for key in runs[0]}
+            for p, runs in results.items()}
+
+
 def measure(correct: np.ndarray, how: str = "last", last: int = 1000) -> np.ndarray:
     """One value per seed from ``(n_seeds, steps)`` correctness flags (see :data:`MEASURES`)."""
     if how not in MEASURES:

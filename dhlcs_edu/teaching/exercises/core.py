@@ -376,11 +376,12 @@ class RuleExercise(Exercise):
         from dhlcs_edu.engine.params import Params
 
         params = Params(**{"ga_period": 0, **self.params})
-        cs = ClassifierSystem(params, rules=texts, seed=0)
         too_much, too_little, wrong_action = [], [], []
         for bits in self.messages():
             want = self.target(bits)
-            action = cs.decide(bits)
+            # a fresh system per message: the answer of the rule set as written, not of
+            # strengths worn down by the bids it paid on the messages before
+            action = ClassifierSystem(params, rules=texts, seed=0).decide(bits)
             got = None if action is None else format(action, f"0{action_length}b")
             if self.condition_only:
                 got = None if action is None else "match"
