@@ -16,6 +16,8 @@ TEST_PARAMETERS: dict[str, str] = {
     "04_clearinghouse_bucket_brigade.ipynb": "SEED = 0\nEPISODES = 30",
     "08_robot_world.ipynb": "SEED = 0\nTICKS = 200",
     "09_distributed_controller.ipynb": "SEED = 0\nSEEDS = 2\nSTEPS = 300\nWINDOW = 50",
+    "10_paper_experiment.ipynb": ("SEED = 0\nSEEDS = 2\nSTEPS = 200\nLAST = 100\nWINDOW = 50\n"
+                                  "FULL_RUN = ''"),
 }
 """Small sizes for the tests. A notebook without an entry runs its own parameters."""
 

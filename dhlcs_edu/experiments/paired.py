@@ -140,6 +140,9 @@ class PairedComparison:
     values_b: tuple[float, ...]
     difference: PairedDifference
     how: str
+    correct_a: np.ndarray = None
+    """``(n_seeds, steps)``: was each move of ``a`` correct (for learning curves)."""
+    correct_b: np.ndarray = None
 
     def __str__(self) -> str:
         return (f"{self.a} − {self.b} ({self.how}): {self.difference}; means "
@@ -156,4 +159,4 @@ def compare_paired(a: str, b: str = "baseline", seeds: Sequence[int] = range(10)
     va = measure(runs[a]["final"], how, last)
     vb = measure(runs[b]["final"], how, last)
     return PairedComparison(a, b, seeds, tuple(va.tolist()), tuple(vb.tolist()),
-                            paired_difference(va, vb), how)
+                            paired_difference(va, vb), how, runs[a]["final"], runs[b]["final"])

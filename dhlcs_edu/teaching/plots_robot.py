@@ -143,3 +143,37 @@ def approach_panels(correct: Mapping[str, np.ndarray], baseline: str = "baseline
     fig.supxlabel("step")
     fig.supylabel("performance")
     return fig
+
+
+def saved_curves(curves: Mapping[str, object], title: str = "") -> object:
+    """The curves of a finished ``dhlcs run`` (:func:`dhlcs_edu.experiments.results.read_curves`):
+    eq. (1) left, the windowed curve right, mean over seeds with a 95% band;
+    references (random, perfect, wrong) dashed."""
+    from matplotlib.figure import Figure
+
+    references = ("random", "perfect", "wrong")
+    fig = Figure(figsize=(10, 3.8), dpi=100, layout="constrained")
+    left, right = fig.subplots(1, 2, sharey=True)
+    colours = list(PALETTE) + ["#0a3069", "#953800", "#116329", "#6e7781"]
+    seen: dict[str, object] = {}
+    for k, (name, c) in enumerate(curves.items()):
+        twin = next((n for n, o in seen.items() if np.array_equal(o.performance,
+                                                                 c.performance)), None)
+        seen[name] = c
+        label = name if twin is None else f"{name} (identical to {twin})"
+        style = "--" if name in references else ("-." if name.endswith("-intended") else "-")
+        style = (0, (1, 2)) if twin is not None else style
+        for ax, values in ((left, c.performance), (right, c.windowed)):
+            mean, lo, hi = _mean_band(values)
+            ax.plot(c.cycles, mean, style, color=colours[k % len(colours)], lw=1.2, label=label)
+            ax.fill_between(c.cycles, lo, hi, color=colours[k % len(colours)], alpha=0.1, lw=0)
+    left.set_title("eq. (1) since the start", fontsize=10)
+    right.set_title("windowed performance", fontsize=10)
+    for ax in (left, right):
+        ax.set_xlabel("step")
+        ax.set_ylim(0, 1.02)
+        ax.grid(alpha=0.3)
+    right.legend(fontsize=7, ncol=2, loc="lower right")
+    if title:
+        fig.suptitle(title, fontsize=11)
+    return fig
