@@ -13,6 +13,7 @@ the environments never import it.
       widgets/          widget builders, one module per mechanism (matching, auction, ...)
         __init__.py     demo(controls, render): controls + HTML view + PNG image
       plots.py          matplotlib helpers (object-oriented API, return a Figure)
+      plots_robot.py    the robot notebooks' pictures: the world, learning curves, Figs. 4-8
       checking.py       dhlcs check: run notebooks headless, grade, table or CSV
 
 Authoring guide: adding notebook NN
