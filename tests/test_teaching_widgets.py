@@ -80,3 +80,31 @@ def test_controller_stepper_other_wirings(wiring):
     box.step_button.click()
     top = "coordinator" if wiring == "flat" else "monolithic"
     assert f"{top} (level" in box.html.value
+
+
+def test_comparison_explorer_switches_variant_and_measure():
+    import numpy as np
+
+    from dhlcs_edu.teaching.widgets.experiment import comparison_explorer
+
+    rng = np.random.default_rng(0)
+    base = rng.random((3, 200)) < 0.5
+    runs = {"baseline": {"final": base}, "E": {"final": base.copy()},
+            "good": {"final": np.ones((3, 200), dtype=bool)}}
+    box = comparison_explorer(runs, seeds=[0, 1, 2], window=50)
+    assert "identical to the baseline" in box.html.value
+    box.controls["variant"].value = "good"
+    assert "better than the baseline" in box.html.value
+    box.controls["how"].value = "final"
+    assert "eq. (1) at the end" in box.html.value
+    box.controls["last"].value = 10
+    assert box.image.value
+
+
+def test_comparison_explorer_without_its_baseline_is_one_line():
+    import numpy as np
+
+    from dhlcs_edu.teaching.widgets.experiment import comparison_explorer
+
+    with pytest.raises(ValueError, match="baseline"):
+        comparison_explorer({"C": np.zeros((2, 10), dtype=bool)}, seeds=[0, 1])

@@ -63,7 +63,7 @@ EXERCISES = [
                     "default (σ = 0) on the 8 inputs where both match. A homomorphic pair "
                     "('####;###0:0000', '####;###1:0001') is also right, without overlap."),
     ChoiceExercise(
-        id="09.2", title="predict: which architecture learns worst?", var="prediction",
+        id="09.2", title="predict: which architecture learns slowest?", var="prediction",
         starter='prediction = ...  # "hierarchical", "flat" or "monolithic"',
         options=("hierarchical", "flat", "monolithic"), answer="monolithic",
         feedback={"hierarchical": "the hierarchy splits the task into small ones; is it "
