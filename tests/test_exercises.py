@@ -83,8 +83,9 @@ def test_wrong_answers_are_incorrect_without_the_answer(ex):
         assert result.status == "incorrect", (source, result)
         assert result.message and "\n" not in result.message
         assert "Traceback" not in result.message
+        message = result.message.split(" is not one of the options ")[0]  # lists them all
         for word in words:
-            assert word not in result.message, (source, result.message, word)
+            assert word not in message, (source, result.message, word)
 
 
 @pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
