@@ -108,3 +108,9 @@ def test_comparison_explorer_without_its_baseline_is_one_line():
 
     with pytest.raises(ValueError, match="baseline"):
         comparison_explorer({"C": np.zeros((2, 10), dtype=bool)}, seeds=[0, 1])
+
+
+def test_controller_stepper_bad_approach_is_one_line():
+    box = controller_stepper(approach="Z")
+    box.step_button.click()
+    assert "approach" in box.html.value and "Traceback" not in box.html.value

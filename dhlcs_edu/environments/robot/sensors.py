@@ -106,6 +106,8 @@ def describe_message(message: int | str,
         if len(message) != total or set(message) - {"0", "1"}:
             raise ParameterError("message", message, f"{total} bits of 0 and 1")
         message = int(message, 2)
+    if hasattr(message, "__index__") and not isinstance(message, bool):
+        message = message.__index__()
     if not isinstance(message, int) or not 0 <= message < 2 ** total:
         raise ParameterError("message", message, f"an integer in 0..{2 ** total - 1}")
     text = format(message, f"0{total}b")

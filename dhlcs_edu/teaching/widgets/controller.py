@@ -94,8 +94,6 @@ def controller_stepper(approach: str = "baseline", wiring: str = "hierarchical",
                                continuous_update=False,
                                layout=widgets.Layout(width="480px"))
     box = demo({"steps": slider}, render)
-    if "controller" not in state:
-        state["controller"] = fresh()
     play = widgets.Play(value=0, min=0, max=MAX_STEPS, step=1, interval=400,
                         description="play")
     widgets.link((play, "value"), (slider, "value"))
