@@ -16,11 +16,12 @@ import ipywidgets as widgets
 from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
 from dhlcs_edu.environments.robot.world import render_ascii
 from dhlcs_edu.experiments.robot import RobotExperiment
-from dhlcs_edu.teaching.widgets import demo, table_html
+from dhlcs_edu.teaching.widgets import demo
+from dhlcs_edu.teaching.widgets.robot_world import text_table_html
 
-MAX_STEPS = 20000
-"""The slider's range; a jump of many steps runs without records (about 10,000
-steps per second), so even the longest jump stays near a second."""
+MAX_STEPS = 10000
+"""The slider's range; a jump of many steps runs without records (several thousand
+steps per second), so a jump stays near a second."""
 
 
 def record_html(record: StepRecord, controller: Controller) -> str:
@@ -51,7 +52,7 @@ def record_html(record: StepRecord, controller: Controller) -> str:
                      f"{record.rewards.get(name, 0.0):+.1f}"])
         if name == controller.wiring.top.name:
             highlight = len(rows) - 1
-    table = table_html(["LCS", "input", "pool", "winner (strength)", "output",
+    table = text_table_html(["LCS", "input", "pool", "winner (strength)", "output",
                         "passed up", "trainer wants", "right?", "reward"], rows, highlight)
     return (head + table +
             f'<pre style="line-height:1.0; font-size:11px">{html.escape(picture)}</pre>')

@@ -19,7 +19,23 @@ from dhlcs_edu.environments.robot.sensors import COMPASS, describe_message, enco
 from dhlcs_edu.environments.robot.situations import SITUATIONS, situation
 from dhlcs_edu.environments.robot.world import World
 from dhlcs_edu.teaching.plots_robot import draw_world
-from dhlcs_edu.teaching.widgets import demo, table_html
+from dhlcs_edu.teaching.widgets import demo
+
+
+def text_table_html(header: list[str], rows: list[list[object]],
+                    highlight: int | None = None) -> str:
+    """A left-aligned table whose cells never wrap (rules, bit strings and sentences)."""
+    def cell(tag: str, v: object) -> str:
+        return (f'<{tag} style="padding:2px 10px; text-align:left; white-space:nowrap">'
+                f"{html.escape(str(v))}</{tag}>")
+    body = []
+    for i, row in enumerate(rows):
+        style = ' style="background:#dafbe1; font-weight:600"' if i == highlight else ""
+        body.append(f"<tr{style}>" + "".join(cell("td", v) for v in row) + "</tr>")
+    head = "".join(cell("th", h) for h in header)
+    return (f'<div style="overflow-x:auto"><table style="border-collapse:collapse; '
+            f'font-family:monospace"><tr>{head}</tr>{"".join(body)}</table></div>')
+
 
 SLICE_COLOURS = ("#ddf4ff", "#fff8c5", "#ffebe9")
 SLICE_NAMES = ("chase LCS (chasing / approaching)", "avoid LCS", "escape LCS")
@@ -32,7 +48,7 @@ def message_html(message: int) -> str:
     spans = "".join(
         f'<span style="background:{SLICE_COLOURS[k // 4]}; padding:2px 3px; '
         f'font-size:1.3em">{b}</span>' for k, b in enumerate(bits))
-    table = table_html(["bits", "read by", "value", "meaning"],
+    table = text_table_html(["bits", "read by", "value", "meaning"],
                        [[r["bits"], SLICE_NAMES[r["slice"]], r["value"], r["words"]]
                         for r in rows])
     return (f'<p style="font-family:monospace">message (bit 0 left): {spans}</p>{table}')
@@ -59,7 +75,7 @@ def trainer_html(world: World, drive: int) -> str:
             f"<b>Trainer's correct move:</b> {format(move, '04b')} = heading {heading} "
             f"({COMPASS[heading]}), move.<br>"
             f"<b>A move toward {drive} ({COMPASS[drive]})</b> would be {verdict}.</p>"
-            + table_html(["LCS", "active?", "its target output"], rows))
+            + text_table_html(["LCS", "active?", "its target output"], rows))
 
 
 def render_world(robot_x: float, robot_y: float, object_x: float, object_y: float,
@@ -105,8 +121,9 @@ def world_explorer(name: str = "chasing") -> widgets.VBox:
     }
     box = demo(controls, render_world)
     chooser = widgets.Dropdown(options=list(SITUATIONS), value=name, description="situation")
-    move = widgets.Button(description="drive one tick", icon="play")
-    follow = widgets.Button(description="follow the trainer", icon="forward")
+    wide = widgets.Layout(width="auto")
+    move = widgets.Button(description="drive one tick", icon="play", layout=wide)
+    follow = widgets.Button(description="follow the trainer", icon="forward", layout=wide)
 
     def set_positions(world: World) -> None:
         rx, ry = world.robot_position
