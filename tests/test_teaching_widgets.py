@@ -78,8 +78,11 @@ def test_controller_stepper_jump_equals_single_steps():
 def test_controller_stepper_other_wirings(wiring):
     box = controller_stepper(wiring=wiring)
     box.step_button.click()
-    top = "coordinator" if wiring == "flat" else "monolithic"
-    assert f"{top} (level" in box.html.value
+    top, level = ("coordinator", 2) if wiring == "flat" else ("monolithic", 1)
+    cell = 'white-space:nowrap">'
+    assert f"{cell}{top}</td>" in box.html.value
+    assert f"{cell}{level}</td>" in box.html.value
+    assert "coordinator3" not in box.html.value
 
 
 def test_comparison_explorer_switches_variant_and_measure():

@@ -40,20 +40,18 @@ def record_html(record: StepRecord, controller: Controller) -> str:
     for node in controller.wiring.nodes:
         name = node.name
         trace = record.traces[name]
-        pool = f"{len(trace.admitted)} of {len(trace.matched)} matched"
-        winner = "—" if trace.winner_rule is None else \
-            f"{trace.winner_rule} (S={trace.winner_strength:.1f})"
-        chose = record.chosen.get(name, "")
-        chose = "" if name not in record.chosen else (chose or "nothing")
-        rows.append([f"{name} (level {node.level})", " ; ".join(record.inputs[name]), pool,
-                     winner, record.outputs[name] or "none", chose,
+        strength = "" if trace.winner_strength is None else f"{trace.winner_strength:.1f}"
+        chose = "" if name not in record.chosen else (record.chosen[name] or "nothing")
+        rows.append([name, node.level, " ; ".join(record.inputs[name]),
+                     f"{len(trace.admitted)}/{len(trace.matched)}", trace.winner_rule or "—",
+                     strength, record.outputs[name] or "none", chose,
                      record.targets.get(name, ""),
                      "yes" if record.node_correct[name] else "no",
                      f"{record.rewards.get(name, 0.0):+.1f}"])
         if name == controller.wiring.top.name:
             highlight = len(rows) - 1
-    table = text_table_html(["LCS", "input", "pool", "winner (strength)", "output",
-                        "passed up", "trainer wants", "right?", "reward"], rows, highlight)
+    table = text_table_html(["LCS", "level", "input", "pool/matched", "winner", "S", "output",
+                             "passed up", "trainer wants", "right?", "reward"], rows, highlight)
     return (head + table +
             f'<pre style="line-height:1.0; font-size:11px">{html.escape(picture)}</pre>')
 
