@@ -26,7 +26,7 @@ def text_table_html(header: list[str], rows: list[list[object]],
                     highlight: int | None = None) -> str:
     """A left-aligned table whose cells never wrap (rules, bit strings and sentences)."""
     def cell(tag: str, v: object) -> str:
-        return (f'<{tag} style="padding:2px 10px; text-align:left; white-space:nowrap">'
+        return (f'<{tag} style="padding:2px 6px; text-align:left; white-space:nowrap">'
                 f"{html.escape(str(v))}</{tag}>")
     body = []
     for i, row in enumerate(rows):
