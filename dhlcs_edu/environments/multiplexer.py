@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from dhlcs_edu.engine.randomness import BlockStream
+from dhlcs_edu.engine import batch
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.params import Params
+from dhlcs_edu.engine.randomness import BLOCK, BlockStream
 from dhlcs_edu.errors import ParameterError
 
 
@@ -55,3 +58,58 @@ class Multiplexer:
     def set_state(self, state: dict) -> None:
         self.stream.set_state(state["stream"])
         self.signal = state["signal"]
+
+    @classmethod
+    def batched(cls, environments: list[Multiplexer]) -> MultiplexerBatch:
+        """A vectorised view of several multiplexers for batched mode."""
+        return MultiplexerBatch(environments)
+
+
+class MultiplexerBatch:
+    """B multiplexers at once: signals drawn a block at a time from each one's own
+    stream, exactly the numbers each would draw alone."""
+
+    def __init__(self, environments: list[Multiplexer]):
+        self.environments = environments
+        self.address_bits = environments[0].address_bits
+        if any(env.address_bits != self.address_bits for env in environments):
+            raise ParameterError("address_bits", [env.address_bits for env in environments],
+                                 "every multiplexer of a batch needs the same address_bits")
+        self.signals = np.zeros(len(environments), dtype=np.int64)
+
+    def messages(self, t: int) -> np.ndarray:
+        """The signals of cycle ``t`` (counted from 0), one per run."""
+        i = t % BLOCK
+        if i == 0:
+            self.block = np.stack([env.stream.refill() for env in self.environments])
+        self.signals = self.block[:, i]
+        return self.signals
+
+    def judge(self, actions: np.ndarray) -> np.ndarray:
+        """Correct where the action (-1: none, never an answer) is the multiplexer's."""
+        return actions == correct_output(self.signals, self.address_bits)
+
+    def finish(self, steps: int) -> None:
+        """Leave each multiplexer as it would be after ``steps`` single-run cycles."""
+        pos = steps % BLOCK or BLOCK
+        for env in self.environments:
+            if env.stream.block is not None:
+                env.stream.position = pos
+                env.signal = int(env.stream.block[pos - 1])
+
+
+def make_run(params: Params, seed: int, rules=None, address_bits: int = 2
+             ) -> tuple[ClassifierSystem, Multiplexer]:
+    """One classifier system and its multiplexer, both seeded from ``seed``."""
+    length = 2 ** address_bits + address_bits
+    cs = ClassifierSystem(params, rules=rules, seed=seed, condition_lengths=[length],
+                          action_length=1)
+    return cs, Multiplexer(cs.rngs["environment"], address_bits)
+
+
+def run_batch(params: Params, seeds, steps: int, rules=None, address_bits: int = 2
+              ) -> batch.BatchResult:
+    """The multiplexer with every seed in ``seeds`` at once (batched mode): run k equals
+    the single run ``make_run(params, k, rules, address_bits)``."""
+    return batch.run_batch(params, seeds, steps,
+                           lambda p, seed: make_run(p, seed, rules, address_bits))
