@@ -25,8 +25,12 @@ LAYERS = {
     "experiments": (["experiments/**/*.py"], UI, {"teaching"}),
 }
 
-# Known crossings (none today; an entry here needs a reason).
-ALLOWED: set[str] = set()
+# Known crossings, to be removed: batch.py still builds the multiplexer itself (issue 7 makes
+# batched mode take the environment as a parameter; delete this entry when it does).
+ALLOWED = {"engine/batch.py: dhlcs_edu.environments.multiplexer",
+           # the `dhlcs check` hook: teaching.checking imports only the standard library at
+           # import time (nbclient when a notebook runs), so `dhlcs run` stays light
+           "experiments/cli.py: dhlcs_edu.teaching.checking"}
 
 
 def imported_modules(path: Path) -> set[str]:

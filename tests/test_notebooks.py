@@ -5,8 +5,11 @@ notebook is covered by adding the file."""
 
 from __future__ import annotations
 
+import re
+
+import nbformat
 import pytest
-from notebook_helpers import NOTEBOOKS, inject, read, with_test_parameters
+from notebook_helpers import NOTEBOOKS, ROOT, inject, read, with_test_parameters
 
 from dhlcs_edu.teaching.checking import exercise_cells, grade_variants
 from dhlcs_edu.teaching.exercises import exercise, notebook_exercises
@@ -16,8 +19,29 @@ TIMEOUT = 60
 IDS = [p.name for p in NOTEBOOKS]
 
 
+def test_clean_strips_outputs_and_widget_state_but_keeps_tags(tmp_path):
+    from dhlcs_edu.teaching.clean import clean
+
+    nb = read(NOTEBOOKS[1])
+    code = next(c for c in nb.cells if c.cell_type == "code")
+    code.outputs = [nbformat.v4.new_output("stream", text="x")]
+    code.execution_count = 3
+    nb.metadata["widgets"] = {"state": {}}
+    tags = [c.metadata.get("tags") for c in nb.cells]
+    assert clean(nb) and not clean(nb)
+    assert code.outputs == [] and code.execution_count is None and "widgets" not in nb.metadata
+    assert [c.metadata.get("tags") for c in nb.cells] == tags
+
+
+def test_test_parameters_are_substituted():
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "SEED = 0\nSTEPS = 2000  # tests: 50 (the run length)\nKEEP = 3  # not for tests",
+        metadata={"tags": ["parameters"]})])
+    assert with_test_parameters(nb).cells[0].source == "SEED = 0\nSTEPS = 50\nKEEP = 3  # not for tests"
+
+
 def test_there_are_notebooks():
-    assert len(NOTEBOOKS) >= 5
+    assert len(NOTEBOOKS) >= 5  # 00-04 now; later authors add 05-10
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
@@ -25,7 +49,9 @@ def test_committed_without_outputs(path):
     nb = read(path)
     dirty = [i for i, c in enumerate(nb.cells) if c.cell_type == "code"
              and (c.get("outputs") or c.get("execution_count") is not None)]
-    assert dirty == [], f"cells {dirty} have outputs: clear them before committing"
+    assert dirty == [], (f"cells {dirty} have outputs: run "
+                         "uv run python -m dhlcs_edu.teaching.clean on the notebook")
+    assert "widgets" not in nb.metadata, "saved widget state: run dhlcs_edu.teaching.clean"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
@@ -39,6 +65,9 @@ def test_structure(path):
         assert word in first, f"the first cell lacks {word!r}"
     assert any("parameters" in c.metadata.get("tags", []) for c in nb.cells)
     assert "Summary" in last and "course_notes/" in last
+    for note in re.findall(r"course_notes/[\w.-]+\.md", first + last):
+        assert (ROOT / note).is_file(), f"{note} does not exist"
+    assert f"course_notes/nb{path.name[:2]}_" in last, "point to the notebook's own note"
     cells = exercise_cells(nb)
     number = path.name[:2]
     assert sorted(cells.values()) == sorted(e.id for e in notebook_exercises(number)), \

@@ -85,7 +85,8 @@ def _parser() -> argparse.ArgumentParser:
 
 ROBOT_ONLY = ("--executor", "--dask-address", "--workers", "--no-progress")
 COMMANDS_HINT = ("give a command: 'run FILE' runs an experiment file "
-                 "(e.g. dhlcs run experiments/goldberg_perfect.toml); see dhlcs --help")
+                 "(e.g. dhlcs run experiments/goldberg_perfect.toml), 'check PATH...' grades "
+                 "notebooks; see dhlcs --help")
 
 
 def _robot_only_flags(args) -> list[str]:

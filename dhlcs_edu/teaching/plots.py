@@ -9,15 +9,21 @@ from __future__ import annotations
 
 import io
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 PALETTE = ("#0969da", "#cf222e", "#1a7f37", "#8250df", "#bf8700", "#57606a")
 
 
 def new_figure(width: float = 6.0, height: float = 3.2) -> tuple[Figure, object]:
-    """A figure with one axes, sized for a notebook."""
+    """A figure with one axes, sized for a notebook (matplotlib is imported on first
+    use, so a notebook without plots does not pay for it)."""
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(width, height), dpi=100, layout="constrained")
     return fig, fig.add_subplot()
 
@@ -27,6 +33,25 @@ def figure_png(fig: Figure) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     return buf.getvalue()
+
+
+class PNG:
+    """A figure drawn once to PNG; a notebook displays it (``_repr_png_``) without
+    pyplot or a matplotlib backend being set up in the kernel."""
+
+    def __init__(self, fig: Figure):
+        self.data = figure_png(fig)
+
+    def _repr_png_(self) -> bytes:
+        return self.data
+
+    def __repr__(self) -> str:
+        return f"<PNG figure, {len(self.data)} bytes>"
+
+
+def show(fig: Figure) -> PNG:
+    """Display a figure in a notebook: end a cell with ``show(fig)``."""
+    return PNG(fig)
 
 
 def bars(labels: Sequence[str], values: Sequence[float], title: str = "", ylabel: str = "",
@@ -54,7 +79,7 @@ def lines(series: dict[str, np.ndarray], title: str = "", xlabel: str = "cycle",
         xs = np.arange(len(ys)) if x is None else x
         ax.plot(xs, ys, label=name, color=PALETTE[k % len(PALETTE)])
     for k, (name, level) in enumerate((hlines or {}).items()):
-        ax.axhline(level, ls="--", lw=1, color=PALETTE[(k + 2) % len(PALETTE)], label=name)
+        ax.axhline(level, ls="--", lw=1, color=PALETTE[-1 - k % len(PALETTE)], label=name)
     ax.set_title(title)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
