@@ -24,6 +24,26 @@ def _changes():
         ("tax_explorer: 3000 cycles", tax_explorer, "cycles", 3000),
         ("cycle_stepper: bucket brigade", cycle_stepper, "bucket_brigade", True),
         ("bucket_brigade_explorer: 200 episodes", bucket_brigade_explorer, "episodes", 200),
+        *_robot_changes(),
+    ]
+
+
+def _robot_changes():
+    """The robot notebooks' widgets (08-10)."""
+    import numpy as np
+
+    from dhlcs_edu.teaching.widgets.controller import controller_stepper
+    from dhlcs_edu.teaching.widgets.experiment import comparison_explorer
+    from dhlcs_edu.teaching.widgets.robot_world import world_explorer
+
+    rng = np.random.default_rng(0)
+    runs = {v: {"final": rng.random((10, 20000)) < 0.9} for v in ("baseline", "C")}
+    return [
+        ("world_explorer: robot x", world_explorer, "robot_x", 60.0),
+        ("controller_stepper: one step", controller_stepper, "steps", 1),
+        ("controller_stepper: jump 500 steps", controller_stepper, "steps", 500),
+        ("comparison_explorer: 10 x 20,000 steps", lambda: comparison_explorer(runs, range(10)),
+         "how", "final"),
     ]
 
 

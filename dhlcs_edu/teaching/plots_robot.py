@@ -19,6 +19,11 @@ from dhlcs_edu.environments.robot.world.geometry import HEADING_VECTORS
 from dhlcs_edu.teaching.plots import PALETTE, new_figure
 
 
+MAX_POINTS = 2000
+"""Points per drawn curve; longer runs are drawn every k-th step (the curves are
+computed on every step first, so nothing is averaged away)."""
+
+
 def draw_world(snapshot: Snapshot, arrows: Mapping[str, int] | None = None,
                title: str = "") -> object:
     """The arena from above: obstacles, goal (with the emergency's hearing circle),
@@ -88,11 +93,12 @@ def learning_curves(correct: Mapping[str, np.ndarray], window: int = 500,
     entries += [(k, v, "--") for k, v in (references or {}).items()]
     for k, (label, flags, style) in enumerate(entries):
         flags = np.atleast_2d(np.asarray(flags))
-        x = np.arange(1, flags.shape[1] + 1)
+        every = max(1, flags.shape[1] // MAX_POINTS)  # a long run: draw every k-th step
+        x = np.arange(1, flags.shape[1] + 1)[every - 1::every]
         colour = PALETTE[k % len(PALETTE)]
         for ax, curves in ((left, np.stack([proportion_correct(f) for f in flags])),
                            (right, np.stack([moving_window(f, window) for f in flags]))):
-            mean, lo, hi = _mean_band(curves)
+            mean, lo, hi = _mean_band(curves[:, every - 1::every])
             ax.plot(x, mean, style, color=colour, lw=1.4, label=label)
             ax.fill_between(x, lo, hi, color=colour, alpha=0.12, lw=0)
     n = np.atleast_2d(np.asarray(next(iter(correct.values())))).shape[0]
