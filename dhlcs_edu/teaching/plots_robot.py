@@ -39,7 +39,7 @@ def draw_world(snapshot: Snapshot, arrows: Mapping[str, int] | None = None,
     ax.add_patch(Circle((gx, gy), snapshot.emergency_distance, fill=snapshot.emergency,
                         alpha=0.15 if snapshot.emergency else 0.6, ls="--",
                         color=PALETTE[1], lw=1))
-    ax.add_patch(Circle((gx, gy), gr, color=PALETTE[2], alpha=0.8))
+    ax.add_patch(Circle((gx, gy), gr, color="#1b7c83", alpha=0.8))
     ax.annotate("goal", (gx, gy + gr + 1), ha="center", fontsize=8)
     lx, ly, lr = snapshot.lair
     ax.add_patch(Circle((lx, ly), lr, color=PALETTE[4], alpha=0.8))
