@@ -18,7 +18,6 @@ from dhlcs_edu.environments.robot.world import Snapshot
 from dhlcs_edu.environments.robot.world.geometry import HEADING_VECTORS
 from dhlcs_edu.teaching.plots import PALETTE, new_figure
 
-
 MAX_POINTS = 2000
 """Points per drawn curve; longer runs are drawn every k-th step (the curves are
 computed on every step first, so nothing is averaged away)."""

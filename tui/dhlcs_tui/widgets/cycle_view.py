@@ -1,0 +1,234 @@
+"""The cycle view (key ``c``): one LCS's last cycle, credit assignment on screen.
+
+The message, the matched rules, the approach's threshold and whom it admitted,
+every pool member's bid (and effective bid when there is bid noise), the
+winner, the tax on each rule, the bucket-brigade payment, the reward and each
+rule's strength before → after. The cycle has already run when it is shown;
+the view replays it phase by phase (``.`` next phase, ``,`` back), each phase
+adding the columns and the sentence of one step of the execution cycle.
+"""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.widget import Widget
+
+from dhlcs_edu.environments.robot.sensors import FEATURES
+
+from ..cycle_report import PHASE_RECORDS, PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
+from ..palette import palette
+from ..session import Session
+from ..words import APPROACH_FORMULA, APPROACH_MEANING, describe_features, describe_output
+
+ALL = len(PHASES) - 1
+
+
+def _num(value: float | None, width: int = 6, signed: bool = False) -> str:
+    if value is None:
+        return " " * (width - 1) + "·"
+    return f"{value:+{width}.2f}" if signed else f"{value:{width}.2f}"
+
+
+def header_line(noise: bool, rule_width: int) -> str:
+    """Column titles (shown from the first phase; the numbers fill in as phases pass)."""
+    ebid = f"{'ebid':>7}" if noise else ""
+    return (f"  {'id':>3} {'rule':<{rule_width}}{'σ':>5} {'pool':<4}{'bid':>6}{ebid}"
+            f"{'tax':>6}{'bucket':>7}{'reward':>7} {'S before → after':>15}")
+
+
+def row_line(row: Row, phase: int, noise: bool, rule_width: int) -> str:
+    """One rule's row with the columns revealed so far."""
+    show = {name: phase >= PHASES.index(name) for name in PHASES}
+    mark = "▶" if row.winner and show["auction"] else " "
+    pool = ("yes" if row.admitted else "no") if show["admit"] else "·"
+    if not row.matched:
+        pool = "—"
+    bid = _num(row.bid if show["auction"] else None, 6)
+    ebid = (" " + _num(row.effective_bid if show["auction"] else None)) if noise else ""
+    tax = _num(row.tax if show["taxes"] else None, 6)
+    bucket = _num(row.received - row.paid if show["clearinghouse"] else None, 7, signed=True)
+    reward = _num(row.reward if show["reinforce"] else None, 7, signed=True)
+    after = f"{row.after:6.2f}" if show["reinforce"] else "     ·"
+    gone = "†GA" if row.replaced and show["GA"] else ""
+    rule = row.rule.replace(":", "→")
+    return (f"{mark} {row.index:>3} {rule:<{rule_width}}{row.sigma:5.2f} {pool:<4}"
+            f"{bid}{ebid}{tax}{bucket}{reward} {row.before:6.2f} → {after}{gone}")
+
+
+def threshold_text(report: CycleReport) -> str:
+    sign = "≤" if report.inclusive else "<"
+    formula = APPROACH_FORMULA.get(report.approach, report.approach)
+    if report.threshold == float("inf"):
+        return f"{formula} (no threshold)"
+    return f"{formula}; now σ {sign} {report.threshold:.3f}"
+
+
+def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
+    """The whole view for LCS ``index`` up to ``phase`` (0..7)."""
+    name = session.node_names[index]
+    head = Text()
+    report = cycle_report(session, name)
+    if report is None:
+        return [Text("(no cycle yet: press n to step)", style=styles["muted"])]
+    noise = session.controller.params.bid_noise > 0
+    head.append(f"cycle {report.cycle} · phase {phase + 1}/{len(PHASES)}: {PHASES[phase]} "
+                f"(step {PHASE_STEPS[phase]}, {PHASE_RECORDS[phase]})", style="bold")
+    head.append("  , . phases · n step · c close", style=styles["muted"])
+    lines = [head]
+    node = session.controller.wiring.nodes[index]
+    lines.append(Text(f"1 message   {' '.join(report.messages)} = "
+                      f"{message_words(session, node, report.messages)}"))
+    if phase >= 1:
+        matched = sum(r.matched for r in report.rows)
+        lines.append(Text(f"2 match     {matched} of {report.n_rules} rules match the message "
+                          "(0/1 equal, # either)"))
+    if phase >= 2:
+        admitted = sum(r.admitted for r in report.rows)
+        matched = sum(r.matched for r in report.rows)
+        meaning = APPROACH_MEANING.get(report.approach, "")
+        lines.append(Text(f"3 admit     approach {report.approach}: {threshold_text(report)}"))
+        lines.append(Text(f"            {admitted} of the {matched} matched enter the pool"))
+        lines.append(Text(f"            ({meaning})", style=styles["muted"]))
+        if report.cover is not None:
+            cover = report.cover
+            lines.append(Text(f"3b cover    empty pool: covering wrote {cover.rule} over rule "
+                              f"{cover.replaced} (S {cover.strength:.2f})"))
+    lines.extend(phase_sentences(session, report, phase, styles))
+    width = max([9] + [len(r.rule) for r in report.rows]) + 1
+    lines.append(Text(header_line(noise, width), style="bold"))
+    for row in report.rows:
+        kind = ("fired" if row.winner and phase >= 3 else
+                "payee" if row.received and phase >= 5 else
+                "admitted" if row.admitted and phase >= 2 else
+                "matched" if row.matched else "other")
+        lines.append(Text(row_line(row, phase, noise, width), style=styles[kind]))
+    if not report.rows:
+        lines.append(Text("  (no rule matched)", style=styles["muted"]))
+    return lines
+
+
+def message_words(session: Session, node, messages: tuple[str, ...]) -> str:
+    """The input bits in words: detector features, or the lower LCSs' outputs."""
+    encoding = session.controller.encoding
+    words = []
+    for spec, bits in zip(node.inputs, messages, strict=True):
+        if spec.startswith("env:"):
+            group = _group_at(encoding, int(spec.split(":")[1]))
+            words.append(describe_features(group, bits) if group else bits)
+        else:
+            words.append(f"{spec}: {describe_output(bits)}")
+    return "; ".join(words)
+
+
+def _group_at(encoding, start: int) -> tuple[str, ...] | None:
+    """The detector features of the slice starting at bit ``start``."""
+    offset = 0
+    for group in encoding:
+        if offset == start:
+            return tuple(group)
+        offset += sum(FEATURES[name][0] for name in group)
+    return None
+
+
+def action_words(session: Session, report: CycleReport) -> str:
+    """A basic LCS's action is a move; a selector coordinator's action picks an input."""
+    record = session.record
+    if report.action is not None and report.name in getattr(record, "chosen", {}):
+        from dhlcs_edu.environments.robot.hierarchy import choose  # selectors only
+
+        node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
+        pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]
+        return f"selector: passes up {pick}"
+    return describe_output(report.action)
+
+
+def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -> list[Text]:
+    """One sentence per phase reached, under the table."""
+    out = []
+    winner = report.winner
+    params = session.controller.params
+    if phase >= 3:
+        if winner < 0:
+            out.append(Text("4 auction   empty pool: no bid, no winner, no action"))
+        else:
+            row = next(r for r in report.rows if r.winner)
+            tied = sum(r.admitted and r.effective_bid == row.effective_bid for r in report.rows)
+            tie = f", drawn among {tied} equal bids" if tied > 1 else ""
+            out.append(Text(f"4 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
+                            f"{row.bid:.2f}; the highest bid wins"))
+            out.append(Text(f"            winner ▶{winner}{tie}"))
+            out.append(Text(f"            its action {report.action}: "
+                            f"{action_words(session, report)}"))
+            if not params.bid_noise:
+                out.append(Text("            (no bid noise: the effective bid is the bid)",
+                                style=styles["muted"]))
+    if phase >= 4:
+        pool_tax = sum(r.tax for r in report.rows if r.admitted)
+        if report.tax_scheme == "paper":
+            out.append(Text(f"5 taxes     Tax_bid {params.tax_bid}·S on the pool but the "
+                            f"winner: {pool_tax:.2f} in all"))
+            out.append(Text(f"            Tax_life {params.tax_life}·S on the "
+                            f"{report.life_taxed} unmatched rules: "
+                            f"{report.life_tax_total:.2f} in all"))
+        else:
+            out.append(Text(f"5 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
+                            f"Tax_bid {params.tax_bid}·S on the matched"))
+    if phase >= 5 and winner >= 0:
+        if report.payee >= 0:
+            to = f" to ▶{report.payee}, the last winner (bucket brigade)"
+        elif params.bucket_brigade:
+            to = "; no previous winner: it leaves the system"
+        else:
+            to = "; bucket brigade off: it leaves the system"
+        out.append(Text(f"6 clearing  ▶{winner} pays its bid {report.payment:.2f}{to}"))
+    if phase >= 6:
+        if report.correct is None:
+            pass
+        elif report.correct:
+            out.append(Text.assemble("8 reinforce ", ("✓ right", styles["good"]),
+                                     f": reward +{report.reward:.2f} to ▶{winner}"
+                                     if winner >= 0 else ": no winner to reward"))
+        else:
+            out.append(Text.assemble("8 reinforce ", ("✗ wrong", styles["bad"]),
+                                     f": {report.reward:+.2f} (punishment "
+                                     f"{params.punishment})"))
+    if phase >= 7:
+        if report.births:
+            replaced = len({b.replaced for b in report.births})
+            out.append(Text(f"9 GA        {len(report.births)} offspring replaced {replaced} "
+                            "rules (marked †GA)", style=styles["ga"]))
+        else:
+            ga_in = session.ga_in
+            out.append(Text("9 GA        no GA event this cycle" +
+                            (f" (next in {ga_in} cycles)" if ga_in else " (GA off)")))
+    return out
+
+
+class CycleView(Widget):
+    """The cycle view's text; it lives in a scrollable box."""
+
+    def __init__(self, session: Session, *, id: str | None = None) -> None:
+        super().__init__(id=id)
+        self.session = session
+        self.index = 0
+        self.phase = ALL
+        self._lines: list[Text] | None = None
+        self._count = -1
+
+    def show(self, session: Session, index: int, phase: int) -> None:
+        """Redraw; a new layout only when the number of lines changes."""
+        self.session, self.index, self.phase = session, index, phase
+        self._lines = cycle_lines(session, index, phase, palette(self))
+        self.refresh(layout=len(self._lines) != self._count)
+        self._count = len(self._lines)
+
+    def lines(self) -> list[Text]:
+        if self._lines is None:
+            self._lines = cycle_lines(self.session, self.index, self.phase, palette(self))
+        return self._lines
+
+    def render(self) -> Text:
+        text = Text("\n").join(self.lines())
+        text.no_wrap = True
+        text.overflow = "ellipsis"
+        return text
