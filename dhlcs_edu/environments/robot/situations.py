@@ -4,6 +4,11 @@
 say (the object then carries on toward the goal as usual); :data:`SITUATIONS`
 names a few that show each of the trainer's four behaviours. Positions are in
 the layout's world units (the default arena is 100 x 60, y up).
+
+The TUI's prepared situations, derived from any layout, are
+:mod:`dhlcs_edu.environments.robot.world.situations`; this module places the robot and the
+object at positions you choose, and names the five positions notebook 08 uses (one of them,
+an obstacle beside the robot during an emergency, is exercise 08.2's).
 """
 
 from __future__ import annotations
