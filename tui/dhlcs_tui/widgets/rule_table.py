@@ -15,8 +15,6 @@ flags: fired (yellow bar), pool (green), matched only (yellow), newborn
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 from rich.segment import Segment
 from rich.style import Style
@@ -24,6 +22,8 @@ from rich.text import Text
 from textual.geometry import Size
 from textual.scroll_view import ScrollView
 from textual.strip import Strip
+
+from dhlcs_edu.engine.store import RuleRow
 
 from ..palette import DARK, palette
 from ..session import Session
@@ -58,44 +58,15 @@ def ga_replaced_winner(session: Session, name: str) -> int:
     return -1
 
 
-class Row(NamedTuple):
-    """One rule as the table needs it (the fields of the engine's store view)."""
-
-    index: int
-    rule: str
-    strength: float
-    specificity: float
-    has_hash: bool
-    matched: bool
-    admitted: bool
-    fired: bool
-    born: bool
+Row = RuleRow
+"""One rule as the table needs it: the engine's own store view row."""
 
 
-def store_rows(session: Session, name: str) -> list[Row]:
-    """Every rule of LCS ``name`` as a plain row, in store order.
-
-    The steppable engine offers these rows itself (``ClassifierSystem.view()``);
-    until it does, they are built from the store and the last cycle's record. A
-    rule the GA wrote at the end of the cycle (a newborn) neither matched nor bid.
-    """
-    cs = session.controller.systems[name]
-    view = getattr(cs, "view", None)
-    if view is not None:
-        return [Row(*row) for row in view()]
-    store = cs.store
-    n = store.n
-    trace = session.record.traces[name] if session.record is not None else None
-    born = {b.replaced for b in trace.ga} if trace is not None else set()
-    none = [False] * n
-    matched = trace.matched_mask.tolist() if trace is not None else none
-    admitted = trace.admitted_mask.tolist() if trace is not None else none
-    winner = trace.winner if trace is not None else -1
-    strength, sigma, hashes = (store.strength.tolist(), store.specificity.tolist(),
-                               store.has_hash.tolist())
-    return [Row(i, cs.rule_text(i), strength[i], sigma[i], hashes[i],
-                matched[i] and i not in born, admitted[i] and i not in born,
-                i == winner and i not in born, i in born) for i in range(n)]
+def store_rows(session: Session, name: str) -> list[RuleRow]:
+    """Every rule of LCS ``name`` as a plain row, in store order: the engine's
+    :meth:`~dhlcs_edu.engine.classifier_system.ClassifierSystem.view` (a rule the GA wrote
+    at the end of the cycle, a newborn, neither matched nor bid)."""
+    return session.controller.systems[name].view()
 
 
 class RuleRows:
