@@ -16,7 +16,7 @@ from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.sensors import describe_message, encode
-from dhlcs_edu.environments.robot.situations import SITUATIONS, situation
+from dhlcs_edu.environments.robot.world.situations import PLACEMENTS, situation
 from dhlcs_edu.experiments.paired import (
     compare_paired,
     measure,
@@ -93,7 +93,7 @@ def test_describe_message_bad_input_names_the_parameter(bad):
         describe_message(bad)
 
 
-@pytest.mark.parametrize("name", list(SITUATIONS))
+@pytest.mark.parametrize("name", list(PLACEMENTS))
 def test_named_situations_show_their_behaviour(name):
     p = situation(name).percept()
     assert trainer.activity(p) == name.split()[0]

@@ -1,7 +1,7 @@
 """Widgets for notebook 08: the robot world, the 12-bit message and the trainer.
 
 The world, the detectors and the trainer do the work
-(:func:`~dhlcs_edu.environments.robot.situations.situation`,
+(:func:`~dhlcs_edu.environments.robot.world.situations.situation`,
 :func:`~dhlcs_edu.environments.robot.sensors.describe_message`,
 :mod:`~dhlcs_edu.environments.robot.trainer`); the view lays them out.
 """
@@ -16,8 +16,8 @@ import ipywidgets as widgets
 
 from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.sensors import COMPASS, describe_message, encode
-from dhlcs_edu.environments.robot.situations import SITUATIONS, situation
 from dhlcs_edu.environments.robot.world import World
+from dhlcs_edu.environments.robot.world.situations import PLACEMENTS, situation
 from dhlcs_edu.teaching.plots_robot import draw_world
 from dhlcs_edu.teaching.widgets import demo
 
@@ -105,7 +105,7 @@ def world_explorer(name: str = "chasing") -> widgets.VBox:
     ``box.situation`` (a dropdown of named situations), ``box.move`` and
     ``box.follow`` (buttons).
     """
-    start = SITUATIONS[name]
+    start = PLACEMENTS[name]
     slider = dict(continuous_update=False, step=0.5, style={"description_width": "initial"})
     controls = {
         "robot_x": widgets.FloatSlider(value=start["robot"][0], min=2, max=98,
@@ -120,7 +120,7 @@ def world_explorer(name: str = "chasing") -> widgets.VBox:
                                   value=0, description="your move"),
     }
     box = demo(controls, render_world)
-    chooser = widgets.Dropdown(options=list(SITUATIONS), value=name, description="situation")
+    chooser = widgets.Dropdown(options=list(PLACEMENTS), value=name, description="situation")
     wide = widgets.Layout(width="auto")
     move = widgets.Button(description="drive one tick", icon="play", layout=wide)
     follow = widgets.Button(description="follow the trainer", icon="forward", layout=wide)
@@ -158,7 +158,7 @@ def world_explorer(name: str = "chasing") -> widgets.VBox:
             drive(heading)
 
     def on_situation(change) -> None:
-        named = SITUATIONS[change["new"]]
+        named = PLACEMENTS[change["new"]]
         set_positions(situation(named["robot"], named["object"]))
 
     move.on_click(lambda _: drive(controls["drive"].value))

@@ -14,6 +14,11 @@ places the robot and the moving object (with :meth:`World.place_robot` and
 Positions are derived from the layout (its first obstacle, its goal, its
 sight range), and every situation checks the percept it promises, so a layout
 where one cannot be set up gives a ``ValueError`` naming it.
+
+For exercises and notebooks, :func:`situation` places the robot and the object
+where you say instead, and :data:`PLACEMENTS` names five such positions in the
+default layout, one per behaviour (plus an obstacle beside the robot during an
+emergency, exercise 08.2's). Positions are in world units (100 x 60, y up).
 """
 
 from __future__ import annotations
@@ -105,4 +110,35 @@ def prepared_world(name: str, layout: Layout | None = None,
     if not _PROMISE[name](world.percept()):
         raise ValueError(f"situation {name!r} does not fit layout {layout.name!r}: "
                          f"the percept is {world.percept()}")
+    return world
+
+
+PLACEMENTS: dict[str, dict[str, tuple[float, float]]] = {
+    "approaching": {"robot": (15.0, 30.0), "object": (80.0, 55.0)},
+    "chasing": {"robot": (50.0, 30.0), "object": (60.0, 28.0)},
+    "avoiding": {"robot": (26.5, 18.0), "object": (10.0, 50.0)},
+    "escaping": {"robot": (50.0, 30.0), "object": (82.0, 30.0)},
+    "escaping near an obstacle": {"robot": (40.5, 20.0), "object": (80.0, 25.0)},
+}
+"""Named situations in the default layout: robot and object positions (the
+trainer's behaviour in control is in the name; tests check it)."""
+
+
+def situation(robot: tuple[float, float] | str = "approaching",
+              object: tuple[float, float] | None = None, layout: Layout | None = None,
+              seed: int = 0) -> World:
+    """A world with the robot at ``robot`` and the moving object at ``object``.
+
+    ``robot`` may also be the name of one of :data:`PLACEMENTS`. A position that
+    overlaps an obstacle or lies outside the arena raises ``ValueError`` naming it.
+    """
+    if isinstance(robot, str):
+        if robot not in PLACEMENTS:
+            raise ValueError(f"situation = {robot!r}: known: {', '.join(PLACEMENTS)}")
+        named = PLACEMENTS[robot]
+        robot, object = named["robot"], object or named["object"]
+    world = World(layout, seed=seed)
+    world.place_robot(*robot)
+    if object is not None:
+        world.place_object(*object)
     return world
