@@ -459,7 +459,10 @@ async def test_footer_says_pause_while_playing():
         def footer() -> str:
             return _svg_lines(app.export_screenshot())[-1]
 
-        await pilot.pause()
+        for _ in range(50):  # a loaded machine may paint the footer a few frames late
+            await pilot.pause()
+            if "space" in footer():
+                break
         assert "space Play" in footer() and "Pause" not in footer()
         await pilot.press("space")
         await pilot.pause()
