@@ -274,19 +274,38 @@ class ClassifierSystem:
 
     # -- whole cycles -------------------------------------------------------------
     def decide(self, messages: int | str | Sequence[str]) -> int | None:
-        """Steps 1-7: from detector messages to the effector action."""
+        """Steps 1-7: from detector messages to the effector action.
+
+        Exactly :meth:`read_detectors`, :meth:`match`, :meth:`admit`, :meth:`cover`,
+        :meth:`auction`, :meth:`collect_taxes`, :meth:`clear` and :meth:`effect` in
+        order (tested), calling the same step functions of
+        :mod:`~dhlcs_edu.engine.cycle`; only the order checks between the steps are
+        left out, since this is the order. The robot runs this five times per step."""
+        if self._stage != _ADVANCE:
+            raise self._out_of_order(_READ, _ADVANCE)
         self.read_detectors(messages)
-        self.match()
-        self.admit()
-        if self.params.covering:
-            self.cover()
-        self.auction()
-        self.collect_taxes()
-        self.clear()
-        return self.effect().action
+        p, strength = self.params, self.store.strength
+        hit = self._hit = self._analysed(self.detectors.message)
+        self.matching, self.admission = hit[0], hit[1]
+        self._stage = _ADMIT
+        if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):
+            self.cover()  # rare: the method, which takes steps 2 and 3 again
+            hit = self._hit
+        noise = self.noise.next() if p.bid_noise > 0 else None
+        statistics = self._statistics or self.compute_statistics()
+        self.bidding = bidding = cycle.auction(statistics.coefficient, strength, hit[1], noise,
+                                               p.bid_noise, self.tie.next())
+        winner = bidding.winner
+        self.taxation = cycle.collect_taxes(strength, hit[2], winner, p.tax_scheme)
+        self.clearing = cycle.clear(strength, bidding.bids, winner, self.previous_winner,
+                                    p.bucket_brigade)
+        self.effector = effector = cycle.effect(self._actions, winner)
+        self._stage = _EFFECT
+        return effector.action
 
     def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
-        """Steps 8-9; returns the trace if ``record`` is on.
+        """Steps 8-9 (:meth:`reinforce`, :meth:`advance`); returns the trace if
+        ``record`` is on.
 
         If the GA replaced this cycle's winner, the next cycle's bucket-brigade
         payment goes to nobody: the rule that earned it is gone.

@@ -115,4 +115,11 @@ def needed(pool: np.ndarray | None, strength: np.ndarray, cover_below: float = 0
         return False
     # pool total < φ·mean, without a division
     add = np.add.reduce  # the plain ufunc: no Python-level wrapper per call
-    return float(add(strength.take(pool))) * len(strength) < cover_below * float(add(strength))
+    limit = cover_below * float(add(strength))
+    n = len(strength)
+    members = strength[pool].tolist()
+    if min(members) >= 0 and max(members) * n >= limit:
+        # A shortcut with the same answer: with no negative strength in the pool its
+        # total is at least its strongest member's, so it is not below the limit either.
+        return False
+    return float(add(strength.take(pool))) * n < limit

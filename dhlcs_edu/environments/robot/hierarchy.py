@@ -61,6 +61,8 @@ OUTPUT_BITS = 4
 ROLES = ("chase", "avoid", "escape", "coordinator", "monolithic")
 COORDINATORS = ("selector", "pass_through")
 """The two kinds of coordinator; see the module docstring."""
+_READS_INPUTS = ("reads", "inputs")
+"""Marks a memoised target that must be computed each step from the node's inputs."""
 
 
 def choose(action: int, n_inputs: int) -> int:
@@ -255,6 +257,7 @@ class Controller:
             self._plans.append((node, cs, plan, lengths, below, selector))
             self._among[node.name] = frozenset().union(*below)
         self.performance = Performance()
+        self._judged: dict[tuple, tuple[int, str, list]] = {}
         self.cycle = 0
         self.last_correct = False
         self.last_heading_error = trainer.NO_MOVE
@@ -278,6 +281,26 @@ class Controller:
                 out[node.name] = frozenset().union(
                     *(out[s] for s in node.inputs if s in out))
         return out
+
+    def _judgements(self, percept: Percept) -> tuple[int, str, list]:
+        """The trainer's correct move, its behaviour and, per node, ``(target, right
+        choice)``: a memo by :func:`trainer.situation` around the trainer's functions (a
+        target that reads the node's inputs is left as ``_READS_INPUTS``)."""
+        key = trainer.situation(percept)
+        judged = self._judged.get(key)
+        if judged is None:
+            move, behaviour = trainer.correct_move(percept)
+            mode, per_node = self.coordinator_target, []
+            for node, _, _, _, below, _ in self._plans:
+                if trainer.target_reads_inputs(node.role, mode):
+                    per_node.append((_READS_INPUTS, None))
+                    continue
+                target = trainer.node_target(node.role, mode, below, percept, ())
+                right = (trainer.right_choice(below, percept, self._among[node.name])
+                         if target is None else None)
+                per_node.append((target, right))
+            judged = self._judged[key] = (move, behaviour, per_node)
+        return judged
 
     def step(self, record: bool = True) -> StepRecord | None:
         """Sense, run every LCS bottom-up, act, judge and reward."""
@@ -307,7 +330,7 @@ class Controller:
             self.world.step(None, False)
         else:
             self.world.step(*action)
-        move, behaviour = trainer.correct_move(percept)
+        move, behaviour, judged = self._judgements(percept)
         correct = trainer.is_right(final, (move, trainer.ALL), self.tolerance)
         self.performance.record(correct)
         self.last_correct = correct
@@ -315,11 +338,13 @@ class Controller:
         self.last_activity = activity_index(percept)
         node_correct, traces, targets = {}, {}, {}
         mode, grades, tolerance = self.coordinator_target, self.reward_grades, self.tolerance
-        for node, cs, _, _, below, _ in self._plans:
+        for (node, cs, _, _, below, _), (target, right) in zip(self._plans, judged,
+                                                              strict=True):
             name = node.name
-            target = trainer.node_target(node.role, mode, below, percept, inputs[name])
+            if target is _READS_INPUTS:
+                target = trainer.node_target(node.role, mode, below, percept, inputs[name])
             ok = trainer.node_right(node.role, mode, outputs[name], choices.get(name), target,
-                                    below, percept, tolerance, self._among[name])
+                                    below, percept, tolerance, self._among[name], right)
             reward = None
             if ok and target is not None and len(grades) > 1:
                 reward = cs.params.reward * trainer.reward_for(outputs[name], target, grades)
@@ -375,24 +400,24 @@ class Controller:
         robot's move was correct), one correctness array per LCS (by name),
         ``"heading_error"`` (octants, -1: no move), ``"activity"`` (index into
         :data:`~dhlcs_edu.environments.robot.trainer.ACTIVITIES`) and ``"caught"``."""
-        flags = {"final": np.zeros(steps, dtype=bool)}
-        flags.update({name: np.zeros(steps, dtype=bool) for name in self.systems})
-        error = flags["heading_error"] = np.zeros(steps, dtype=np.int8)
-        activity = flags["activity"] = np.zeros(steps, dtype=np.int8)
-        caught = flags["caught"] = np.zeros(steps, dtype=bool)
-        final = flags["final"]
-        per_node = [(flags[name], cs) for name, cs in self.systems.items()]
+        final, error, activity, caught = [], [], [], []
+        per_node = [(name, [], cs) for name, cs in self.systems.items()]
         world = self.world
-        for t in range(steps):
+        for _ in range(steps):  # plain lists: cheaper per step than numpy item stores
             before = world.catches
             self.step(record=False)
-            activity[t] = self.last_activity
-            final[t] = self.last_correct
-            error[t] = self.last_heading_error
-            caught[t] = world.catches != before
-            for array, cs in per_node:
-                array[t] = cs.correct
-        return flags
+            activity.append(self.last_activity)
+            final.append(self.last_correct)
+            error.append(self.last_heading_error)
+            caught.append(world.catches != before)
+            for _, flags, cs in per_node:
+                flags.append(cs.correct)
+        out = {"final": np.array(final, dtype=bool)}
+        out.update({name: np.array(flags, dtype=bool) for name, flags, _ in per_node})
+        out["heading_error"] = np.array(error, dtype=np.int8)
+        out["activity"] = np.array(activity, dtype=np.int8)
+        out["caught"] = np.array(caught, dtype=bool)
+        return out
 
 
 def activity_index(p: Percept) -> int:

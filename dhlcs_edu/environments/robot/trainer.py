@@ -111,6 +111,16 @@ def reason(p: Percept) -> str:
     return "object out of sight, no danger: approaching the goal (priority 3)"
 
 
+def situation(p: Percept) -> tuple[bool, bool, int, int, int]:
+    """All that the judgements of this module read from a percept: the emergency, the
+    too-close bit and the headings of the three behaviours. Two percepts with the same
+    situation get the same correct move, targets (unless :func:`target_reads_inputs`) and
+    right choices, so a caller may memoise them by it. (:func:`activity` and
+    :func:`reason` also read ``object_visible``.)"""
+    return (p.emergency, p.too_close, p.lair_octant, p.nearest_obstacle_octant,
+            target_octant(p))
+
+
 def move_code(octant: int, active: bool = True) -> int:
     """A 4-bit output: heading octant then the active bit."""
     return (octant << 1) | int(active)
@@ -189,18 +199,26 @@ def node_target(role: str, mode: str, input_behaviours: Sequence[frozenset[str]]
     return coordinator_target(mode, input_behaviours, p, input_values)
 
 
+def target_reads_inputs(role: str, mode: str) -> bool:
+    """Does :func:`node_target` read the LCS's input values (not only the percept)?"""
+    return role == "coordinator" and mode in ("input", "exact")
+
+
 def node_right(role: str, mode: str, output: int | None, choice: int | None,
                target: tuple[int, int] | None, input_behaviours: Sequence[frozenset[str]],
                p: Percept, tolerance: int = HEADING_TOLERANCE,
-               among: frozenset[str] | None = None) -> bool:
+               among: frozenset[str] | None = None, right: int | None = None) -> bool:
     """Is one LCS's output right for its role? The single judge of every LCS.
 
     ``role``: "chase", "avoid", "escape", "coordinator" or "monolithic";
     ``mode``: the coordinator target (ignored for other roles); ``target``: from
     :func:`node_target`; ``choice``: the input a selector coordinator chose (None:
-    no winner, or a pass-through coordinator)."""
+    no winner, or a pass-through coordinator); ``right``: :func:`right_choice`, when the
+    caller has it already."""
     if target is None:
-        return choice is not None and choice == right_choice(input_behaviours, p, among)
+        if right is None:
+            right = right_choice(input_behaviours, p, among)
+        return choice is not None and choice == right
     exact = role == "coordinator" and mode == "exact"
     return is_right(output, target, 0 if exact else tolerance)
 
