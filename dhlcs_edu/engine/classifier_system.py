@@ -304,14 +304,28 @@ class ClassifierSystem:
         return effector.action
 
     def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
-        """Steps 8-9 (:meth:`reinforce`, :meth:`advance`); returns the trace if
+        """Steps 8-9: exactly :meth:`reinforce` then :meth:`advance` (tested), on the same
+        step functions without the order checks between them; returns the trace if
         ``record`` is on.
 
         If the GA replaced this cycle's winner, the next cycle's bucket-brigade
         payment goes to nobody: the rule that earned it is gone.
         """
-        self.reinforce(correct, reward)
-        self.advance()
+        if self._stage != _EFFECT:
+            raise self._out_of_order(_REINFORCE, _EFFECT)
+        p, winner = self.params, self.bidding.winner
+        self.reinforcement = reinforcement = cycle.reinforce(
+            self.store.strength, winner, correct, p.reward if reward is None else reward,
+            p.punishment)
+        self.performance.record(reinforcement.correct)
+        if cycle.ga_due(self.cycle + 1, p.ga_period):
+            self._stage = _REINFORCE
+            self.advance()  # the method: it keeps the winner's text before the GA
+        else:
+            self._stage = _ADVANCE
+            self.advanced = advanced = cycle.advance(self.cycle, winner, self.store,
+                                                     self.rngs["ga"], p)
+            self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
         return self.trace() if self.record else None
 
     def step(self, messages: int | str | Sequence[str],
