@@ -1,8 +1,12 @@
 """Two small engine additions of issue 8: ZCS's φ (``cover_below``) and a per-cycle
 reward amount (the robot's graded reward)."""
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from dhlcs_edu.engine import covering
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.errors import ParameterError
@@ -40,3 +44,16 @@ def test_finish_pays_the_reward_it_is_given():
     assert cs.store.strength[0] == pytest.approx(before + 7.5)
     cs.decide("10")
     assert cs.finish(True).reward == Params().reward   # default: params.reward
+
+
+@settings(max_examples=300, deadline=None)
+@given(strength=st.lists(st.one_of(st.floats(-5, 200), st.sampled_from([0.0, -0.0, 1e-300])),
+                         min_size=1, max_size=40),
+       phi=st.sampled_from([0.05, 0.2, 0.5, 1.0]), data=st.data())
+def test_needed_agrees_with_the_plain_formula(strength, phi, data):
+    """The shortcut in covering.needed (a pool member alone holding φ·mean) gives the
+    plain formula's answer, negative strengths and ties at the limit included."""
+    s = np.array(strength)
+    pool = np.array(sorted(data.draw(st.sets(st.integers(0, len(s) - 1), min_size=1))))
+    plain = float(np.add.reduce(s[pool])) * len(s) < phi * float(np.add.reduce(s))
+    assert covering.needed(pool, s, phi) == plain
