@@ -7,6 +7,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dhlcs_edu.experiments.cli import main
 from dhlcs_edu.experiments.compare import compare, identical_to, mean_ci, write_outputs
@@ -147,3 +149,18 @@ def test_cli_rejects_a_bad_layout_in_one_line(tmp_path):
     assert out.returncode == 2, out.stdout
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and "lair" in lines[0]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(0, 1, allow_nan=False), min_size=2, max_size=40))
+def test_mean_ci_equals_scipy_stats_t_interval(values):
+    from scipy import stats
+
+    v = np.asarray(values)
+    lo, hi = mean_ci(v)
+    if v.std() == 0:
+        assert lo == hi == v.mean()
+    else:
+        half = stats.t.ppf(0.975, len(v) - 1) * stats.sem(v)
+        assert lo == pytest.approx(v.mean() - half, abs=1e-12)
+        assert hi == pytest.approx(v.mean() + half, abs=1e-12)

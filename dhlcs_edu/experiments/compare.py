@@ -165,25 +165,35 @@ class Comparison:
 def mean_ci(values: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, float]:
     """Student-t confidence interval of the mean (the interval is the mean itself
     for a single value or zero spread)."""
-    from scipy import stats
-
     values = np.asarray(values, dtype=float)
     m = float(values.mean())
     if len(values) < 2 or values.std() == 0:
         return m, m
-    half = stats.t.ppf((1 + confidence) / 2, len(values) - 1) * stats.sem(values)
+    half = _t_quantile(confidence, len(values) - 1) * _sem(values)
     return m - float(half), m + float(half)
 
 
 def band(curves: np.ndarray, confidence: float = CONFIDENCE) -> tuple[np.ndarray, np.ndarray]:
     """Per-cycle t confidence band of the mean over seeds (rows)."""
-    from scipy import stats
-
     m = curves.mean(axis=0)
     if len(curves) < 2:
         return m, m
-    half = stats.t.ppf((1 + confidence) / 2, len(curves) - 1) * stats.sem(curves, axis=0)
+    half = _t_quantile(confidence, len(curves) - 1) * _sem(curves)
     return m - half, m + half
+
+
+def _t_quantile(confidence: float, df: int) -> float:
+    """Student t's two-sided quantile, ``scipy.stats.t.ppf((1 + c) / 2, df)``, from
+    ``scipy.special`` (the same function underneath; importing scipy.stats costs
+    seconds in every notebook kernel)."""
+    from scipy.special import stdtrit
+
+    return float(stdtrit(df, (1 + confidence) / 2))
+
+
+def _sem(values: np.ndarray) -> np.ndarray:
+    """The standard error of the mean over axis 0 (``scipy.stats.sem``: ddof = 1)."""
+    return values.std(axis=0, ddof=1) / np.sqrt(len(values))
 
 
 def compare(exp: RobotExperiment, executor: Executor | None = None,
