@@ -216,9 +216,10 @@ def table(reports: list[NotebookReport]) -> str:
         for r in rep.rows:
             lines.append(f"  {r.exercise:<6} {r.status:<14} {r.message}")
     total = [r for rep in reports for r in rep.rows]
-    lines.append(f"total: {len(reports)} notebooks, "
+    errors = sum(rep.error is not None for rep in reports)
+    lines.append(f"total: {_count(len(reports), 'notebook')}, "
                  + ", ".join(f"{sum(r.status == s for r in total)} {s}" for s in STATUSES)
-                 + f", {sum(rep.error is not None for rep in reports)} notebooks with errors")
+                 + f", {_count(errors, 'notebook')} with errors")
     return "\n".join(lines)
 
 
@@ -259,3 +260,8 @@ def cmd_check(args) -> int:
         reports.append(check_notebook(p, args.timeout))
     print(csv_text(reports) if args.csv else table(reports), end="" if args.csv else "\n")
     return 1 if any(r.error for r in reports) else 0
+
+
+def _count(n: int, noun: str) -> str:
+    """``1 notebook``, ``2 notebooks``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
