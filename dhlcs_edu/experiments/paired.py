@@ -74,20 +74,8 @@ def run_variants(variants: Sequence[str], seeds: Sequence[int], steps: int,
     exp = experiment or RobotExperiment()
     if wiring is not None:
         exp = dataclasses.replace(exp, wiring=wiring)
-    jobs = [(v, s) for v in variants for s in seeds]
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-        bar = tqdm(total=len(jobs), desc="runs", unit="run")
-    results: dict[str, list[dict[str, np.ndarray]]] = {v: [] for v in variants}
-    for variant, seed in jobs:
-        results[variant].append(exp.controller(variant, seed).run(steps))
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
-    return {v: {key: np.stack([run[key] for run in runs]) for key in runs[0]}
-            for v, runs in results.items()}
+    return _run_jobs(variants, seeds, lambda v, s: exp.controller(v, s).run(steps),
+                     "runs", progress)
 
 
 def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
@@ -99,21 +87,29 @@ def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
     from dhlcs_edu.environments.robot.references import run_reference
 
     exp = experiment or RobotExperiment()
-    jobs = [(p, s) for p in policies for s in seeds]
+    layout = exp.load_layout()
+    return _run_jobs(policies, seeds, lambda p, s: run_reference(
+        p, s, steps, layout, exp.heading_tolerance), "references", progress)
+
+
+def _run_jobs(names: Sequence[str], seeds: Sequence[int], run, desc: str,
+              progress: bool) -> dict[str, dict[str, np.ndarray]]:
+    """``run(name, seed)`` for every pair, with an optional progress bar; the per-step
+    arrays of each name stacked over the seeds."""
     bar = None
     if progress:
         from tqdm.auto import tqdm
-        bar = tqdm(total=len(jobs), desc="references", unit="run")
-    results: dict[str, list[dict[str, np.ndarray]]] = {p: [] for p in policies}
-    for policy, seed in jobs:
-        results[policy].append(run_reference(policy, seed, steps, exp.load_layout(),
-                                             exp.heading_tolerance))
-        if bar is not None:
-            bar.update(1)
+        bar = tqdm(total=len(names) * len(seeds), desc=desc, unit="run")
+    results: dict[str, list[dict[str, np.ndarray]]] = {n: [] for n in names}
+    for name in names:
+        for seed in seeds:
+            results[name].append(run(name, seed))
+            if bar is not None:
+                bar.update(1)
     if bar is not None:
         bar.close()
-    return {p: {key: np.stack([run[key] for run in runs]) for key in runs[0]}
-            for p, runs in results.items()}
+    return {n: {key: np.stack([r[key] for r in runs]) for key in runs[0]}
+            for n, runs in results.items()}
 
 
 def measure(correct: np.ndarray, how: str = "last", last: int = 1000) -> np.ndarray:
