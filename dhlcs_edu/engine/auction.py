@@ -53,16 +53,17 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
 
 
 def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """:func:`select_winner` for a batch (B, N); -1 where a pool is empty."""
+    """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
+    highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
     masked = np.where(admitted, ebid, -np.inf)
     winner = masked.argmax(axis=1)
-    last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # the last maximum
     rows = np.arange(len(winner))
-    empty = masked[rows, winner] == -np.inf
-    winner[empty] = -1
-    for r in np.flatnonzero((last != winner) & ~empty):  # rare: exact ties
-        pool = np.flatnonzero(admitted[r])
-        pool_bids = ebid[r, pool]
-        tied = pool[pool_bids == pool_bids.max()]
-        winner[r] = tied[int(u[r] * len(tied))]
+    best = masked[rows, winner]
+    tied = masked == best[:, None]
+    k = tied.sum(axis=1)
+    winner[best == -np.inf] = -1
+    ties = np.flatnonzero((k > 1) & (best > -np.inf))
+    if len(ties):  # the floor(u·k)-th tied rule: the first whose running count exceeds it
+        nth = (u[ties] * k[ties]).astype(np.int64)
+        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
     return winner

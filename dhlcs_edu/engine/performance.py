@@ -46,6 +46,16 @@ class Performance:
         self.moves += 1
         self.correct += bool(correct)
 
+    def record_many(self, flags) -> None:
+        """:meth:`record` of every flag in order, at once (a batch's write-back)."""
+        flags = np.asarray(flags, dtype=bool)
+        w, n = self.window, len(flags)
+        tail = flags[-w:]  # only the last ``window`` flags stay in the ring
+        start = self.moves + n - len(tail)
+        self._recent[(start + np.arange(len(tail))) % w] = tail
+        self.moves += n
+        self.correct += int(flags.sum())
+
     def state(self) -> dict:
         """JSON-able counters (for save and load)."""
         return {"moves": self.moves, "correct": self.correct, "recent": self._recent.tolist()}

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -158,6 +159,31 @@ def check_wiring(wiring: Wiring, message_bits: int) -> None:
         seen.add(node.name)
 
 
+class NodeVerdict(NamedTuple):
+    """The trainer's verdict on one LCS in one situation: its ``target`` (None: judged
+    by its choice, ``right`` the input to choose), and per possible answer (every output,
+    or every choice for a selector; None, no winner, last) whether it is ``ok`` and the
+    ``reward`` its winner is paid (None: the LCS's own)."""
+
+    target: tuple[int, int] | None | tuple[str, str]
+    right: int | None
+    ok: tuple[bool, ...]
+    reward: tuple[float | None, ...]
+
+
+class Judgement(NamedTuple):
+    """All the trainer says about one situation (:func:`trainer.situation`): the correct
+    ``move`` and its ``behaviour``; per possible final output (None last) whether it is
+    right (``final_ok``) and its heading error (``final_error``); one
+    :class:`NodeVerdict` per LCS."""
+
+    move: int
+    behaviour: str
+    final_ok: tuple[bool, ...]
+    final_error: tuple[int, ...]
+    nodes: tuple[NodeVerdict, ...]
+
+
 @dataclass
 class StepRecord:
     """One controller step, as plain data: what was sensed, proposed, done and judged."""
@@ -257,7 +283,7 @@ class Controller:
             self._plans.append((node, cs, plan, lengths, below, selector))
             self._among[node.name] = frozenset().union(*below)
         self.performance = Performance()
-        self._judged: dict[tuple, tuple[int, str, list]] = {}
+        self._judged: dict[tuple, Judgement] = {}
         self.cycle = 0
         self.last_correct = False
         self.last_heading_error = trainer.NO_MOVE
@@ -282,25 +308,38 @@ class Controller:
                     *(out[s] for s in node.inputs if s in out))
         return out
 
-    def _judgements(self, percept: Percept) -> tuple[int, str, list]:
-        """The trainer's correct move, its behaviour and, per node, ``(target, right
-        choice)``: a memo by :func:`trainer.situation` around the trainer's functions (a
-        target that reads the node's inputs is left as ``_READS_INPUTS``)."""
+    def _judgements(self, percept: Percept) -> Judgement:
+        """The trainer's verdicts for this situation, tabulated (:class:`Judgement`): a
+        memo by :func:`trainer.situation` around the trainer's own functions, so the
+        trainer stays the one judge and a step only looks its answers up."""
         key = trainer.situation(percept)
         judged = self._judged.get(key)
         if judged is None:
-            move, behaviour = trainer.correct_move(percept)
-            mode, per_node = self.coordinator_target, []
-            for node, _, _, _, below, _ in self._plans:
-                if trainer.target_reads_inputs(node.role, mode):
-                    per_node.append((_READS_INPUTS, None))
-                    continue
-                target = trainer.node_target(node.role, mode, below, percept, ())
-                right = (trainer.right_choice(below, percept, self._among[node.name])
-                         if target is None else None)
-                per_node.append((target, right))
-            judged = self._judged[key] = (move, behaviour, per_node)
+            judged = self._judged[key] = self._judge(percept)
         return judged
+
+    def _judge(self, percept: Percept) -> Judgement:
+        move, behaviour = trainer.correct_move(percept)
+        outputs = (*range(1 << OUTPUT_BITS), None)  # every output; None (no winner) last
+        tolerance, grades = self.tolerance, self.reward_grades
+        final_ok = tuple(trainer.is_right(o, (move, trainer.ALL), tolerance) for o in outputs)
+        final_error = tuple(trainer.heading_error(o, percept, move) for o in outputs)
+        mode, nodes = self.coordinator_target, []
+        for node, cs, _, _, below, _ in self._plans:
+            if trainer.target_reads_inputs(node.role, mode):
+                nodes.append(NodeVerdict(_READS_INPUTS, None, (), ()))
+                continue
+            target = trainer.node_target(node.role, mode, below, percept, ())
+            among = self._among[node.name]
+            right = (trainer.right_choice(below, percept, among) if target is None else None)
+            keys = (*range(len(node.inputs)), None) if target is None else outputs
+            ok = tuple(trainer.node_right(node.role, mode, None if target is None else k,
+                                          k if target is None else None, target, below,
+                                          percept, tolerance, among, right) for k in keys)
+            pay = tuple(_reward(cs, o, target, grades) if good else None
+                        for o, good in zip(keys, ok, strict=True))
+            nodes.append(NodeVerdict(target, right, ok, pay))
+        return Judgement(move, behaviour, final_ok, final_error, tuple(nodes))
 
     def step(self, record: bool = True) -> StepRecord | None:
         """Sense, run every LCS bottom-up, act, judge and reward."""
@@ -330,32 +369,42 @@ class Controller:
             self.world.step(None, False)
         else:
             self.world.step(*action)
-        move, behaviour, judged = self._judgements(percept)
-        correct = trainer.is_right(final, (move, trainer.ALL), self.tolerance)
+        judged = self._judgements(percept)
+        at = -1 if final is None else final  # a table's last entry is "no winner"
+        correct = judged.final_ok[at]
         self.performance.record(correct)
         self.last_correct = correct
-        self.last_heading_error = trainer.heading_error(final, percept, move)
+        self.last_heading_error = judged.final_error[at]
         self.last_activity = activity_index(percept)
         node_correct, traces, targets = {}, {}, {}
-        mode, grades, tolerance = self.coordinator_target, self.reward_grades, self.tolerance
-        for (node, cs, _, _, below, _), (target, right) in zip(self._plans, judged,
-                                                              strict=True):
+        for (node, cs, _, _, below, _), verdict in zip(self._plans, judged.nodes, strict=True):
             name = node.name
+            target = verdict.target
             if target is _READS_INPUTS:
-                target = trainer.node_target(node.role, mode, below, percept, inputs[name])
-            ok = trainer.node_right(node.role, mode, outputs[name], choices.get(name), target,
-                                    below, percept, tolerance, self._among[name], right)
-            reward = None
-            if ok and target is not None and len(grades) > 1:
-                reward = cs.params.reward * trainer.reward_for(outputs[name], target, grades)
+                ok, reward, target = self._judge_inputs(node, cs, below, percept, inputs[name],
+                                                        outputs[name])
+            else:
+                key = choices[name] if target is None else outputs[name]
+                at = -1 if key is None else key
+                ok, reward = verdict.ok[at], verdict.reward[at]
             node_correct[name] = ok
             targets[name] = target
             traces[name] = cs.finish(ok, reward)
         self.cycle += 1
         if not record:
             return None
-        return self._record(percept, message, inputs, outputs, choices, action, move,
-                            behaviour, correct, node_correct, targets, traces)
+        return self._record(percept, message, inputs, outputs, choices, action,
+                            judged.move, judged.behaviour, correct, node_correct, targets,
+                            traces)
+
+    def _judge_inputs(self, node, cs, below, percept, values, output):
+        """The verdict on a node whose target reads its inputs (``coordinator_target``
+        "input" or "exact"): the trainer's functions, called each step."""
+        mode = self.coordinator_target
+        target = trainer.node_target(node.role, mode, below, percept, values)
+        ok = trainer.node_right(node.role, mode, output, None, target, below, percept,
+                                self.tolerance, self._among[node.name])
+        return ok, _reward(cs, output, target, self.reward_grades) if ok else None, target
 
     def _record(self, percept, message, inputs, outputs, choices, action, move, behaviour,
                 correct, node_correct, targets, traces) -> StepRecord:
@@ -418,6 +467,14 @@ class Controller:
         out["activity"] = np.array(activity, dtype=np.int8)
         out["caught"] = np.array(caught, dtype=bool)
         return out
+
+
+def _reward(cs: ClassifierSystem, output: int | None, target, grades) -> float | None:
+    """The strength paid to a right LCS's winner: None (the LCS's own ``reward``) unless
+    the reward is graded (:func:`trainer.reward_for`)."""
+    if target is None or len(grades) == 1:
+        return None
+    return cs.params.reward * trainer.reward_for(output, target, grades)
 
 
 def activity_index(p: Percept) -> int:
