@@ -81,17 +81,19 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     strength = float(store.strength.mean())
     victim = int(np.argmin(store.strength))
     spec, has_hash = store.specificity.copy(), store.has_hash.copy()
-    order = rng.permutation(length)
+    order = rng.permutation(length).tolist()
+    codes = condition.tolist()  # plain lists: the loop reads single positions
     generalised = 0
     while True:
-        spec[victim] = float((condition != HASH).sum()) / length
-        has_hash[victim] = bool((condition == HASH).any())
+        specified = [k for k in order if codes[k] != HASH]
+        spec[victim] = float(len(specified)) / length
+        has_hash[victim] = len(specified) < length
         ok, threshold = admits(approach, spec, has_hash, x, victim)
-        specified = [k for k in order if condition[k] != HASH]
         if ok or not specified:
             break
-        condition[specified[0]] = HASH
+        codes[specified[0]] = HASH
         generalised += 1
+    condition = np.array(codes, dtype=np.int8)
     if not ok:
         return Cover(-1, None, 0.0, generalised, threshold,
                      f"approach {approach.name} refuses even the all-'#' rule "
@@ -99,7 +101,7 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     store.symbols[victim] = condition
     store.actions[victim] = action
     store.strength[victim] = strength
-    store.refresh()
+    store.refresh(victim)
     return Cover(victim, store.rule_text(victim), strength, generalised, threshold)
 
 

@@ -49,12 +49,27 @@ class ClassifierStore:
         self.strength = np.ascontiguousarray(self.strength, dtype=np.float64)
         self.refresh()
 
-    def refresh(self) -> None:
-        """Recompute the derived arrays after the rules changed."""
+    def refresh(self, row: int | None = None) -> None:
+        """Recompute the derived arrays after the rules changed (``row``: only that rule
+        changed; its entries are computed by the same functions, into new arrays)."""
+        if row is not None:
+            one = slice(row, row + 1)
+            for name, part in zip(("care", "value"), encode_conditions(self.symbols[one]),
+                                  strict=True):
+                self._set_row(name, row, part)
+            self._set_row("action_code", row, encode_bits(self.actions[one]))
+            self._set_row("specificity", row, specificity(self.symbols[one]))
+            self._set_row("has_hash", row, (self.symbols[one] == HASH).any(axis=1))
+            return
         self.care, self.value = encode_conditions(self.symbols)
         self.action_code = encode_bits(self.actions)
         self.specificity = specificity(self.symbols)
         self.has_hash = (self.symbols == HASH).any(axis=1)
+
+    def _set_row(self, name: str, row: int, value: np.ndarray) -> None:
+        array = getattr(self, name).copy()
+        array[row] = value[0]
+        setattr(self, name, array)
 
     @property
     def n(self) -> int:

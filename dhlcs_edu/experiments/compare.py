@@ -33,6 +33,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+from collections.abc import Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
+from dhlcs_edu.environments.robot.batch import run_controllers
 from dhlcs_edu.environments.robot.references import run_reference
 from dhlcs_edu.environments.robot.trainer import ACTIVITIES, NO_MOVE
 from dhlcs_edu.experiments.robot import RobotExperiment
@@ -58,6 +60,15 @@ def run_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
     workers can import it)."""
     controller = exp.controller(variant, seed, wiring)
     return label, seed, controller.run(exp.steps)
+
+
+def batch_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
+              seeds: Sequence[int]) -> list[tuple[str, int, dict[str, np.ndarray]]]:
+    """The runs of several seeds in lockstep (:func:`run_controllers`): exactly the
+    results of :func:`run_job` for each seed, computed faster."""
+    controllers = [exp.controller(variant, s, wiring) for s in seeds]
+    return [(label, s, arrays) for s, arrays in zip(
+        seeds, run_controllers(controllers, exp.steps), strict=True)]
 
 
 def reference_job(exp: RobotExperiment, policy: str,
@@ -208,22 +219,29 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
     results: dict[tuple[str, int], dict[str, np.ndarray]] = {}
     refs: dict[tuple[str, int], dict[str, np.ndarray]] = {}
     try:
-        futures = [executor.submit(run_job, exp, label, w, v, s)
-                   for label, w, v in exp.runs() for s in exp.seeds]
+        futures = [executor.submit(batch_job, exp, label, w, v, chunk)
+                   for label, w, v in exp.runs() for chunk in _chunks(exp.seeds, exp.batch)]
         futures += [executor.submit(reference_job, exp, p, s)
                     for p in exp.references for s in exp.seeds]
-        bar = tqdm(total=len(futures), desc="runs", unit="run", disable=None if progress else True)
+        total = len(exp.runs()) * len(exp.seeds) + len(exp.references) * len(exp.seeds)
+        bar = tqdm(total=total, desc="runs", unit="run", disable=None if progress else True)
         for future in as_completed(futures):
-            label, seed, arrays = future.result()
-            (refs if label in exp.references and label not in exp.labels
-             else results)[(label, seed)] = arrays
-            bar.update(1)
+            done = future.result()
+            for label, seed, arrays in done if isinstance(done, list) else [done]:
+                (refs if label in exp.references and label not in exp.labels
+                 else results)[(label, seed)] = arrays
+                bar.update(1)
         bar.close()
     finally:
         if own:
             executor.shutdown()
     return Comparison(exp, _stack(results, exp.labels, exp.seeds),
                       _stack(refs, exp.references, exp.seeds))
+
+
+def _chunks(seeds: Sequence[int], size: int) -> list[tuple[int, ...]]:
+    """``seeds`` in consecutive groups of ``size`` (the last may be shorter)."""
+    return [tuple(seeds[i:i + size]) for i in range(0, len(seeds), size)]
 
 
 def _stack(results, labels, seeds) -> dict[str, dict[str, np.ndarray]]:

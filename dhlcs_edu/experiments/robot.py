@@ -19,6 +19,7 @@ final_window        the summary's "last N steps" performance (default 1,000;
 references          reference policies run on the same seeds: any of "random",
                     "perfect", "wrong" (default all three; [] for none)
 workers             worker processes for the local executor (default: all cores)
+batch               seeds per job, run in lockstep (default 10; the same results as 1)
 coordinators        "selector" (default: a coordinator chooses which input to
                     pass up) or "pass_through" (the printed configuration's)
 coordinator_target  how the trainer judges coordinators: "choice" (default,
@@ -52,7 +53,7 @@ from dhlcs_edu.errors import ParameterError, check_choice, check_int, check_keys
 from dhlcs_edu.files import read_toml
 
 ROBOT_KEYS = ("environment", "wiring", "layout", "variants", "seeds", "steps", "window",
-              "final_window", "references", "workers", "heading_tolerance",
+              "final_window", "references", "workers", "batch", "heading_tolerance",
               "coordinator_target", "coordinators", "reward_grades")
 KEYS = ROBOT_KEYS + PARAM_NAMES
 DEFAULT_VARIANTS = PRINTED + INTENDED
@@ -60,6 +61,10 @@ DEFAULT_STEPS = 20000
 DEFAULT_WINDOW = 500
 """The windowed curve's length: long enough for a smooth mean curve, short next to
 20,000 steps, so a collapse shows within a few hundred steps."""
+DEFAULT_BATCH = 10
+"""Seeds per job: a configuration's seeds run in lockstep
+(:mod:`dhlcs_edu.environments.robot.batch`), ten at a time; the results are those of
+one run per seed (``batch = 1``), bit for bit, about twice as fast."""
 FINAL_WINDOW = 1000
 """The summary's "last 1,000 steps" performance: what the robot does *now*."""
 REWARD_GRADES = (1.0, 0.5)
@@ -126,6 +131,7 @@ class RobotExperiment:
     wirings: tuple[str, ...] = ("hierarchical",)
     final_window: int = FINAL_WINDOW
     references: tuple[str, ...] = REFERENCES
+    batch: int = DEFAULT_BATCH
 
     def load_layout(self) -> Layout:
         """The layout named by ``layout`` (a path is relative to the experiment file)."""
@@ -235,7 +241,8 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
                           data.get("heading_tolerance", HEADING_TOLERANCE), target,
                           coordinators, check_grades(data.get("reward_grades",
                                                               list(REWARD_GRADES))),
-                          wirings, final_window, references)
+                          wirings, final_window, references,
+                          _positive_int("batch", data.get("batch", DEFAULT_BATCH)))
     for w in wirings:
         exp.controller(wiring=w)  # bad values (e.g. heading_tolerance) are reported now
     return exp

@@ -159,6 +159,12 @@ def check_wiring(wiring: Wiring, message_bits: int) -> None:
         seen.add(node.name)
 
 
+_JUDGEMENTS: dict[tuple, dict[tuple, Judgement]] = {}
+"""The trainer's verdicts by situation, shared by every controller with the same wiring,
+trainer settings and reward (they depend on nothing else): a cache, filled as
+situations are met."""
+
+
 class NodeVerdict(NamedTuple):
     """The trainer's verdict on one LCS in one situation: its ``target`` (None: judged
     by its choice, ``right`` the input to choose), and per possible answer (every output,
@@ -283,7 +289,9 @@ class Controller:
             self._plans.append((node, cs, plan, lengths, below, selector))
             self._among[node.name] = frozenset().union(*below)
         self.performance = Performance()
-        self._judged: dict[tuple, Judgement] = {}
+        self._judged = _JUDGEMENTS.setdefault(
+            (wiring, coordinators, coordinator_target, tolerance, self.reward_grades,
+             self.params.reward), {})
         self.cycle = 0
         self.last_correct = False
         self.last_heading_error = trainer.NO_MOVE
