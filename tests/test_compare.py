@@ -73,6 +73,17 @@ def test_process_pool_gives_the_same_results(small):
         assert np.array_equal(again.correct[v], small.correct[v])
 
 
+def test_seeds_in_lockstep_give_the_results_of_one_job_per_seed(small):
+    exp = load_robot_experiment("experiments/paper.toml", {**SMALL, "batch": 1,
+                                                           "references": []})
+    assert exp.batch == 1 and small.experiment.batch == 10
+    alone = compare(exp, ThreadPoolExecutor(2), progress=False)
+    for v in small.runs:
+        assert list(alone.runs[v]) == list(small.runs[v])
+        for key, array in small.runs[v].items():
+            np.testing.assert_array_equal(alone.runs[v][key], array, err_msg=f"{v} {key}")
+
+
 def test_dask_local_cluster_gives_the_same_results(small):
     distributed = pytest.importorskip("dask.distributed")
     exp = load_robot_experiment("experiments/paper.toml", {**SMALL, "variants": ["C"]})

@@ -265,6 +265,8 @@ def test_bad_wiring_and_settings_are_rejected():
     ({"final_window": 0}, "final_window"),
     ({"seeds": [1, 1]}, "at most once"),
     ({"cover_below": 2}, "cover_below"),
+    ({"batch": 0}, "batch = 0"),
+    ({"batch": "ten"}, "batch = 'ten'"),
 ])
 def test_bad_robot_configs(data, fragment):
     with pytest.raises((ValueError, OSError), match=fragment):

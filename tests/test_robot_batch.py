@@ -1,0 +1,147 @@
+"""The robot's batched mode: run k of a batch is exactly controller k run alone."""
+
+import hashlib
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from dhlcs_edu.engine.performance import Performance
+from dhlcs_edu.engine.rules import HASH
+from dhlcs_edu.engine.store import random_store
+from dhlcs_edu.environments.robot.batch import run_controllers
+from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.experiments.robot import PRINTED_PARAMS, RobotExperiment
+
+FAST_GA = {"ga_period": 97}  # several GA events within a short test run
+CONFIGS = {
+    "default": RobotExperiment(),
+    "printed": RobotExperiment(params=PRINTED_PARAMS, coordinators="pass_through",
+                               coordinator_target="input", reward_grades=(1.0,)),
+    "exact": RobotExperiment(params=PRINTED_PARAMS, coordinators="pass_through",
+                             coordinator_target="exact"),
+    "truth": RobotExperiment(coordinator_target="truth"),
+    "noisy": RobotExperiment(params=RobotExperiment().params.replace(
+        bid_noise=0.5, bucket_brigade=True, tax_scheme="goldberg")),
+    "all_matched": RobotExperiment(params=RobotExperiment().params.replace(
+        empty_pool="all_matched", covering=False)),
+    "no_phi": RobotExperiment(params=RobotExperiment().params.replace(cover_below=0.0)),
+}
+
+
+def state_digest(controller) -> str:
+    """Everything a run leaves behind that the next steps read."""
+    h = hashlib.sha256()
+    for cs in controller.systems.values():
+        for array in (cs.store.strength, cs.store.symbols, cs.store.actions,
+                      cs.performance._recent):
+            h.update(np.ascontiguousarray(array).tobytes())
+        h.update(repr((cs.cycle, cs.previous_winner, cs.performance.moves,
+                       cs.performance.correct, cs.tie.position, cs.noise.position,
+                       cs.rngs["ga"].bit_generator.state, cs.rngs["cover"].bit_generator.state,
+                       cs.tie.rng.bit_generator.state)).encode())
+    perf = controller.performance
+    h.update(repr((controller.cycle, perf.moves, perf.correct, perf._recent.tobytes(),
+                   controller.last_correct, controller.last_heading_error,
+                   controller.last_activity, controller.world.snapshot())).encode())
+    return h.hexdigest()
+
+
+def assert_same(a: dict, b: dict) -> None:
+    assert list(a) == list(b)
+    for key in a:
+        assert a[key].dtype == b[key].dtype, key
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(config=st.sampled_from(sorted(CONFIGS)),
+       variant=st.sampled_from(["baseline", "A", "B", "C", "D", "E-intended"]),
+       wiring=st.sampled_from(["hierarchical", "flat", "monolithic"]),
+       seeds=st.lists(st.integers(0, 50), min_size=1, max_size=3, unique=True),
+       steps=st.integers(1, 300))
+def test_a_batch_run_is_exactly_each_run_alone(config, variant, wiring, seeds, steps):
+    exp = CONFIGS[config]
+    exp = RobotExperiment(**{**exp.__dict__, "params": exp.params.replace(**FAST_GA)})
+    alone = [exp.controller(variant, s, wiring) for s in seeds]
+    expected = [c.run(steps) for c in alone]
+    together = [exp.controller(variant, s, wiring) for s in seeds]
+    got = run_controllers(together, steps)
+    for e, g, a, t in zip(expected, got, alone, together, strict=True):
+        assert_same(e, g)
+        assert state_digest(a) == state_digest(t)
+
+
+@pytest.mark.parametrize("variant", ["baseline", "A"])
+def test_a_controller_goes_on_alone_after_a_batch(variant):
+    exp = RobotExperiment()
+    exp = RobotExperiment(**{**exp.__dict__, "params": exp.params.replace(**FAST_GA)})
+    alone = exp.controller(variant, 3)
+    whole = alone.run(700)
+    together = [exp.controller(variant, s) for s in (3, 4)]
+    first = run_controllers(together, 300)[0]
+    rest = together[0].run(400)
+    for key in whole:
+        np.testing.assert_array_equal(whole[key], np.concatenate([first[key], rest[key]]))
+    assert state_digest(alone) == state_digest(together[0])
+    record = together[0].step()  # and steps with records, as the TUI does
+    assert record.cycle == 701 and set(record.traces) == set(together[0].systems)
+
+
+def test_the_batch_catches_a_difference():
+    """The comparison above can fail: different seeds give different runs and states."""
+    exp = RobotExperiment()
+    a, b = exp.controller("baseline", 0), exp.controller("baseline", 1)
+    ra, rb = run_controllers([a, b], 200)
+    assert not all(np.array_equal(ra[k], rb[k]) for k in ra)
+    assert state_digest(a) != state_digest(b)
+
+
+def test_a_batch_refuses_used_or_unlike_controllers():
+    exp = RobotExperiment()
+    used = exp.controller("baseline", 0)
+    used.run(3)
+    with pytest.raises(ParameterError, match="controllers.*fresh"):
+        run_controllers([exp.controller("baseline", 1), used], 10)
+    with pytest.raises(ParameterError, match="controllers.*same parameters"):
+        run_controllers([exp.controller("baseline", 1), exp.controller("A", 2)], 10)
+    with pytest.raises(ParameterError, match="controllers.*same parameters"):
+        run_controllers([exp.controller("baseline", 1),
+                         exp.controller("baseline", 2, "flat")], 10)
+    assert run_controllers([], 10) == []
+
+
+@settings(max_examples=60, deadline=None)
+@given(window=st.integers(1, 20), before=st.lists(st.booleans(), max_size=40),
+       flags=st.lists(st.booleans(), max_size=60))
+def test_record_many_is_record_in_order(window, before, flags):
+    one, many = Performance(window), Performance(window)
+    for f in before:
+        one.record(f)
+        many.record(f)
+    for f in flags:
+        one.record(f)
+    many.record_many(np.array(flags, dtype=bool))
+    assert one.state() == many.state()
+    assert (one.proportion, one.recent) == (many.proportion, many.recent)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), row=st.integers(0, 19),
+       lengths=st.sampled_from([(4,), (4, 4), (3, 5, 4)]))
+def test_refreshing_one_row_is_refreshing_all(seed, row, lengths):
+    rng = np.random.default_rng(seed)
+    store = random_store(20, lengths, 4, 0.4, 50.0, rng)
+    other = store.copy()
+    for s in (store, other):
+        s.symbols[row] = rng.integers(0, HASH + 1, size=s.symbols.shape[1]) if s is store \
+            else store.symbols[row]
+        s.actions[row] = 1 - s.actions[row]
+    before = store.care
+    store.refresh(row)
+    other.refresh()
+    for name in ("care", "value", "action_code", "specificity", "has_hash"):
+        np.testing.assert_array_equal(getattr(store, name), getattr(other, name), err_msg=name)
+        assert getattr(store, name).dtype == getattr(other, name).dtype
+    assert store.care is not before  # new arrays, as a whole refresh makes
