@@ -127,3 +127,11 @@ def test_batched_run_k_with_covering_equals_single_run_k(approach):
         assert flags == batch.correct[k].tolist()
         assert cs.state_dict() == batch.systems[k].state_dict()
     assert covers > 0
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.floats(0, 1e6), min_size=1, max_size=300))
+def test_the_mean_covering_uses_is_ndarray_mean(values):
+    """covering.cover takes the mean as add.reduce / n, bit for bit ndarray.mean()."""
+    a = np.array(values)
+    assert float(np.add.reduce(a)) / len(a) == float(a.mean())

@@ -283,9 +283,14 @@ class ClassifierSystem:
         left out, since this is the order. The robot runs this five times per step."""
         if self._stage != _ADVANCE:
             raise self._out_of_order(_READ, _ADVANCE)
-        self.read_detectors(messages)
+        if type(messages) is int and 0 <= messages < self._n_messages:
+            message = messages  # the common case, checked without a call
+        else:
+            message = self.encode(messages)
+        self.covered = self.advanced = self._winner_rule = None
+        self.detectors = cycle.read_detectors(self.cycle, message)
         p, strength = self.params, self.store.strength
-        hit = self._hit = self._analysed(self.detectors.message)
+        hit = self._hit = self._memo.get(message) or self._analysed(message)
         self.matching, self.admission = hit[0], hit[1]
         self._stage = _ADMIT
         if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):

@@ -78,7 +78,7 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     length = store.condition_length
     condition = condition_for(message, length, p_cover_hash, rng)
     action = rng.integers(0, 2, size=store.action_length, dtype=np.int8)
-    strength = float(store.strength.mean())
+    strength = float(np.add.reduce(store.strength)) / store.n  # the mean, as ndarray.mean()
     victim = int(np.argmin(store.strength))
     spec, has_hash = store.specificity.copy(), store.has_hash.copy()
     order = rng.permutation(length).tolist()

@@ -53,13 +53,17 @@ class ClassifierStore:
         """Recompute the derived arrays after the rules changed (``row``: only that rule
         changed; its entries are computed by the same functions, into new arrays)."""
         if row is not None:
-            one = slice(row, row + 1)
-            for name, part in zip(("care", "value"), encode_conditions(self.symbols[one]),
-                                  strict=True):
-                self._set_row(name, row, part)
-            self._set_row("action_code", row, encode_bits(self.actions[one]))
-            self._set_row("specificity", row, specificity(self.symbols[one]))
-            self._set_row("has_hash", row, (self.symbols[one] == HASH).any(axis=1))
+            codes = self.symbols[row].tolist()  # plain ints: one short row
+            care = value = action = 0
+            for c in codes:
+                care, value = (care << 1) | (c != HASH), (value << 1) | (c == 1)
+            for bit in self.actions[row].tolist():
+                action = (action << 1) | bit
+            specified = len(codes) - codes.count(HASH)
+            for name, entry in (("care", care), ("value", value), ("action_code", action),
+                                ("specificity", specified / len(codes)),
+                                ("has_hash", specified < len(codes))):
+                self._set_row(name, row, entry)
             return
         self.care, self.value = encode_conditions(self.symbols)
         self.action_code = encode_bits(self.actions)
@@ -68,7 +72,7 @@ class ClassifierStore:
 
     def _set_row(self, name: str, row: int, value: np.ndarray) -> None:
         array = getattr(self, name).copy()
-        array[row] = value[0]
+        array[row] = value
         setattr(self, name, array)
 
     @property

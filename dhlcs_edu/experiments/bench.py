@@ -83,6 +83,21 @@ def bench_controller(steps: int, record: bool, repeats: int = 3) -> float:
     return best
 
 
+def bench_lockstep(steps: int, seeds: int = 10, repeats: int = 3) -> float:
+    """Full steps/s per robot when ``seeds`` controllers run in lockstep, as the paper
+    experiment runs them (:func:`~dhlcs_edu.environments.robot.batch.run_controllers`):
+    the best of ``repeats`` fresh batches."""
+    from dhlcs_edu.environments.robot.batch import run_controllers
+    from dhlcs_edu.experiments.robot import RobotExperiment
+
+    best = 0.0
+    for _ in range(repeats):
+        controllers = [RobotExperiment().controller("baseline", s) for s in range(seeds)]
+        seconds = _timed(lambda c=controllers: run_controllers(c, steps))
+        best = max(best, seeds * steps / seconds)
+    return best
+
+
 def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float, float, int]:
     """Wall time of the default paper experiment on this machine's cores, its
     peak memory (the largest of this process and its worker processes), and runs."""
@@ -103,7 +118,9 @@ def robot_rows(steps: int) -> list[tuple]:
     rows = [("full step (world + 5 LCSs), no records, best of 3",
              bench_controller(steps, False), "steps/s", ">= 10,000"),
             ("full step (world + 5 LCSs), StepRecord each, best of 3",
-             bench_controller(steps // 2, True), "steps/s", "")]
+             bench_controller(steps // 2, True), "steps/s", ""),
+            ("full step, 10 seeds in lockstep (the experiment's), per robot",
+             bench_lockstep(steps), "steps/s", ">= 10,000")]
     seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
               seconds, "s wall", "<= 90"),

@@ -21,7 +21,7 @@ import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window
 from dhlcs_edu.experiments.compare import CONFIDENCE, mean_ci
-from dhlcs_edu.experiments.robot import RobotExperiment
+from dhlcs_edu.experiments.robot import DEFAULT_BATCH, RobotExperiment
 
 MEASURES = ("last", "final")
 """``"last"``: correct moves over the last ``last`` steps (what the robot does now);
@@ -70,12 +70,16 @@ def run_variants(variants: Sequence[str], seeds: Sequence[int], steps: int,
     """Run every (variant, seed) in this process; ``out[variant][key]`` is an
     ``(n_seeds, steps)`` array of :meth:`Controller.run`'s per-step results
     (``"final"``: the move was correct, one array per LCS, ...). ``experiment``
-    gives everything else (default: the shipped robot defaults)."""
+    gives everything else (default: the shipped robot defaults). A variant's seeds
+    run in lockstep (:func:`~dhlcs_edu.environments.robot.batch.run_controllers`):
+    the results of one run per seed, faster."""
+    from dhlcs_edu.environments.robot.batch import run_controllers
+
     exp = experiment or RobotExperiment()
     if wiring is not None:
         exp = dataclasses.replace(exp, wiring=wiring)
-    return _run_jobs(variants, seeds, lambda v, s: exp.controller(v, s).run(steps),
-                     "runs", progress)
+    return _run_jobs(variants, seeds, lambda v, group: run_controllers(
+        [exp.controller(v, s) for s in group], steps), "runs", progress)
 
 
 def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
@@ -88,24 +92,27 @@ def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
 
     exp = experiment or RobotExperiment()
     layout = exp.load_layout()
-    return _run_jobs(policies, seeds, lambda p, s: run_reference(
-        p, s, steps, layout, exp.heading_tolerance), "references", progress)
+    return _run_jobs(policies, seeds, lambda p, group: [run_reference(
+        p, s, steps, layout, exp.heading_tolerance) for s in group], "references", progress)
 
 
 def _run_jobs(names: Sequence[str], seeds: Sequence[int], run, desc: str,
               progress: bool) -> dict[str, dict[str, np.ndarray]]:
-    """``run(name, seed)`` for every pair, with an optional progress bar; the per-step
-    arrays of each name stacked over the seeds."""
+    """``run(name, seeds)`` (a list of per-step arrays, one per seed) for every name, in
+    groups of :data:`~dhlcs_edu.experiments.robot.DEFAULT_BATCH` seeds, with an optional
+    progress bar; the per-step arrays of each name stacked over the seeds."""
     bar = None
     if progress:
         from tqdm.auto import tqdm
         bar = tqdm(total=len(names) * len(seeds), desc=desc, unit="run")
+    seeds = list(seeds)
     results: dict[str, list[dict[str, np.ndarray]]] = {n: [] for n in names}
     for name in names:
-        for seed in seeds:
-            results[name].append(run(name, seed))
+        for start in range(0, len(seeds), DEFAULT_BATCH):
+            group = seeds[start:start + DEFAULT_BATCH]
+            results[name].extend(run(name, group))
             if bar is not None:
-                bar.update(1)
+                bar.update(len(group))
     if bar is not None:
         bar.close()
     return {n: {key: np.stack([r[key] for r in runs]) for key in runs[0]}

@@ -135,8 +135,9 @@ class _System:
             self.rates[k] = cycle.tax_rates(matched, admitted, p)
             self.eligible[k] = stats.eligible
             return
-        columns = np.flatnonzero(stats.eligible != self.eligible[k])
-        columns = np.union1d(columns, [changed])
+        flipped = stats.eligible != self.eligible[k]
+        flipped[changed] = True
+        columns = flipped.nonzero()[0]
         store = cs.store
         matched = match(store.care[columns], store.value[columns], self.every_message)
         admitted = matched & stats.eligible[columns]

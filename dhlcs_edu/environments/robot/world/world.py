@@ -54,6 +54,8 @@ def check_heading(heading: object) -> int | None:
     """``heading`` as an int octant, or ``None``; anything else is a ``ValueError``."""
     if heading is None:
         return None
+    if heading.__class__ is int and 0 <= heading < OCTANT_COUNT:
+        return heading  # the common case, checked without the isinstance calls
     valid = isinstance(heading, int | np.integer) and not isinstance(heading, bool)
     if not valid or not 0 <= heading < OCTANT_COUNT:
         raise ValueError(
