@@ -119,7 +119,7 @@ def robot_rows(steps: int) -> list[tuple]:
              bench_controller(steps, False), "steps/s", ">= 10,000"),
             ("full step (world + 5 LCSs), StepRecord each, best of 3",
              bench_controller(steps // 2, True), "steps/s", ""),
-            ("full step, 10 seeds in lockstep (the experiment's), per robot",
+            ("full step, 10 robots in lockstep, per robot",
              bench_lockstep(steps), "steps/s", ">= 10,000")]
     seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
