@@ -135,3 +135,17 @@ def test_the_mean_covering_uses_is_ndarray_mean(values):
     """covering.cover takes the mean as add.reduce / n, bit for bit ndarray.mean()."""
     a = np.array(values)
     assert float(np.add.reduce(a)) / len(a) == float(a.mean())
+
+
+@settings(max_examples=200, deadline=None)
+@given(length=st.integers(1, 16), data=st.data(), p=st.floats(0, 1), seed=st.integers(0, 999))
+def test_condition_for_matches_the_array_formula(length, data, p, seed):
+    from dhlcs_edu.engine.covering import condition_for
+    from dhlcs_edu.engine.rules import HASH
+
+    message = data.draw(st.integers(0, 2 ** length - 1))
+    got = condition_for(message, length, p, np.random.default_rng(seed))
+    rng = np.random.default_rng(seed)
+    bits = (message >> np.arange(length - 1, -1, -1)) & 1
+    expected = np.where(rng.random(length) < p, HASH, bits).astype(np.int8)
+    assert got.dtype == np.int8 and got.tolist() == expected.tolist()

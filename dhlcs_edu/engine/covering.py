@@ -58,9 +58,15 @@ def condition_for(message: int, length: int, p_cover_hash: float,
                   rng: np.random.Generator) -> np.ndarray:
     """Condition codes (0, 1, 2 = '#') that match ``message``; each bit becomes '#'
     with probability ``p_cover_hash``."""
-    bits = (message >> np.arange(length - 1, -1, -1)) & 1
+    return np.array(_condition_codes(message, length, p_cover_hash, rng), dtype=np.int8)
+
+
+def _condition_codes(message: int, length: int, p_cover_hash: float,
+                     rng: np.random.Generator) -> list[int]:
+    """:func:`condition_for` as a plain list (one draw of ``length`` uniforms)."""
     hashes = rng.random(length) < p_cover_hash
-    return np.where(hashes, HASH, bits).astype(np.int8)
+    return [HASH if h else (message >> (length - 1 - k)) & 1
+            for k, h in enumerate(hashes.tolist())]
 
 
 def admits(approach: Approach, specificity: np.ndarray, has_hash: np.ndarray, x: float,
@@ -76,13 +82,12 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     """Replace the weakest rule by one that matches ``message`` and that ``approach``
     admits (generalised as far as needed); changes ``store`` in place."""
     length = store.condition_length
-    condition = condition_for(message, length, p_cover_hash, rng)
+    codes = _condition_codes(message, length, p_cover_hash, rng)
     action = rng.integers(0, 2, size=store.action_length, dtype=np.int8)
     strength = float(np.add.reduce(store.strength)) / store.n  # the mean, as ndarray.mean()
     victim = int(np.argmin(store.strength))
     spec, has_hash = store.specificity.copy(), store.has_hash.copy()
-    order = rng.permutation(length).tolist()
-    codes = condition.tolist()  # plain lists: the loop reads single positions
+    order = rng.permutation(length).tolist()  # plain lists: the loop reads single positions
     generalised = 0
     while True:
         specified = [k for k in order if codes[k] != HASH]

@@ -162,7 +162,7 @@ def bits_to_str(value: int, length: int) -> str:
 
 def symbols_to_str(row: np.ndarray) -> str:
     """A row of condition codes as text."""
-    return "".join(SYMBOLS[int(s)] for s in row)
+    return "".join([SYMBOLS[s] for s in np.asarray(row).tolist()])
 
 
 def encode_message(messages, lengths: tuple[int, ...]) -> int:
