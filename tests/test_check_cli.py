@@ -90,3 +90,13 @@ def test_bad_input_is_one_line_and_exit_2(args, expected, tmp_path, capsys, monk
     err = capsys.readouterr().err.strip().splitlines()
     assert status == 2
     assert len(err) == 1 and expected in err[0], err
+
+
+def test_check_prints_no_kernel_warnings(student_notebooks, capfd):
+    """The kernel's own log (ipykernel warns about its local TCP sockets) stays out of
+    what a student reads: stderr holds only the progress lines."""
+    mixed, _, _ = student_notebooks
+    main(["check", str(mixed)])
+    err = capfd.readouterr().err
+    assert "WARNING" not in err and "IPKernelApp" not in err
+    assert err.strip().startswith("checking ")

@@ -137,8 +137,11 @@ def grade_variants(nbs: list, path: Path, timeout: int = DEFAULT_TIMEOUT
     from nbclient import NotebookClient
 
     directory = str(Path(path).parent.resolve())
+    # The kernel logs only errors: ipykernel warns on stderr about its local TCP sockets,
+    # which a student would read as a problem with the notebook.
     client = NotebookClient(nbs[0], timeout=timeout, kernel_name="python3", allow_errors=True,
-                            resources={"metadata": {"path": directory}})
+                            resources={"metadata": {"path": directory}},
+                            extra_arguments=["--log-level=ERROR"])
     reports = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
