@@ -129,6 +129,16 @@ def test_a_student_function_that_raises_or_loops_over_wrong_types_is_one_line():
         assert "\n" not in result.message
 
 
+def test_an_endless_loop_in_a_student_function_is_stopped(monkeypatch):
+    from dhlcs_edu.teaching.exercises import core
+
+    monkeypatch.setattr(core, "CALL_SECONDS", 0.2)
+    result = exercise("01.3").check_source("def matches(c, m):\n    while True:\n        pass\n")
+    assert result.status == "incorrect"
+    assert "did not finish within 0.2 s" in result.message and "endless loop" in result.message
+    assert exercise("01.3").check_source(exercise("01.3").solution_code).status == "correct"
+
+
 def test_bad_rule_symbols_and_lengths_are_explained():
     ex = exercise("01.2")
     assert "invalid condition symbol 'x'" in ex.check("1x#0").message

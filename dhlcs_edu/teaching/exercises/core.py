@@ -11,7 +11,8 @@ notebook's namespace and returns a :class:`Result` with one of three outcomes:
   length, off by a factor, matches too much) without printing the answer.
 
 A student's mistake never raises: a bad rule symbol, a wrong type, a function
-that raises, all become one-line ``incorrect`` messages. Each exercise also
+that raises or loops forever (stopped after :data:`CALL_SECONDS`), all become
+one-line ``incorrect`` messages. Each exercise also
 carries its reference solution (``solution_code``, source that sets ``var``)
 and at least two typical wrong answers (``wrong_answers``, source too); the
 tests inject both into the notebook and into :meth:`Exercise.check_source`.
@@ -22,7 +23,10 @@ from __future__ import annotations
 import dis
 import math
 import numbers
-from collections.abc import Callable, Sequence
+import signal
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -34,6 +38,35 @@ NOT_ATTEMPTED = "not attempted"
 OUTCOMES = (CORRECT, INCORRECT, NOT_ATTEMPTED)
 
 _MISSING = object()
+CALL_SECONDS = 5.0
+"""How long a student's function may take on one test case before check() stops it
+(an endless loop would otherwise hang the notebook)."""
+
+
+class TooSlow(Exception):
+    """A student's function ran past :data:`CALL_SECONDS`."""
+
+
+@contextmanager
+def time_limit(seconds: float) -> Iterator[None]:
+    """Raise :class:`TooSlow` inside the block after ``seconds`` (a real-time alarm).
+    Only where the OS and the thread allow it (the main thread on POSIX, as in a
+    notebook kernel); elsewhere the block runs unlimited."""
+    if not hasattr(signal, "setitimer") or threading.current_thread() is not \
+            threading.main_thread():
+        yield
+        return
+
+    def alarm(signum, frame):
+        raise TooSlow
+
+    previous = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 class Wrong(Exception):
@@ -426,7 +459,11 @@ class FunctionExercise(Exercise):
         for args in cases:
             want = self.reference(*args)
             try:
-                got = value(*args)
+                with time_limit(CALL_SECONDS):
+                    got = value(*args)
+            except TooSlow:
+                raise Wrong(f"{self._call(args)} did not finish within {CALL_SECONDS:g} s: "
+                            "is there an endless loop?") from None
             except Exception as err:
                 raise Wrong(f"{self._call(args)} raised {one_line(err)}") from None
             if got is None and want is not None:
