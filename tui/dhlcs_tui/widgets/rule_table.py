@@ -127,9 +127,9 @@ def summary(session: Session, name: str, table: RuleTable | None = None) -> Text
     admitted = 0 if trace is None else len(trace.admitted)
     replaced = ga_replaced_winner(session, name)
     text = Text(f"{cs.store.n} rules", style="bold")
-    if replaced < 0:
-        text.append(f" ({int(cs.store.has_hash.sum())} d)")
-    text.append(f" · m {matched} · p {admitted}")
+    if replaced < 0:  # the words of the flags d, m, p: at 80 x 24 the box shows no key
+        text.append(f" · default {int(cs.store.has_hash.sum())}")
+    text.append(f" · matched {matched} · pool {admitted}")
     if replaced >= 0:
         text.append(f" · GA replaced ▶{replaced}", style="bold")
     if table is not None:
