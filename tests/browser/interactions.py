@@ -165,3 +165,149 @@ def five_approaches(page: Page, panel: Locator) -> Locator:
                                  timeout=lab.CHANGE_TIMEOUT_MS)
     expect(view).to_contain_text(re.compile(r"\b19 enter the matching pool"))
     return view
+
+
+@interaction("05_genetic_algorithm")
+def genetic_algorithm(page: Page, panel: Locator) -> Locator:
+    # The roulette: typing two strengths 3 and 1 gives rule 0 three quarters of the wheel.
+    wheel = lab.output_of(panel, "roulette_explorer(")
+    expect(wheel).to_contain_text("ΣS = 20.")
+    plot = lab.plot_source(wheel)
+    lab.type_into(wheel.get_by_label("strengths S"), "3 1")
+    expect(wheel).to_contain_text("ΣS = 4.", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(wheel.locator("tr")).to_have_count(3)  # the header and one row per rule
+    # rule, S, P(drawn), expected, drawn (seed 0's 100 spins)
+    expect(lab.table_row(wheel, "0").locator("td")).to_have_text(["0", "3", "0.750", "75.0", "69"])
+    expect(lab.table_row(wheel, "1").locator("td")).to_have_text(["1", "1", "0.250", "25.0", "31"])
+    lab.expect_redrawn(wheel, plot)
+
+    # One GA event (seed 0, p_select 0.4 on 10 rules: 2 pairs); "next pair" shows the
+    # second, whose first child replaces rule 0.
+    event = lab.output_of(panel, "ga_step_explorer(")
+    expect(event).to_contain_text("Pair 1 of 2: crossover at site 1")
+    rule0 = lab.table_row(event, "0").locator("td")  # rule, before, S, now
+    expect(rule0).to_have_text(["0", "###000:0", "13.8", ""])
+    event.get_by_role("button", name="next pair").click()
+    expect(event).to_contain_text("Pair 2 of 2: crossover at site 5",
+                                  timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(lab.slider_readout(lab.slider(event, "pair"))).to_have_text("2")
+    expect(rule0).to_have_text(["0", "###000:0", "13.8", "#####0:0 (S = 18.3)"])
+    return event
+
+
+@interaction("06_default_hierarchies")
+def default_hierarchies(page: Page, panel: Locator) -> Locator:
+    # Weighted bids: the default ######:1 is the strongest rule, eq. (1) near 1.
+    view = lab.output_of(panel, "hierarchy_explorer(")
+    expect(view).to_contain_text("default hierarchy, weighted bids")
+    expect(view).to_contain_text("eq. (1) at the end: 0.9962")
+    strongest = view.locator("tr").nth(1).locator("td").first  # below the header
+    expect(strongest).to_have_text("######:1")
+    plot = lab.plot_source(view)
+
+    # Plain bids: the default no longer outbids its exceptions; the hierarchy errs.
+    view.get_by_role("checkbox", name="specificity-weighted bids").uncheck()
+    expect(view).to_contain_text("default hierarchy, plain bids", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(view).to_contain_text("b1 = 1, b2 = 0")
+    expect(view).to_contain_text("eq. (1) at the end: 0.9420")
+    expect(strongest).to_have_text("0###11:0")
+    lab.expect_redrawn(view, plot)
+
+    # The perfect rules need no weighted bids.
+    plot = lab.plot_source(view)
+    view.get_by_role("button", name="perfect rules", exact=True).click()
+    expect(view).to_contain_text("perfect rules, plain bids", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(view).to_contain_text("eq. (1) at the end: 0.9985")
+    lab.expect_redrawn(view, plot)
+    return view
+
+
+@interaction("08_robot_world")
+def robot_world(page: Page, panel: Locator) -> Locator:
+    # The "escaping" situation: the emergency is heard and the correct move is the lair's.
+    view = lab.output_of(panel, "world_explorer()")
+    expect(view).to_contain_text("Behaviour in control: chasing")
+    plot = lab.plot_source(view)
+    view.get_by_role("combobox", name="situation").select_option("escaping")
+    expect(view).to_contain_text("Behaviour in control: escaping", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(lab.slider_readout(lab.slider(view, "object x"))).to_have_text("82.00")
+    expect(view).to_contain_text("the emergency is heard: yes")
+    expect(view).to_contain_text("A move toward 0 (east) would be wrong: 3 octants off")
+    lab.expect_redrawn(view, plot)
+
+    # Following the trainer sets your move to its heading and drives one tick north-west.
+    plot = lab.plot_source(view)
+    view.get_by_role("button", name="follow the trainer").click()
+    expect(view.get_by_role("combobox", name="your move")).to_have_value(
+        "3 north-west", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(lab.slider_readout(lab.slider(view, "robot x"))).to_have_text("49.50")
+    expect(lab.slider_readout(lab.slider(view, "robot y"))).to_have_text("30.50")
+    expect(view).to_contain_text("A move toward 3 (north-west) would be right (exact)")
+    expect(view).to_contain_text("distances: object 33.0, goal 42.5, lair 46.7")
+    lab.expect_redrawn(view, plot)
+    return view
+
+
+@interaction("09_distributed_controller")
+def distributed_controller(page: Page, panel: Locator) -> Locator:
+    view = lab.output_of(panel, "controller_stepper(")
+    expect(view).to_contain_text("Step 0: nothing has happened yet")
+    steps = lab.slider(view, "steps done")
+    first_step = re.compile(r"step 1: approaching .*Robot did: heading 2, move; trainer's move "
+                            r"0001 \(heading 0\) → wrong\. In control: avoid\.")
+    chase_winner = lab.table_row(view, "chase").locator("td").nth(4)
+
+    # Step: one move of seed 0's run, every LCS's row filled.
+    lab.button(view, "Step").click()  # its icon glyph is part of its accessible name
+    expect(view).to_contain_text(first_step, timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(lab.slider_readout(steps)).to_have_text("1")
+    expect(chase_winner).to_have_text("0#0#:0011")
+
+    # +500 steps jumps ahead: by step 501 the controller is mostly right.
+    view.get_by_role("button", name="+500 steps").click()
+    expect(view).to_contain_text("step 501: escaping", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(view).to_contain_text("eq. (1) so far: 0.723")
+    expect(lab.slider_readout(steps)).to_have_text("501")
+
+    # Dragging the slider back past its left end (0) and stepping replays the same first move.
+    lab.drag_slider(steps, -0.1)
+    expect(view).to_contain_text("Step 0: nothing has happened yet", timeout=lab.CHANGE_TIMEOUT_MS)
+    lab.button(view, "Step").click()  # its icon glyph is part of its accessible name
+    expect(view).to_contain_text(first_step, timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(chase_winner).to_have_text("0#0#:0011")
+    return view
+
+
+@interaction("10_paper_experiment")
+def paper_experiment(page: Page, panel: Locator) -> Locator:
+    # Nothing re-runs: the widget reads the runs above (2 seeds × 200 steps in the tests).
+    view = lab.output_of(panel, "comparison_explorer(")
+    expect(view).to_contain_text("A − baseline, the last 200 steps: -0.0075")
+    plot = lab.plot_source(view)
+    variant = view.get_by_role("combobox", name="variant")
+
+    # The printed E admits the same pools as the baseline: identical runs.
+    variant.select_option("E")
+    expect(view).to_contain_text("E's runs are identical to the baseline's, move for move",
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    lab.expect_redrawn(view, plot)
+
+    # C differs on each seed; the window of last steps follows the slider.
+    variant.select_option("C")
+    expect(view).to_contain_text("C − baseline, the last 200 steps: -0.0175",
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    # seed, C, baseline, difference
+    expect(lab.table_row(view, "0").locator("td")).to_have_text(["0", "0.560", "0.540", "+0.020"])
+    last = lab.slider(view, "last steps")
+    lab.drag_slider(last, 0.25)
+    readout = lab.slider_readout(last)
+    expect(readout).not_to_have_text("200", timeout=lab.CHANGE_TIMEOUT_MS)
+    shown = readout.inner_text()
+    expect(view).to_contain_text(f"C − baseline, the last {shown} steps:",
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+
+    # eq. (1) at the end ignores the slider: back to the whole run's difference.
+    view.get_by_role("button", name="eq. (1)", exact=True).click()
+    expect(view).to_contain_text("C − baseline, eq. (1) at the end: -0.0175",
+                                 timeout=lab.CHANGE_TIMEOUT_MS)
+    return view

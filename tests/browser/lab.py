@@ -225,6 +225,13 @@ def highlighted_row(scope: Locator) -> Locator:
     return scope.locator("tr[style*='background']")
 
 
+def table_row(scope: Locator, first_cell: str) -> Locator:
+    """The table row whose first cell reads `first_cell` (e.g. a rule's index or an LCS's
+    name); check its cells with `expect(row.locator("td")).to_have_text([...])`."""
+    first = scope.page.locator("td:first-child", has_text=re.compile(f"^\\s*{re.escape(first_cell)}\\s*$"))
+    return scope.locator("tr").filter(has=first)
+
+
 def plot_source(scope: Locator) -> str:
     """The src of the (first visible) plot image of a widget view; it changes on a redraw."""
     image = scope.locator("img.widget-image:visible").first
@@ -264,7 +271,9 @@ def press_slider(control: Locator, key: str, times: int = 1) -> None:
 
 
 def drag_slider(control: Locator, fraction: float) -> None:
-    """Drag a slider's handle with the mouse to `fraction` (0..1) of the track."""
+    """Drag a slider's handle with the mouse to `fraction` (0..1) of the track; a fraction
+    below 0 or above 1 drags past the end, where the handle stops at the minimum or maximum
+    (the sure way to reach them on a long range, where one pixel is many steps)."""
     page = control.page
     control.scroll_into_view_if_needed()
     handle = control.locator(".noUi-handle").bounding_box()
