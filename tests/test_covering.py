@@ -110,10 +110,11 @@ def test_covering_parameters_are_validated():
         Params(p_cover_hash=1.5)
 
 
+@pytest.mark.parametrize("phi", [0.0, 0.5])
 @pytest.mark.parametrize("approach", ["A", "C", "baseline"])
-def test_batched_run_k_with_covering_equals_single_run_k(approach):
+def test_batched_run_k_with_covering_equals_single_run_k(approach, phi):
     p = Params(n_rules=12, ga_period=60, covering=True, approach=approach, p_hash=0.1,
-               bid_noise=0.2, punishment=0.5)
+               bid_noise=0.2, punishment=0.5, cover_below=phi)
     seeds = [2, 9, 13]
     batch = run_batch(p, seeds, 400)
     covers = 0
@@ -149,3 +150,22 @@ def test_condition_for_matches_the_array_formula(length, data, p, seed):
     bits = (message >> np.arange(length - 1, -1, -1)) & 1
     expected = np.where(rng.random(length) < p, HASH, bits).astype(np.int8)
     assert got.dtype == np.int8 and got.tolist() == expected.tolist()
+
+
+@settings(max_examples=200, deadline=None)
+@given(seed=st.integers(0, 10_000), phi=st.sampled_from([0.0, 0.2, 0.5, 0.9]),
+       negative=st.booleans())
+def test_may_need_never_misses_a_run_that_needs_a_cover(seed, phi, negative):
+    """covering.may_need, the batched shortcut, marks every run that needed() says needs
+    a cover (it may mark more: those then ask needed() itself)."""
+    from dhlcs_edu.engine.covering import may_need, needed
+
+    rng = np.random.default_rng(seed)
+    strength = rng.random((6, 20)) * rng.choice([1.0, 50.0, 1e-3], size=(6, 1))
+    if negative:
+        strength[rng.integers(6), rng.integers(20)] = -1.0
+    admitted = rng.random((6, 20)) < rng.choice([0.0, 0.05, 0.3], size=(6, 1))
+    marked = may_need(admitted, strength, phi)
+    for k in range(6):
+        if needed(admitted[k].nonzero()[0], strength[k], phi):
+            assert marked[k]

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dhlcs_edu.engine import cycle
+from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.randomness import BLOCK
@@ -170,10 +170,17 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
 
 def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
            previous: np.ndarray, admission: cycle.Admission) -> cycle.Admission:
-    """Covering for the runs whose pool is empty (rare): the single run's step on
-    run k's store, then run k's tables are taken again."""
-    empty = np.flatnonzero(~admission.admitted.any(axis=1)).tolist()
-    for k in empty:
+    """Covering for the runs that need it (rare): :func:`covering.may_need` marks the
+    runs whose pool may need a cover (empty, or with ``cover_below`` = φ > 0 weaker than
+    φ × the mean), :func:`covering.needed` decides for each as in a single run, and the
+    single run's step covers run k's store; then run k's tables are taken again."""
+    p = systems[0].params
+    changed = False
+    for k in np.flatnonzero(covering.may_need(admission.admitted, strength,
+                                              p.cover_below)).tolist():
+        if not covering.needed(admission.admitted[k].nonzero()[0], strength[k],
+                               p.cover_below):
+            continue
         cs = systems[k]
         cs.store.strength[:] = strength[k]
         record, previous[k] = cycle.cover(cs.store, int(msg[k]), cs.approach, cs.params,
@@ -182,7 +189,8 @@ def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
             cs.rules_changed()
             rules.load(k)
             strength[k] = cs.store.strength
-    if not empty:
+            changed = True
+    if not changed:
         return admission
     every_run = np.arange(len(systems))
     return cycle.Admission(rules.threshold, rules.eligible, rules.admitted[every_run, msg],

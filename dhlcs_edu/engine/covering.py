@@ -110,12 +110,10 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     return Cover(victim, store.rule_text(victim), strength, generalised, threshold)
 
 
-def needed(pool: np.ndarray | None, strength: np.ndarray, cover_below: float = 0.0) -> bool:
+def needed(pool: np.ndarray, strength: np.ndarray, cover_below: float = 0.0) -> bool:
     """Does the pool need a cover? When it is empty; and, with ``cover_below`` = φ > 0
     (Wilson's ZCS), when its total strength is below φ times the store's mean strength:
     a pool whose rules have all lost their strength by being wrong."""
-    if pool is None:  # the batched path, which refuses covering
-        return False
     if len(pool) == 0:
         return True
     if cover_below == 0:
@@ -130,3 +128,18 @@ def needed(pool: np.ndarray | None, strength: np.ndarray, cover_below: float = 0
         # total is at least its strongest member's, so it is not below the limit either.
         return False
     return float(add(strength.take(pool))) * n < limit
+
+
+def may_need(admitted: np.ndarray, strength: np.ndarray, cover_below: float = 0.0
+             ) -> np.ndarray:
+    """:func:`needed` for a batch, its shortcut vectorised: a (B,) mask of the runs that
+    may need a cover, given their pools ``admitted`` (B, N) and strengths (B, N). Every
+    other run certainly does not (its pool is not empty and, with φ > 0 and no negative
+    strength, its strongest member alone reaches φ × the mean). The caller asks
+    :func:`needed` itself for the runs marked, so the answers are exactly a single run's."""
+    strongest = np.where(admitted, strength, -np.inf).max(axis=1)  # -inf: an empty pool
+    if cover_below == 0:
+        return strongest == -np.inf
+    if strength.min() < 0:
+        return np.ones(len(strength), dtype=bool)  # never seen: ask every run
+    return ~(strongest * strength.shape[1] >= cover_below * np.add.reduce(strength, axis=1))

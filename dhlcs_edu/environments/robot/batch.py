@@ -275,19 +275,10 @@ class _Batch:
             outputs[j] = own
 
     def _cover(self, level: list[int], rows: slice) -> None:
-        """Step 3b: :func:`covering.needed` for every system of the level, through a
-        vectorised shortcut with the same answer (an empty pool needs a cover; with
-        φ > 0, when no strength is negative, a pool whose strongest member alone
-        reaches φ × the mean does not); the undecided ones ask the single-run function."""
-        p, strength, admitted = self.params, self.strength[rows], self.admitted[rows]
-        strongest = np.where(admitted, strength, -np.inf).max(axis=1)  # -inf: an empty pool
-        if p.cover_below == 0:
-            ask = strongest == -np.inf
-        elif strength.min() >= 0:
-            ask = ~(strongest * strength.shape[1]
-                    >= p.cover_below * np.add.reduce(strength, axis=1))
-        else:
-            ask = np.ones(len(strength), dtype=bool)  # a negative strength: ask them all
+        """Step 3b for every system of the level: :func:`covering.may_need` marks the
+        systems that may need a cover, and those ask :func:`covering.needed` itself."""
+        p = self.params
+        ask = covering.may_need(self.admitted[rows], self.strength[rows], p.cover_below)
         for r in (np.flatnonzero(ask) + rows.start).tolist():
             node, k = self.by_row[r // self.b], r % self.b
             cs, msg = node.systems[k], int(node.message[k])
