@@ -145,3 +145,42 @@ def test_refreshing_one_row_is_refreshing_all(seed, row, lengths):
         np.testing.assert_array_equal(getattr(store, name), getattr(other, name), err_msg=name)
         assert getattr(store, name).dtype == getattr(other, name).dtype
     assert store.care is not before  # new arrays, as a whole refresh makes
+
+
+@pytest.mark.parametrize("first, second", [
+    ({"tolerance": 1}, {"tolerance": 0}),
+    ({"params": RobotExperiment().params}, {"params": RobotExperiment().params.replace(
+        reward=10.0)}),
+    ({"reward_grades": (1.0, 0.5)}, {"reward_grades": (1.0,)}),
+    ({"coordinator_target": "choice"}, {"coordinator_target": "truth"}),
+])
+def test_shared_verdicts_are_keyed_on_every_setting_they_depend_on(first, second):
+    """The trainer's verdict tables are shared by controllers with the same settings; a
+    controller with other settings must not reuse them (it would judge and pay wrongly)."""
+    from dhlcs_edu.environments.robot import hierarchy
+
+    def make(settings):
+        base = {"params": RobotExperiment().params, "reward_grades": (1.0, 0.5)}
+        return hierarchy.Controller(**{**base, **settings}, seed=5)
+
+    hierarchy._JUDGEMENTS.clear()
+    make(first).run(300)           # fills the tables of the first settings
+    after = make(second).run(300)  # must not read them
+    hierarchy._JUDGEMENTS.clear()
+    alone = make(second).run(300)
+    for key in alone:
+        np.testing.assert_array_equal(after[key], alone[key], err_msg=key)
+
+
+def test_changing_a_trainer_setting_takes_its_own_verdicts():
+    from dhlcs_edu.environments.robot.hierarchy import Controller
+
+    c = Controller(RobotExperiment().params, tolerance=1)
+    c.run(50)
+    c.tolerance = 0
+    assert c._judged is Controller(RobotExperiment().params, tolerance=0)._judged
+    with pytest.raises(ParameterError, match="tolerance = 5"):
+        c.tolerance = 5
+    with pytest.raises(ParameterError, match="reward_grades"):
+        c.reward_grades = [2.0]
+    assert c.tolerance == 0

@@ -256,19 +256,12 @@ class Controller:
             wiring = WIRINGS[wiring]
         check_encoding(encoding)
         self.params = params or Params()
-        if not isinstance(tolerance, int) or isinstance(tolerance, bool) or not 0 <= tolerance <= 4:
-            raise ParameterError("tolerance", tolerance, "octants: an integer in 0..4")
         self.wiring, self.encoding, self.seed = wiring, encoding, seed
         check_choice("coordinators", coordinators, COORDINATORS)
-        check_choice("coordinator_target", coordinator_target, trainer.COORDINATOR_TARGETS)
-        if coordinator_target == "choice" and coordinators != "selector":
-            raise ParameterError("coordinator_target", coordinator_target,
-                                 "'choice' needs coordinators = 'selector' (a pass-through "
-                                 "coordinator makes no choice); use 'input', 'exact' or 'truth'")
-        self.reward_grades = check_grades(reward_grades)
-        self.tolerance = tolerance
-        self.coordinator_target = coordinator_target
         self.coordinators = coordinators
+        self.tolerance = tolerance  # the three trainer settings are validated properties
+        self.coordinator_target = coordinator_target
+        self.reward_grades = reward_grades
         self.message_bits = sum(slice_lengths(encoding))
         check_wiring(wiring, self.message_bits)
         seeds = np.random.SeedSequence(seed).generate_state(len(wiring.nodes) + 1)
@@ -289,13 +282,59 @@ class Controller:
             self._plans.append((node, cs, plan, lengths, below, selector))
             self._among[node.name] = frozenset().union(*below)
         self.performance = Performance()
-        self._judged = _JUDGEMENTS.setdefault(
-            (wiring, coordinators, coordinator_target, tolerance, self.reward_grades,
-             self.params.reward), {})
+        self._bind_verdicts()
         self.cycle = 0
         self.last_correct = False
         self.last_heading_error = trainer.NO_MOVE
         self.last_activity = 0
+
+    # -- the trainer's settings: setting one takes the verdicts that match it ------------
+    @property
+    def tolerance(self) -> int:
+        """Octants a heading may be off and still count as right (0..4)."""
+        return self._tolerance
+
+    @tolerance.setter
+    def tolerance(self, value: int) -> None:
+        if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value <= 4:
+            raise ParameterError("tolerance", value, "octants: an integer in 0..4")
+        self._tolerance = value
+        self._bind_verdicts()
+
+    @property
+    def coordinator_target(self) -> str:
+        """How the trainer judges a coordinator (:data:`trainer.COORDINATOR_TARGETS`)."""
+        return self._coordinator_target
+
+    @coordinator_target.setter
+    def coordinator_target(self, value: str) -> None:
+        check_choice("coordinator_target", value, trainer.COORDINATOR_TARGETS)
+        if value == "choice" and self.coordinators != "selector":
+            raise ParameterError("coordinator_target", value,
+                                 "'choice' needs coordinators = 'selector' (a pass-through "
+                                 "coordinator makes no choice); use 'input', 'exact' or 'truth'")
+        self._coordinator_target = value
+        self._bind_verdicts()
+
+    @property
+    def reward_grades(self) -> tuple[float, ...]:
+        """The reward's share for a right heading 0, 1, ... octants off."""
+        return self._reward_grades
+
+    @reward_grades.setter
+    def reward_grades(self, value: Sequence[float]) -> None:
+        self._reward_grades = check_grades(value)
+        self._bind_verdicts()
+
+    def _bind_verdicts(self) -> None:
+        """Take the verdict tables of these settings (:data:`_JUDGEMENTS`), keyed on all
+        that the verdicts depend on: the wiring, the coordinators, the trainer's three
+        settings and the reward (before the systems exist, there is nothing to bind)."""
+        if "_plans" not in self.__dict__:
+            return
+        self._judged = _JUDGEMENTS.setdefault(
+            (self.wiring, self.coordinators, self._coordinator_target, self._tolerance,
+             self._reward_grades, self.params.reward), {})
 
     def _input_plan(self, spec: str) -> tuple[str | None, int, int]:
         """(source node or None for the message, shift, width) of one input."""
