@@ -73,6 +73,61 @@ def test_a_batch_run_is_exactly_each_run_alone(config, variant, wiring, seeds, s
         assert state_digest(a) == state_digest(t)
 
 
+GRID = [(config, variant, "hierarchical") for config in sorted(CONFIGS)
+        for variant in ("baseline", "A", "B", "C", "D", "E", "A-intended", "B-intended",
+                        "E-intended")]
+GRID += [("default", variant, wiring) for wiring in ("flat", "monolithic")
+         for variant in ("baseline", "A", "C", "E-intended")]
+
+
+@pytest.mark.parametrize("config, variant, wiring", GRID)
+def test_every_configuration_and_approach_in_a_batch_is_each_run_alone(config, variant,
+                                                                       wiring):
+    """A fixed grid beside the property test: every configuration with every approach,
+    two seeds, 260 steps (past a tie-stream block and two GA events)."""
+    exp = CONFIGS[config]
+    exp = RobotExperiment(**{**exp.__dict__, "params": exp.params.replace(**FAST_GA)})
+    alone = [exp.controller(variant, s, wiring) for s in (7, 8)]
+    expected = [c.run(260) for c in alone]
+    together = [exp.controller(variant, s, wiring) for s in (7, 8)]
+    for e, g, a, t in zip(expected, run_controllers(together, 260), alone, together,
+                          strict=True):
+        assert_same(e, g)
+        assert state_digest(a) == state_digest(t)
+
+
+@pytest.mark.parametrize("variant", ["A", "C", "baseline"])
+def test_the_tables_after_covering_and_the_ga_are_the_whole_tables(variant):
+    """After every cover the batch takes only the changed columns of a system's tables
+    again; they must equal the tables taken whole (checked every step for 400 steps)."""
+    from dhlcs_edu.engine import cycle
+    from dhlcs_edu.environments.robot.batch import _Batch
+
+    exp = RobotExperiment()
+    exp = RobotExperiment(**{**exp.__dict__, "params": exp.params.replace(**FAST_GA)})
+    controllers = [exp.controller(variant, s) for s in (2, 3, 4)]
+    batch = _Batch(controllers, 400)
+    covers = 0
+    try:
+        for t in range(400):
+            before = [cs.store.symbols.copy() for cs in batch.systems]
+            batch.step(t)
+            covers += sum(not np.array_equal(b, cs.store.symbols)
+                          for b, cs in zip(before, batch.systems, strict=True))
+            for node in batch.nodes:
+                for k, cs in enumerate(node.systems):
+                    matched = cycle.match(cs.store, node.every_message).matched
+                    admitted = cycle.admit(matched, cs.compute_statistics(),
+                                           cs.params.empty_pool).admitted
+                    assert np.array_equal(node.matched[k], matched)
+                    assert np.array_equal(node.admitted[k], admitted)
+                    assert np.array_equal(node.rates[k],
+                                          cycle.tax_rates(matched, admitted, cs.params))
+    finally:
+        batch.release()
+    assert covers > 0
+
+
 @pytest.mark.parametrize("variant", ["baseline", "A"])
 def test_a_controller_goes_on_alone_after_a_batch(variant):
     exp = RobotExperiment()
@@ -110,6 +165,35 @@ def test_a_batch_refuses_used_or_unlike_controllers():
         run_controllers([exp.controller("baseline", 1),
                          exp.controller("baseline", 2, "flat")], 10)
     assert run_controllers([], 10) == []
+    one = exp.controller("baseline", 1)
+    with pytest.raises(ParameterError, match="at most once"):
+        run_controllers([one, one], 10)
+    with pytest.raises(ParameterError, match="steps = -1"):
+        run_controllers([one], -1)
+    assert one.cycle == 0  # nothing was run
+
+
+def test_a_batch_that_stops_part_way_marks_its_controllers(monkeypatch):
+    from dhlcs_edu.environments.robot import batch
+
+    exp = RobotExperiment()
+    controllers = [exp.controller("baseline", s) for s in (0, 1)]
+    calls = {"n": 0}
+    step = batch._Batch.step
+
+    def interrupted(self, t):
+        calls["n"] += 1
+        if t == 5:
+            raise KeyboardInterrupt
+        step(self, t)
+
+    monkeypatch.setattr(batch._Batch, "step", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        run_controllers(controllers, 20)
+    monkeypatch.undo()
+    assert [c.cycle for c in controllers] == [batch.STOPPED] * 2
+    with pytest.raises(ParameterError, match="stopped part-way"):
+        run_controllers(controllers, 20)
 
 
 @settings(max_examples=60, deadline=None)
@@ -184,3 +268,34 @@ def test_changing_a_trainer_setting_takes_its_own_verdicts():
     with pytest.raises(ParameterError, match="reward_grades"):
         c.reward_grades = [2.0]
     assert c.tolerance == 0
+
+
+def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
+    """B-intended admits σ < Mean(σ): with every rule at σ = 0.5 none is eligible; one
+    rule made fully specific raises the mean, and every other rule becomes eligible.
+    The columns taken again must then be all of them, not only the new rule's."""
+    from dhlcs_edu.engine import cycle
+    from dhlcs_edu.environments.robot.batch import _Batch
+
+    exp = RobotExperiment()
+    batch = _Batch([exp.controller("B-intended", s) for s in (0, 1)], 10)
+    try:
+        r, node, k = 0, batch.by_row[0], 0
+        cs = node.systems[k]
+        cs.store.symbols[:] = [0, 1, 2, 2]          # σ = 0.5 everywhere: none eligible
+        cs.store.refresh()
+        cs.rules_changed()
+        batch.load(r)
+        assert not cs.compute_statistics().eligible.any()
+        cs.store.symbols[7] = [0, 1, 1, 0]          # as covering would: one rule changes
+        cs.store.refresh(7)
+        cs.rules_changed()
+        batch.load(r, 7)
+        assert cs.compute_statistics().eligible.sum() == cs.store.n - 1
+        matched = cycle.match(cs.store, node.every_message).matched
+        admitted = cycle.admit(matched, cs.compute_statistics(), "no_winner").admitted
+        assert np.array_equal(node.matched[k], matched)
+        assert np.array_equal(node.admitted[k], admitted)
+        assert np.array_equal(node.rates[k], cycle.tax_rates(matched, admitted, cs.params))
+    finally:
+        batch.release()

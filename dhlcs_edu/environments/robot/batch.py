@@ -38,10 +38,12 @@ from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
 from dhlcs_edu.environments.robot.hierarchy import _READS_INPUTS, Controller, activity_index
 from dhlcs_edu.environments.robot.sensors import encode
-from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.errors import ParameterError, check_int
 
 __all__ = ["run_controllers"]
 
+STOPPED = -1
+"""The cycle of a controller whose batch stopped part-way (see :func:`run_controllers`)."""
 MAX_MESSAGE_BITS = 12
 """Every system's tables hold every message it can read: 2**12 of them (the flat
 coordinator and the monolithic LCS read 12 bits) is the limit. A wiring that reads
@@ -53,8 +55,11 @@ def run_controllers(controllers: Sequence[Controller], steps: int
     """``steps`` steps of every controller, in lockstep; item k is exactly what
     ``controllers[k].run(steps)`` returns, and controller k is left as that leaves it.
 
-    The controllers must be fresh (cycle 0) and alike in everything but the seed:
-    the same parameters, wiring, layout, encoding and trainer settings."""
+    The controllers must be fresh (cycle 0), each given once, and alike in everything
+    but the seed: the same parameters, wiring, layout, encoding and trainer settings.
+    If the batch stops part-way (an error, or an interrupt), its controllers are in the
+    state of no single run: each is marked with cycle -1, and a batch refuses it."""
+    check_int("steps", steps, 0)
     _check(controllers)
     if not controllers or steps == 0 or any(
             cs.store.condition_length > MAX_MESSAGE_BITS for cs in controllers[0].systems.values()):
@@ -63,6 +68,10 @@ def run_controllers(controllers: Sequence[Controller], steps: int
     try:
         for t in range(steps):
             batch.step(t)
+    except BaseException:
+        for c in controllers:
+            c.cycle = STOPPED
+        raise
     finally:
         batch.release()
     return batch.results(steps)
@@ -70,7 +79,13 @@ def run_controllers(controllers: Sequence[Controller], steps: int
 
 def _check(controllers: Sequence[Controller]) -> None:
     first = controllers[0] if controllers else None
+    if len({id(c) for c in controllers}) != len(controllers):
+        raise ParameterError("controllers", [c.seed for c in controllers],
+                             "each controller at most once (one robot, one world)")
     for c in controllers:
+        if c.cycle == STOPPED:
+            raise ParameterError("controllers", c.seed, "this controller was in a batch that "
+                                 "stopped part-way; make a new one")
         if c.cycle != 0:
             raise ParameterError("controllers", c.seed, "a batch starts from fresh "
                                  f"controllers (cycle 0), not cycle {c.cycle}")
@@ -188,7 +203,7 @@ class _Batch:
         self.error = np.zeros((b, steps), dtype=np.int8)
         self.activity = np.zeros((b, steps), dtype=np.int8)
         self.caught = np.zeros((b, steps), dtype=bool)
-        self.seeds = np.arange(b)
+        self.robots = np.arange(b)  # row k of a per-robot array is robot k
 
     def load(self, r: int, changed: int | None = None) -> None:
         """Row r's rules changed (or are new; ``changed``: only that rule): take its
@@ -242,20 +257,20 @@ class _Batch:
 
     def _decide(self, level: list[int], i: int, values, outputs) -> None:
         """Steps 1-4 and 7 for the systems of one level, of every robot at once."""
-        p, seeds = self.params, self.seeds
+        p, robots = self.params, self.robots
         for j in level:
             node = self.nodes[j]
             joined = np.zeros(self.b, dtype=np.int64)
             for v, (_, _, width) in zip(values[j], node.plan, strict=True):
                 joined = (joined << width) | v
             node.message = joined
-            self.admitted[node.rows] = node.admitted[seeds, joined]
+            self.admitted[node.rows] = node.admitted[robots, joined]
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
         if p.covering:
             self._cover(level, rows)
         for j in level:
             node = self.nodes[j]
-            self.rates[node.rows] = node.rates[seeds, node.message]
+            self.rates[node.rows] = node.rates[robots, node.message]
         admission = cycle.Admission(None, None, self.admitted[rows], None, False)
         noise = self.noise[rows, i] if self.noisy else None
         bidding = cycle.auction(self.coefficient[rows], self.strength[rows], admission, noise,
