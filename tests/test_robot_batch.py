@@ -1,6 +1,7 @@
 """The robot's batched mode: run k of a batch is exactly controller k run alone."""
 
 import hashlib
+import json
 
 import numpy as np
 import pytest
@@ -34,6 +35,8 @@ def state_digest(controller) -> str:
     """Everything a run leaves behind that the next steps read."""
     h = hashlib.sha256()
     for cs in controller.systems.values():
+        h.update(json.dumps(cs.state_dict(), sort_keys=True, default=str).encode())
+        h.update(repr(cs.record).encode())
         for array in (cs.store.strength, cs.store.symbols, cs.store.actions,
                       cs.performance._recent):
             h.update(np.ascontiguousarray(array).tobytes())
@@ -55,7 +58,7 @@ def assert_same(a: dict, b: dict) -> None:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(config=st.sampled_from(sorted(CONFIGS)),
        variant=st.sampled_from(["baseline", "A", "B", "C", "D", "E-intended"]),
        wiring=st.sampled_from(["hierarchical", "flat", "monolithic"]),

@@ -64,7 +64,8 @@ DEFAULT_WINDOW = 500
 DEFAULT_BATCH = 10
 """Seeds per job: a configuration's seeds run in lockstep
 (:mod:`dhlcs_edu.environments.robot.batch`), ten at a time; the results are those of
-one run per seed (``batch = 1``), bit for bit, about twice as fast."""
+one run per seed (``batch = 1``), bit for bit, about twice as fast. A job is one
+process, so on a machine with more cores than jobs a smaller batch spreads the work."""
 FINAL_WINDOW = 1000
 """The summary's "last 1,000 steps" performance: what the robot does *now*."""
 REWARD_GRADES = (1.0, 0.5)

@@ -348,6 +348,7 @@ class _Batch:
         pos = steps % BLOCK or BLOCK
         for r, cs in enumerate(self.systems):
             cs.cycle, cs.previous_winner = steps, int(self.previous[r])
+            cs.record = False  # as Controller.run leaves it
             for stream in (cs.tie, cs.noise):
                 if stream.block is not None:
                     stream.position = pos
