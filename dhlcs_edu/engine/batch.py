@@ -71,6 +71,39 @@ class _EachRun:
         pass
 
 
+def tables(cs: ClassifierSystem, messages: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Steps 2, 3 and 5's rates of system ``cs`` for every message in ``messages`` at
+    once: the ``matched`` and ``admitted`` masks and the pre-winner tax ``rates``, each
+    (M, N), the same step functions a single run calls per message."""
+    p = cs.params
+    matched = cycle.match(cs.store, messages).matched  # one row per message
+    admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool).admitted
+    return matched, admitted, cycle.tax_rates(matched, admitted, p)
+
+
+def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
+                noise: np.ndarray | None) -> None:
+    """At a block boundary each system draws its next block of tie-breaks (and of bid
+    noise, if ``noise`` is given) into its row: the numbers it draws alone."""
+    for k, cs in enumerate(systems):
+        cs.tie.refill(out=ties[k])
+        if noise is not None:
+            cs.noise.refill(out=noise[k])
+
+
+def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
+                    correct: np.ndarray) -> None:
+    """Leave system ``cs`` of a batch as ``steps`` single cycles would: its counter, the
+    previous winner, its block streams' positions and eq. (1)'s counters."""
+    cs.cycle, cs.previous_winner = steps, int(previous_winner)
+    position = steps % BLOCK or BLOCK
+    for stream in (cs.tie, cs.noise):
+        if stream.block is not None:
+            stream.position = position
+    cs.performance.record_many(correct)
+
+
 class _Rules:
     """The per-run data derived from the rules, stacked: a memo of steps 2, 3 and 5's
     rates for every message, refreshed for run k after its rules change."""
@@ -92,12 +125,8 @@ class _Rules:
     def load(self, k: int) -> None:
         cs = self.systems[k]
         stats = cs.compute_statistics()
-        p = cs.params
-        every_message = np.arange(self.matched.shape[1])
-        matched = cycle.match(cs.store, every_message).matched  # one row per message
-        admitted = cycle.admit(matched, stats, p.empty_pool).admitted
-        self.matched[k], self.admitted[k] = matched, admitted
-        self.rates[k] = cycle.tax_rates(matched, admitted, p)
+        self.matched[k], self.admitted[k], self.rates[k] = tables(
+            cs, np.arange(self.matched.shape[1]))
         self.threshold[k] = stats.threshold
         self.eligible[k], self.coefficient[k] = stats.eligible, stats.coefficient
         self.action_code[k] = cs.store.action_code
@@ -136,10 +165,7 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     for t in range(steps):
         i = t % BLOCK
         if i == 0:  # each run draws its next block into its row
-            for k, cs in enumerate(systems):
-                cs.tie.refill(out=ties[k])
-                if noisy:
-                    cs.noise.refill(out=noise[k])
+            draw_blocks(systems, ties, noise if noisy else None)
         msg = world.messages(t)                                        # step 1
         admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
                                     rules.admitted[every_run, msg], None, False)
@@ -199,12 +225,6 @@ def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
 
 def _write_back(systems, strength, correct, previous, steps) -> None:
     """Leave each run's system as a single run of ``steps`` cycles would."""
-    pos = steps % BLOCK or BLOCK
     for k, cs in enumerate(systems):
         cs.store.strength[:] = strength[k]
-        cs.cycle, cs.previous_winner = steps, int(previous[k])
-        for stream in (cs.tie, cs.noise):
-            if stream.block is not None:
-                stream.position = pos
-        for ok in correct[k]:
-            cs.performance.record(bool(ok))
+        leave_as_single(cs, steps, previous[k], correct[k])

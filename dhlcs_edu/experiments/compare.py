@@ -54,28 +54,22 @@ METRICS = ("final", "heading_error", "activity", "caught")
 """The per-step arrays every run and reference returns; the rest are per-LCS."""
 
 
-def run_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
-            seed: int) -> tuple[str, int, dict[str, np.ndarray]]:
-    """One run: its per-step arrays (a top-level function, so process pools and dask
-    workers can import it)."""
-    controller = exp.controller(variant, seed, wiring)
-    return label, seed, controller.run(exp.steps)
-
-
 def batch_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
               seeds: Sequence[int]) -> list[tuple[str, int, dict[str, np.ndarray]]]:
-    """The runs of several seeds in lockstep (:func:`run_controllers`): exactly the
-    results of :func:`run_job` for each seed, computed faster."""
+    """The runs of several seeds in lockstep (:func:`run_controllers`): for each seed,
+    exactly ``exp.controller(variant, seed, wiring).run(exp.steps)``, computed faster (a
+    top-level function, so process pools and dask workers can import it)."""
     controllers = [exp.controller(variant, s, wiring) for s in seeds]
     return [(label, s, arrays) for s, arrays in zip(
         seeds, run_controllers(controllers, exp.steps), strict=True)]
 
 
 def reference_job(exp: RobotExperiment, policy: str,
-                  seed: int) -> tuple[str, int, dict[str, np.ndarray]]:
-    """One run of a reference policy on the experiment's layout and seed."""
-    return policy, seed, run_reference(policy, seed, exp.steps, exp.load_layout(),
-                                       exp.heading_tolerance)
+                  seed: int) -> list[tuple[str, int, dict[str, np.ndarray]]]:
+    """One run of a reference policy on the experiment's layout and seed (a list of
+    one, like :func:`batch_job`'s)."""
+    return [(policy, seed, run_reference(policy, seed, exp.steps, exp.load_layout(),
+                                         exp.heading_tolerance))]
 
 
 def longest_still(heading_error: np.ndarray) -> int:
@@ -226,8 +220,7 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
         total = len(exp.runs()) * len(exp.seeds) + len(exp.references) * len(exp.seeds)
         bar = tqdm(total=total, desc="runs", unit="run", disable=None if progress else True)
         for future in as_completed(futures):
-            done = future.result()
-            for label, seed, arrays in done if isinstance(done, list) else [done]:
+            for label, seed, arrays in future.result():
                 (refs if label in exp.references and label not in exp.labels
                  else results)[(label, seed)] = arrays
                 bar.update(1)

@@ -34,6 +34,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from dhlcs_edu.engine import covering, cycle
+from dhlcs_edu.engine.batch import draw_blocks, leave_as_single, tables
 from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
 from dhlcs_edu.environments.robot.hierarchy import _READS_INPUTS, Controller, activity_index
@@ -144,10 +145,7 @@ class _System:
         cs = self.systems[k]
         p, stats = cs.params, cs.compute_statistics()
         if changed is None or p.empty_pool != "no_winner":
-            matched = cycle.match(cs.store, self.every_message).matched  # a row per message
-            admitted = cycle.admit(matched, stats, p.empty_pool).admitted
-            self.matched[k], self.admitted[k] = matched, admitted
-            self.rates[k] = cycle.tax_rates(matched, admitted, p)
+            self.matched[k], self.admitted[k], self.rates[k] = tables(cs, self.every_message)
             self.eligible[k] = stats.eligible
             return
         flipped = stats.eligible != self.eligible[k]
@@ -217,11 +215,8 @@ class _Batch:
     # -- one step of every robot ------------------------------------------------------
     def step(self, t: int) -> None:
         i = t % BLOCK
-        if i == 0:  # each system draws its next block into its row, as alone
-            for r, cs in enumerate(self.systems):
-                cs.tie.refill(out=self.ties[r])
-                if self.noisy:
-                    cs.noise.refill(out=self.noise[r])
+        if i == 0:
+            draw_blocks(self.systems, self.ties, self.noise if self.noisy else None)
         percepts = [w.percept() for w in self.worlds]
         message = np.array([encode(p, self.encoding) for p in percepts], dtype=np.int64)
         outputs: list[np.ndarray | None] = [None] * len(self.nodes)
@@ -345,14 +340,9 @@ class _Batch:
 
     def results(self, steps: int) -> list[dict[str, np.ndarray]]:
         """Each controller's per-step arrays; each left as ``steps`` single steps leave it."""
-        pos = steps % BLOCK or BLOCK
         for r, cs in enumerate(self.systems):
-            cs.cycle, cs.previous_winner = steps, int(self.previous[r])
+            leave_as_single(cs, steps, self.previous[r], self.correct[r])
             cs.record = False  # as Controller.run leaves it
-            for stream in (cs.tie, cs.noise):
-                if stream.block is not None:
-                    stream.position = pos
-            cs.performance.record_many(self.correct[r])
         out = []
         for k, c in enumerate(self.controllers):
             c.cycle = steps
