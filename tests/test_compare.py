@@ -26,7 +26,7 @@ def small():
 def test_small_comparison_shapes_and_findings(small):
     assert set(small.correct) == {"baseline", "A", "C", "E"}
     assert small.correct["C"].shape == (3, 400)
-    assert set(small.references) == {"random", "perfect", "wrong"}
+    assert set(small.references) == {"random", "perfect", "octant-off", "wrong"}
     assert identical_to(small) == {"E": "baseline"}  # E as printed is the baseline
     rows = {r["variant"]: r for r in small.summary()}
     assert rows["E"]["diff"] == 0.0 and rows["E"]["last_diff"] == 0.0
@@ -37,6 +37,12 @@ def test_small_comparison_shapes_and_findings(small):
     assert rows["perfect"]["mean"] == 1.0 and rows["perfect"]["exact"] == 1.0
     assert rows["perfect"]["catch_share"] == 1.0
     assert rows["wrong"]["mean"] == 0.0 and rows["wrong"]["heading_error"] == 2.0
+    # the sloppy robot, always 45 degrees off: no exact heading, and (judged exactly, the
+    # default) no correct move either, though every heading is within one octant
+    off = rows["octant-off"]
+    assert off["exact"] == 0.0 and off["mean"] == 0.0 and off["last"] == 0.0
+    assert off["within_one"] == 1.0 and off["heading_error"] == 1.0
+    assert rows["perfect"]["within_one"] == 1.0
     assert rows["baseline"]["mean"] > rows["random"]["mean"]
     assert set(rows["baseline"]["lcs"]) == {"chase", "avoid", "escape", "coordinator2",
                                             "coordinator3"}
@@ -98,12 +104,15 @@ def test_outputs(small, tmp_path):
     paths = write_outputs(small, tmp_path)
     rows = paths["performance.csv"].read_text().splitlines()
     assert rows[0].startswith("variant,seed,cycle,performance,windowed,exact_windowed,lcs_")
-    assert len(rows) == 1 + (4 + 3) * 3 * (400 // 100)
+    assert len(rows) == 1 + (4 + 4) * 3 * (400 // 100)
     for name in ("performance.png", "lcs-accuracy.png"):
         assert paths[name].read_bytes()[:4] == b"\x89PNG"
     md = paths["summary.md"].read_text()
     assert "| baseline |" in md and "| E |" in md and "*reference: perfect*" in md
     assert "variant,kind,seeds,mean" in paths["summary.csv"].read_text()
+    assert "| within one octant |" in md and "*reference: octant-off*" in md
+    assert "the trainer's own heading, exactly" in md
+    assert "the object reached the goal first" in md
 
 
 def test_mean_ci():

@@ -41,8 +41,20 @@ def test_no_tolerance_in_use_lets_a_90_degree_error_pass(tolerance):
 
 
 def test_random_policy_is_near_chance(refs):
-    # 3 of 8 headings within one octant, times the move bit: 3/16 = 0.1875
+    # tolerance 1 (run_reference's default, the trainer's): 3 of 8 headings within one
+    # octant, times the move bit: 3/16 = 0.1875
     assert 0.15 < refs["random"]["final"].mean() < 0.23
+    exact = run_reference("random", 3, STEPS, tolerance=0)
+    assert 0.03 < exact["final"].mean() < 0.10   # 1/16 = 0.0625
+
+
+def test_a_robot_always_one_octant_off_is_never_correct_when_judged_exactly(refs):
+    off = refs["octant-off"]
+    assert (off["heading_error"] == 1).all()
+    assert off["final"].all()                    # tolerance 1: eq. (1) would say 1.0
+    exact = run_reference("octant-off", 3, STEPS, tolerance=0)
+    assert not exact["final"].any()              # the default: 0
+    assert exact["caught"].sum() < refs["perfect"]["caught"].sum()
 
 
 def test_a_robot_45_degrees_off_is_exposed_by_the_exact_share():

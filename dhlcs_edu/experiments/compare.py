@@ -5,7 +5,8 @@ Each (configuration, seed) run is an independent job: a fresh controller, the
 same seed for every configuration (so the comparison is paired: the same world
 starts and the same initial rules), ``steps`` controller steps. The reference
 policies (:mod:`dhlcs_edu.environments.robot.references`: random = the floor,
-perfect = the ceiling, always-90°-off = a consistently wrong policy) run on the
+perfect = the ceiling, always-45°-off = the sloppy robot, always-90°-off = a
+consistently wrong policy) run on the
 same layout and seeds. Jobs run on any :class:`concurrent.futures.Executor` —
 local processes by default, or a ``dask.distributed`` cluster
 (``Client.get_executor()``). Results do not depend on the executor or on job order.
@@ -16,14 +17,15 @@ Per configuration the summary reports (:meth:`Comparison.summary`):
   is happening now, so it is never reported alone);
 * the performance over the last ``final_window`` steps, its worst seed, and the
   paired difference to the reference configuration (Student t over seeds);
-* the share of *exact* headings and the mean heading error (octants) of the
-  moves, so a policy that is always one octant off shows;
+* the share of *exact* headings, of headings within one octant, and the mean
+  heading error (octants) of the moves, so a policy that is always one octant off
+  shows whatever the tolerance;
 * catches per run, and as a share of the perfect robot's on the same seeds;
 * the share of steps per behaviour (the trainer's: escaping, avoiding, chasing,
   approaching), the longest stretch without a move, each LCS's accuracy.
 
-Outputs (:func:`write_outputs`): ``performance.png`` (eq. (1) and the windowed
-curve with 95% bands, references included), ``lcs-accuracy.png`` (each LCS's
+Outputs (:func:`write_outputs`): ``performance.png`` (eq. (1), the windowed curve
+and the windowed exact headings with 95% bands, references included), ``lcs-accuracy.png`` (each LCS's
 windowed accuracy per configuration), ``performance.csv`` (the curves every
 ``CSV_STRIDE`` steps, per configuration and seed), ``summary.csv``, ``summary.md``.
 """
@@ -104,6 +106,11 @@ class Comparison:
         return np.stack([moving_window(c, self.experiment.window)
                          for c in self.arrays(label)[key]])
 
+    def exact_windows(self, label: str) -> np.ndarray:
+        """The windowed share of exact headings per seed, shape (n_seeds, steps)."""
+        return np.stack([moving_window(e == 0, self.experiment.window)
+                         for e in self.arrays(label)["heading_error"]])
+
     def final(self, label: str) -> np.ndarray:
         """Eq. (1) at the last step, one value per seed."""
         return self.arrays(label)["final"].mean(axis=1)
@@ -131,6 +138,7 @@ class Comparison:
                "last": float(last.mean()), "last_low": llo, "last_high": lhi,
                "last_min": float(last.min()),
                "exact": float((recent == 0).mean()),
+               "within_one": float(((recent == 0) | (recent == 1)).mean()),
                "heading_error": float(recent[moved].mean()) if moved.any() else math.nan,
                "catches": float(catches.mean()),
                "longest_still": max(longest_still(e) for e in error)}
@@ -301,8 +309,8 @@ def write_png(comparison: Comparison, path: Path) -> None:
     Bottom: the mean windowed performance with its band, and the references (grey)."""
     exp = comparison.experiment
     same = identical_to(comparison)
-    fig = _figure((9, 8))
-    ax, ax2 = fig.subplots(2, 1, sharex=True)
+    fig = _figure((9, 10.5))
+    ax, ax2, ax3 = fig.subplots(3, 1, sharex=True)
     x = np.arange(1, exp.steps + 1)
     for v in exp.labels:
         style = (0, (2, 3)) if v in same else ("--" if v.endswith("-intended") else "-")
@@ -315,19 +323,27 @@ def write_png(comparison: Comparison, path: Path) -> None:
         lo, hi = band(windows)
         ax2.plot(x, windows.mean(axis=0), linestyle=style, lw=1.0, color=line.get_color())
         ax2.fill_between(x, lo, hi, color=line.get_color(), alpha=0.10, lw=0)
-    greys = {"random": "0.55", "perfect": "0.2", "wrong": "0.75"}
+        exact = comparison.exact_windows(v)
+        lo, hi = band(exact)
+        ax3.plot(x, exact.mean(axis=0), linestyle=style, lw=1.0, color=line.get_color())
+        ax3.fill_between(x, lo, hi, color=line.get_color(), alpha=0.10, lw=0)
+    greys = {"random": "0.55", "perfect": "0.2", "octant-off": "0.45", "wrong": "0.75"}
+    dashes = {"octant-off": "-."}
     for policy in comparison.references:
-        mean = comparison.windows(policy).mean(axis=0)
-        for a in (ax, ax2):
-            a.plot(x, comparison.curves(policy).mean(axis=0) if a is ax else mean,
-                   color=greys.get(policy, "0.5"), lw=0.9, linestyle=":",
+        values = (comparison.curves(policy), comparison.windows(policy),
+                  comparison.exact_windows(policy))
+        for a, v in zip((ax, ax2, ax3), values, strict=True):
+            a.plot(x, v.mean(axis=0), color=greys.get(policy, "0.5"), lw=0.9,
+                   linestyle=dashes.get(policy, ":"),
                    label=f"reference: {policy}" if a is ax else None)
     ax.set_ylabel("eq. (1): correct moves / total moves")
     ax.set_title(f"{' vs '.join(exp.wirings)} controller: mean of {len(exp.seeds)} seeds "
                  f"and {CONFIDENCE:.0%} band")
-    ax2.set_ylabel(f"last {exp.window} moves (mean)")
-    ax2.set_xlabel("cycle")
-    for a in (ax, ax2):
+    ax2.set_ylabel(f"eq. (1), last {exp.window} moves")
+    ax3.set_ylabel(f"exact headings, last {exp.window}")
+    ax3.set_xlabel("cycle")
+    ax.text(0.01, 0.02, judged_text(exp), transform=ax.transAxes, fontsize=7, va="bottom")
+    for a in (ax, ax2, ax3):
         a.set_ylim(-0.02, 1.02)
         a.grid(alpha=0.3)
     ax.legend(ncol=3, fontsize=7, loc="lower right")
@@ -380,16 +396,18 @@ def summary_markdown(rows: list[dict], final_window: int = 1000) -> str:
         lines.append(f"| {name} | {r['mean']:.3f} | {_ci(r['ci_low'], r['ci_high'])} | "
                      f"{r['last']:.3f} | {_ci(r['last_low'], r['last_high'])} | "
                      f"{r['last_min']:.3f} | {diff} |")
-    lines += ["", f"| variant | exact headings (last {n}) | mean heading error (octants) | "
+    lines += ["", f"| variant | exact headings (last {n}) | within one octant | "
+              "mean heading error (octants) | "
               "catches per run | of the perfect robot's | escaping / avoiding / chasing / "
               "approaching | longest stretch without a move | each LCS right "
-              f"(last {n}) |", "|---|---|---|---|---|---|---|---|"]
+              f"(last {n}) |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         name = r["variant"] if r["kind"] == "run" else f"*reference: {r['variant']}*"
         shares = " / ".join(f"{r['share_' + a]:.2f}" for a in ACTIVITIES)
         lcs = ", ".join(f"{k} {v:.3f}" for k, v in r["lcs"].items()) or "—"
         share = f"{r['catch_share']:.0%}" if "catch_share" in r else "—"
-        lines.append(f"| {name} | {r['exact']:.3f} | {r['heading_error']:.2f} | "
+        lines.append(f"| {name} | {r['exact']:.3f} | {r['within_one']:.3f} | "
+                     f"{r['heading_error']:.2f} | "
                      f"{r['catches']:.1f} | {share} | {shares} | {r['longest_still']} | "
                      f"{lcs} |")
     return "\n".join(lines)
@@ -397,7 +415,7 @@ def summary_markdown(rows: list[dict], final_window: int = 1000) -> str:
 
 SUMMARY_KEYS = ["variant", "kind", "seeds", "mean", "ci_low", "ci_high", "last", "last_low",
                 "last_high", "last_min", "diff", "diff_low", "diff_high", "last_diff",
-                "last_diff_low", "last_diff_high", "exact", "heading_error", "catches",
+                "last_diff_low", "last_diff_high", "exact", "within_one", "heading_error", "catches",
                 "catch_share", "longest_still", *(f"share_{a}" for a in ACTIVITIES), "lcs"]
 
 
@@ -420,7 +438,24 @@ def write_outputs(comparison: Comparison, directory: str | Path) -> dict[str, Pa
     exp = comparison.experiment
     paths["summary.md"].write_text(
         summary_markdown(rows, exp.final_window) +
-        f"\n\n{len(exp.seeds)} seeds x {exp.steps:,} steps. Intervals: Student t over the "
+        f"\n\n{len(exp.seeds)} seeds x {exp.steps:,} steps. {judged_text(exp)} "
+        f"{LEGEND} Intervals: Student t over the "
         "seeds (paired for Δ); near 0 or 1 they can extend past [0, 1] and are reported as "
         "computed. References run on the same layout and seeds.\n")
     return paths
+
+
+LEGEND = ("A catch: the robot reached the moving object before the object reached the "
+          "goal; a loss: the object reached the goal first. The perfect robot's catches "
+          "are the ceiling.")
+"""What the catches column counts, printed under every summary."""
+
+
+def judged_text(exp: RobotExperiment) -> str:
+    """What eq. (1) counts as a correct move in ``exp``, in one sentence."""
+    tol = exp.heading_tolerance
+    if tol == 0:
+        return "A correct move (eq. (1)) is the trainer's own heading, exactly."
+    return (f"A correct move (eq. (1)) is a heading within {tol} octant{'s' * (tol > 1)} "
+            f"({45 * tol}°) of the trainer's: a robot always {45 * tol}° off scores 1.0 on "
+            "eq. (1), so read the exact headings beside it.")

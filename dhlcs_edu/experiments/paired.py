@@ -86,7 +86,7 @@ def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
                    experiment: RobotExperiment | None = None,
                    progress: bool = False) -> dict[str, dict[str, np.ndarray]]:
     """The reference policies (``"random"``: the floor, ``"perfect"``: the ceiling,
-    ``"wrong"``: always 90° off) on the same layout and seeds as :func:`run_variants`;
+    ``"octant-off"``: always 45° off, ``"wrong"``: always 90° off) on the same layout and seeds as :func:`run_variants`;
     ``out[policy][key]`` is an ``(n_seeds, steps)`` array."""
     from dhlcs_edu.environments.robot.references import run_reference
 

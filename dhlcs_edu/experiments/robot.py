@@ -17,16 +17,18 @@ window              length of the windowed performance curve (default 500)
 final_window        the summary's "last N steps" performance (default 1,000;
                     a run shorter than that uses all its steps)
 references          reference policies run on the same seeds: any of "random",
-                    "perfect", "wrong" (default all three; [] for none)
+                    "perfect", "octant-off", "wrong" (default all four; [] for none)
 workers             worker processes for the local executor (default: all cores)
 batch               seeds per job, run in lockstep (default 10; the same results as 1)
 coordinators        "selector" (default: a coordinator chooses which input to
                     pass up) or "pass_through" (the printed configuration's)
 coordinator_target  how the trainer judges coordinators: "choice" (default,
                     selector only), "input", "exact" or "truth"
-heading_tolerance   octants a heading may be off and still be "toward" (default 1)
+heading_tolerance   octants a heading may be off and still be a correct move (default 0:
+                    the trainer's own heading; 1 admits 45° off, as "toward")
 reward_grades       the reward's share for a right heading 0, 1, ... octants off
-                    (default [1.0, 0.5]; [1.0] pays every right move in full)
+                    (default [1.0]: every right move paid in full; [1.0, 0.5] pays
+                    one an octant off half, when heading_tolerance = 1)
 c_bid ...           every field of :class:`~dhlcs_edu.engine.params.Params`, applied to
                     all five LCSs (``approach`` is set per variant)
 ==================  ==========================================================
@@ -35,7 +37,9 @@ The trainer's keys are explained in :mod:`dhlcs_edu.environments.robot.trainer`,
 the coordinators in :mod:`dhlcs_edu.environments.robot.hierarchy`.
 ``experiments/paper_printed.toml`` keeps the configuration before any of our
 learning choices (pass-through coordinators, ``coordinator_target = "input"``,
-no covering, a flat reward).
+no covering, a flat reward); ``experiments/paper_half_reward.toml`` the default before
+the robot learned the exact heading (tolerance 1, an octant off paid half: the robot
+settles 45° off on half of its moves, course notes 5.10).
 """
 
 from __future__ import annotations
@@ -47,7 +51,7 @@ from dhlcs_edu.engine.approaches import APPROACHES, INTENDED, PRINTED
 from dhlcs_edu.engine.params import PARAM_NAMES, Params
 from dhlcs_edu.environments.robot.hierarchy import COORDINATORS, WIRINGS, Controller, check_grades
 from dhlcs_edu.environments.robot.references import REFERENCES
-from dhlcs_edu.environments.robot.trainer import COORDINATOR_TARGETS, HEADING_TOLERANCE
+from dhlcs_edu.environments.robot.trainer import COORDINATOR_TARGETS
 from dhlcs_edu.environments.robot.world import Layout, load_layout
 from dhlcs_edu.errors import ParameterError, check_choice, check_int, check_keys
 from dhlcs_edu.files import read_toml
@@ -68,11 +72,23 @@ one run per seed (``batch = 1``), bit for bit, about twice as fast. A job is one
 process, so on a machine with more cores than jobs a smaller batch spreads the work."""
 FINAL_WINDOW = 1000
 """The summary's "last 1,000 steps" performance: what the robot does *now*."""
-REWARD_GRADES = (1.0, 0.5)
-"""Default graded reward: a right heading pays the full reward when exact and half of it
-one octant off. The paper gives no reward scheme; with a flat reward a rule one octant
-off earns as much as an exact one, the robot's headings stay sloppy and it catches few
-objects (course notes, 5.9)."""
+DEFAULT_HEADING_TOLERANCE = 0
+"""The experiment's default ``heading_tolerance``: a correct move is the trainer's own
+heading, exactly. The paper never defines a "correct move". The trainer allows up to
+one octant (:data:`~dhlcs_edu.environments.robot.trainer.HEADING_TOLERANCE`, "toward"),
+but at tolerance 1 a robot that is always 45° off scores 1.0 on eq. (1), and the
+learned robot settled there on half of its moves (``experiments/paper_half_reward.toml``):
+a measure that a wrong policy passes. At 0, eq. (1) counts only the trainer's move, the
+"octant-off" reference scores 0, and a rule one octant off is punished, not paid, so it
+is no resting point (course notes, 5.10)."""
+REWARD_GRADES = (1.0,)
+"""Default reward: every right move is paid the full reward (22.5). At the default
+tolerance 0 only an exact heading is right, so a graded reward has nothing to grade.
+The paper gives no reward scheme. ``[1.0, 0.5]`` with ``heading_tolerance = 1`` (the
+default before, ``experiments/paper_half_reward.toml``) pays an octant off half: a
+winner's strength S goes to 0.55 S + 22.5 g per win, which rests at 50 for an exact rule
+and 25 for one an octant off, and the cheaper exact rule, taxed to 0, never outbids it
+(course notes, 5.10)."""
 
 PRINTED_PARAMS = Params(bucket_brigade=False, punishment=5.0, ga_period=5000)
 """The robot's five LCSs before our learning choices (``experiments/paper_printed.toml``):
@@ -91,9 +107,10 @@ three choices of ours, none given by the paper:
   runs four times in a 20,000-cycle run; more often, the store collapses into clones.
 """
 
-ROBOT_PARAMS = PRINTED_PARAMS.replace(covering=True, cover_below=0.2, p_hash=0.33)
-"""Defaults for the robot's five LCSs: :data:`PRINTED_PARAMS` plus three choices the
-measurements of issue 8 justify (the paper gives none of them):
+ROBOT_PARAMS = PRINTED_PARAMS.replace(covering=True, cover_below=0.2, p_hash=0.33,
+                                      p_cover_hash=0.0, tax_life=0.0005)
+"""Defaults for the robot's five LCSs: :data:`PRINTED_PARAMS` plus five choices our
+measurements justify (the paper gives none of them; course notes, 4 and 5.10):
 
 * ``covering = True``: an input no admitted rule matches gets a rule made from it
   (:mod:`dhlcs_edu.engine.covering`). Without it an LCS with an empty pool proposes
@@ -103,12 +120,24 @@ measurements of issue 8 justify (the paper gives none of them):
   pool's total strength is below 0.2 × the store's mean. Without it a pool whose rules
   all propose the wrong choice loses its strength and still wins: measured, a seed's
   robot stood still for 205 steps, the top coordinator passing up a silent escape LCS.
-  Seeds 0-9, 20,000 steps: φ = 0 gives 0.958 (worst seed 0.873) over the last 1,000
+  Seeds 0-9, 20,000 steps, in the configuration before 5.10: φ = 0 gives 0.958 (worst seed 0.873) over the last 1,000
   steps, φ = 0.5 gives 0.983 (0.953), φ = 0.2 gives 0.993 (0.984) and the most catches.
-* ``p_hash = 0.33`` (initial rules '#' with probability 0.33, the covering's
-  ``p_cover_hash``, Wilson's P#) instead of Goldberg's 0.5: a lower LCS needs one rule
-  per octant with all three octant bits specified to give an *exact* heading; at
-  0.5 only one rule in eight is that specific, at 0.33 one in three.
+* ``p_hash = 0.33`` (initial rules '#' with probability 0.33, Wilson's P#) instead
+  of Goldberg's 0.5: a lower LCS needs one rule per octant with all three octant bits
+  specified to give an *exact* heading; at 0.5 only one rule in eight is that
+  specific, at 0.33 one in three.
+* ``p_cover_hash = 0.0``: a covered rule's condition is the message itself (the
+  engine's default, 0.33, puts a '#' in a third of the positions). A rule made for one
+  input then says nothing about another input whose right heading differs.
+* ``tax_life = 0.0005`` (the engine's default 0.001): Tax_life takes a share of the
+  strength of every rule that does not match, every cycle, so it halves a rule's
+  strength in ln 2 / Tax_life cycles: 693 at 0.001, 1,386 at 0.0005. An exact rule for a
+  rare situation (an emergency from one side) then keeps strength between its uses.
+
+Seeds 0-9, 20,000 steps, exact headings over the last 1,000 steps, heading tolerance 0:
+with neither of the last two 0.973 (worst seed 0.930); with ``p_cover_hash = 0`` only
+0.977 (0.937); with both 0.996 (0.992). Chosen on those seeds, then checked once on
+seeds 20-29 (course notes, 5.10).
 """
 
 
@@ -125,7 +154,7 @@ class RobotExperiment:
     window: int = DEFAULT_WINDOW
     workers: int | None = None
     base_dir: str = "."
-    heading_tolerance: int = HEADING_TOLERANCE
+    heading_tolerance: int = DEFAULT_HEADING_TOLERANCE
     coordinator_target: str = "choice"
     coordinators: str = "selector"
     reward_grades: tuple[float, ...] = REWARD_GRADES
@@ -239,7 +268,7 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     exp = RobotExperiment(params, wirings[0], layout, variants, tuple(seeds), steps,
                           _positive_int("window", data.get("window", DEFAULT_WINDOW)),
                           workers, base_dir,
-                          data.get("heading_tolerance", HEADING_TOLERANCE), target,
+                          data.get("heading_tolerance", DEFAULT_HEADING_TOLERANCE), target,
                           coordinators, check_grades(data.get("reward_grades",
                                                               list(REWARD_GRADES))),
                           wirings, final_window, references,

@@ -5,13 +5,19 @@ guide: "compare with references measured on the same seeds"):
 
 * ``"random"``, the floor: every step a random 4-bit output (a random heading,
   and a move bit that is 1 half the time), as a store of random rules that
-  never learns would give. Eq. (1) expects 3/8 × 1/2 ≈ 0.19 at tolerance 1.
+  never learns would give. Eq. (1) expects 1/8 × 1/2 ≈ 0.06 at tolerance 0 and
+  3/8 × 1/2 ≈ 0.19 at tolerance 1.
 * ``"perfect"``, the ceiling: the trainer's own correct move on every step
   (:func:`~dhlcs_edu.environments.robot.trainer.correct_move`). Eq. (1) is 1 by
   construction; its catches are the most the trainer's behaviours can get.
+* ``"octant-off"``: the correct move turned 45° (one octant) counter-clockwise on
+  every step: the "sloppy" robot. Its exact headings are 0; at the default
+  tolerance 0 its eq. (1) is 0 too, and at tolerance 1 it would score 1.0, which is
+  why the kit judges at 0 (:data:`~dhlcs_edu.experiments.robot.DEFAULT_HEADING_TOLERANCE`).
 * ``"wrong"``: the correct move turned 90° (two octants) counter-clockwise on
-  every step, a policy that is consistently wrong. It must score 0; if a
-  tolerance let it pass, the measure would be broken (tested).
+  every step, a policy that is consistently wrong. It must score 0 at every
+  tolerance the kit allows (0 or 1); if a tolerance let it pass, the measure would
+  be broken (tested).
 
 Each reference is run on the world of :func:`~dhlcs_edu.environments.robot.hierarchy.world_seed`
 (the same object starts a controller with that seed sees, as long as the
@@ -29,10 +35,12 @@ from dhlcs_edu.environments.robot.hierarchy import activity_index, world_seed
 from dhlcs_edu.environments.robot.world import Layout, World
 from dhlcs_edu.errors import check_choice
 
-REFERENCES = ("random", "perfect", "wrong")
+REFERENCES = ("random", "perfect", "octant-off", "wrong")
 """The reference policies, floor first."""
-WRONG_TURN = 2
-"""Octants the "wrong" policy turns away from the correct heading (90°)."""
+TURNS = {"octant-off": 1, "wrong": 2}
+"""Octants the "octant-off" (45°) and "wrong" (90°) policies turn away from the correct
+heading."""
+WRONG_TURN = TURNS["wrong"]
 
 
 def policy_move(policy: str, correct: int, rng: np.random.Generator) -> int:
@@ -41,7 +49,7 @@ def policy_move(policy: str, correct: int, rng: np.random.Generator) -> int:
         return int(rng.integers(16))
     if policy == "perfect":
         return correct
-    return trainer.move_code(((correct >> 1) + WRONG_TURN) % 8)
+    return trainer.move_code(((correct >> 1) + TURNS[policy]) % 8)
 
 
 def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = None,
