@@ -425,8 +425,9 @@ def write_outputs(comparison: Comparison, directory: str | Path) -> dict[str, Pa
     directory.mkdir(parents=True, exist_ok=True)
     paths = {name: directory / name for name in
              ("performance.csv", "performance.png", "lcs-accuracy.png", "summary.csv",
-              "summary.md")}
+              "summary.md", "seeds.csv")}
     write_csv(comparison, paths["performance.csv"])
+    write_seeds_csv(comparison, paths["seeds.csv"])
     write_png(comparison, paths["performance.png"])
     write_lcs_png(comparison, paths["lcs-accuracy.png"])
     rows = comparison.summary()
@@ -443,6 +444,24 @@ def write_outputs(comparison: Comparison, directory: str | Path) -> dict[str, Pa
         "seeds (paired for Δ); near 0 or 1 they can extend past [0, 1] and are reported as "
         "computed. References run on the same layout and seeds.\n")
     return paths
+
+
+def write_seeds_csv(comparison: Comparison, path: Path) -> None:
+    """One row per configuration or reference and seed: eq. (1) at the end, the last
+    ``final_window`` steps, exact headings and catches. Small enough to commit beside a
+    summary, and each row is one run, so a single re-run checks it (tests/test_docs.py)."""
+    exp = comparison.experiment
+    n = exp.final_window
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["variant", "seed", "eq1_end", f"last_{n}", f"exact_last_{n}", "catches"])
+        for label in (*exp.labels, *comparison.references):
+            a = comparison.arrays(label)
+            for k, seed in enumerate(exp.seeds):
+                w.writerow([label, seed, f"{a['final'][k].mean():.6f}",
+                            f"{a['final'][k, -n:].mean():.6f}",
+                            f"{(a['heading_error'][k, -n:] == 0).mean():.6f}",
+                            int(a["caught"][k].sum())])
 
 
 LEGEND = ("A catch: the robot reached the moving object before the object reached the "
