@@ -26,7 +26,7 @@ def small():
 def test_small_comparison_shapes_and_findings(small):
     assert set(small.correct) == {"baseline", "A", "C", "E"}
     assert small.correct["C"].shape == (3, 400)
-    assert set(small.references) == {"random", "perfect", "octant-off", "wrong"}
+    assert set(small.references) == {"random", "perfect", "lookup", "octant-off", "wrong"}
     assert identical_to(small) == {"E": "baseline"}  # E as printed is the baseline
     rows = {r["variant"]: r for r in small.summary()}
     assert rows["E"]["diff"] == 0.0 and rows["E"]["last_diff"] == 0.0
@@ -43,6 +43,9 @@ def test_small_comparison_shapes_and_findings(small):
     assert off["exact"] == 0.0 and off["mean"] == 0.0 and off["last"] == 0.0
     assert off["within_one"] == 1.0 and off["heading_error"] == 1.0
     assert rows["perfect"]["within_one"] == 1.0
+    # the best policy on the LCSs' inputs: the perfect robot's score and catches
+    assert rows["lookup"]["exact"] == 1.0 and rows["lookup"]["mean"] == 1.0
+    assert rows["lookup"]["catches"] == rows["perfect"]["catches"]
     assert rows["baseline"]["mean"] > rows["random"]["mean"]
     assert set(rows["baseline"]["lcs"]) == {"chase", "avoid", "escape", "coordinator2",
                                             "coordinator3"}
@@ -104,7 +107,7 @@ def test_outputs(small, tmp_path):
     paths = write_outputs(small, tmp_path)
     rows = paths["performance.csv"].read_text().splitlines()
     assert rows[0].startswith("variant,seed,cycle,performance,windowed,exact_windowed,lcs_")
-    assert len(rows) == 1 + (4 + 4) * 3 * (400 // 100)
+    assert len(rows) == 1 + (4 + 5) * 3 * (400 // 100)
     for name in ("performance.png", "lcs-accuracy.png"):
         assert paths[name].read_bytes()[:4] == b"\x89PNG"
     md = paths["summary.md"].read_text()

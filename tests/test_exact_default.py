@@ -29,12 +29,12 @@ def test_the_printed_file_is_unchanged_by_the_new_defaults():
     assert exp.params.tax_life == 0.001 and not exp.params.covering
 
 
-def test_every_reference_but_the_perfect_one_scores_below_it_on_exact_headings():
+def test_every_reference_but_the_two_ceilings_scores_far_below_on_exact_headings():
     perfect = run_reference("perfect", 1, 600, tolerance=0)
     for policy in REFERENCES:
         run = run_reference(policy, 1, 600, tolerance=0)
         exact = float((run["heading_error"] == 0).mean())
-        if policy == "perfect":
+        if policy in ("perfect", "lookup"):
             assert exact == 1.0 and run["final"].all()
         else:
             assert exact < 0.2 and run["final"].mean() < 0.2

@@ -86,3 +86,44 @@ def test_longest_still():
     e = np.array([-1, -1, 0, -1, -1, -1, 1, -1])
     assert longest_still(e) == 3
     assert longest_still(np.array([0, 1], dtype=np.int8)) == 0
+
+
+@pytest.mark.parametrize("wiring", ["hierarchical", "flat", "monolithic"])
+def test_a_lookup_table_on_the_lcs_inputs_matches_the_perfect_robot(wiring, refs):
+    """The sensors are not the limit: each LCS's input determines its target."""
+    from dhlcs_edu.environments.robot.hierarchy import WIRINGS
+
+    lookup = run_reference("lookup", 3, STEPS, tolerance=0, wiring=WIRINGS[wiring])
+    assert lookup["final"].all() and (lookup["heading_error"] == 0).all()
+    np.testing.assert_array_equal(lookup["caught"], refs["perfect"]["caught"])
+
+
+def test_the_lookup_tables_hold_the_trainers_answers():
+    from dhlcs_edu.environments.robot.references import lookup_tables
+
+    tables = lookup_tables(3, 800)
+    assert set(tables) == {"chase", "avoid", "escape", "coordinator2", "coordinator3"}
+    # an escape LCS whose input says "emergency, lair in octant k" must head to k, active
+    for key, answer in tables["escape"].items():
+        if key & 1:
+            assert answer == key
+        else:
+            assert answer & 1 == 0
+    assert set(tables["coordinator3"].values()) <= {0, 1}
+
+
+def test_a_lookup_controller_with_a_broken_table_is_not_perfect():
+    """The reference can fail: a table that never passes up escape loses the emergencies."""
+    from dhlcs_edu.environments.robot import references
+    from dhlcs_edu.environments.robot.world import World
+
+    tables = references.lookup_tables(3, STEPS)
+    tables["coordinator3"] = dict.fromkeys(tables["coordinator3"], 0)
+    world = World(seed=np.random.default_rng(world_seed(3)))
+    wrong = 0
+    for _ in range(STEPS):
+        p = world.percept()
+        move = references.lookup_move(tables, references.HIERARCHICAL, references.encode(p))
+        wrong += move != trainer.correct_move(p)[0]
+        world.step(move >> 1, bool(move & 1))
+    assert wrong > 0

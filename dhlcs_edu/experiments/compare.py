@@ -44,6 +44,7 @@ import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
 from dhlcs_edu.environments.robot.batch import run_controllers
+from dhlcs_edu.environments.robot.hierarchy import WIRINGS
 from dhlcs_edu.environments.robot.references import run_reference
 from dhlcs_edu.environments.robot.trainer import ACTIVITIES, NO_MOVE
 from dhlcs_edu.experiments.robot import RobotExperiment
@@ -71,7 +72,7 @@ def reference_job(exp: RobotExperiment, policy: str,
     """One run of a reference policy on the experiment's layout and seed (a list of
     one, like :func:`batch_job`'s)."""
     return [(policy, seed, run_reference(policy, seed, exp.steps, exp.load_layout(),
-                                         exp.heading_tolerance))]
+                                         exp.heading_tolerance, WIRINGS[exp.wiring]))]
 
 
 def longest_still(heading_error: np.ndarray) -> int:
@@ -327,8 +328,9 @@ def write_png(comparison: Comparison, path: Path) -> None:
         lo, hi = band(exact)
         ax3.plot(x, exact.mean(axis=0), linestyle=style, lw=1.0, color=line.get_color())
         ax3.fill_between(x, lo, hi, color=line.get_color(), alpha=0.10, lw=0)
-    greys = {"random": "0.55", "perfect": "0.2", "octant-off": "0.45", "wrong": "0.75"}
-    dashes = {"octant-off": "-."}
+    greys = {"random": "0.55", "perfect": "0.2", "lookup": "0.35", "octant-off": "0.45",
+             "wrong": "0.75"}
+    dashes = {"octant-off": "-.", "lookup": (0, (4, 4))}
     for policy in comparison.references:
         values = (comparison.curves(policy), comparison.windows(policy),
                   comparison.exact_windows(policy))

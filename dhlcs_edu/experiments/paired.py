@@ -92,8 +92,11 @@ def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
 
     exp = experiment or RobotExperiment()
     layout = exp.load_layout()
+    from dhlcs_edu.environments.robot.hierarchy import WIRINGS
+
     return _run_jobs(policies, seeds, lambda p, group: [run_reference(
-        p, s, steps, layout, exp.heading_tolerance) for s in group], "references", progress)
+        p, s, steps, layout, exp.heading_tolerance, WIRINGS[exp.wiring]) for s in group],
+        "references", progress)
 
 
 def _run_jobs(names: Sequence[str], seeds: Sequence[int], run, desc: str,

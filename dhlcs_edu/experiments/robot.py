@@ -17,7 +17,8 @@ window              length of the windowed performance curve (default 500)
 final_window        the summary's "last N steps" performance (default 1,000;
                     a run shorter than that uses all its steps)
 references          reference policies run on the same seeds: any of "random",
-                    "perfect", "octant-off", "wrong" (default all four; [] for none)
+                    "perfect", "lookup", "octant-off", "wrong" (default all five;
+                    [] for none)
 workers             worker processes for the local executor (default: all cores)
 batch               seeds per job, run in lockstep (default 10; the same results as 1)
 coordinators        "selector" (default: a coordinator chooses which input to

@@ -153,10 +153,10 @@ def approach_panels(correct: Mapping[str, np.ndarray], baseline: str = "baseline
 def saved_curves(curves: Mapping[str, object], title: str = "") -> object:
     """The curves of a finished ``dhlcs run`` (:func:`dhlcs_edu.experiments.results.read_curves`):
     eq. (1) left, the windowed curve right, mean over seeds with a 95% band;
-    references (random, perfect, octant-off, wrong) dashed."""
+    references (random, perfect, lookup, octant-off, wrong) dashed."""
     from matplotlib.figure import Figure
 
-    references = ("random", "perfect", "octant-off", "wrong")
+    references = ("random", "perfect", "lookup", "octant-off", "wrong")
     fig = Figure(figsize=(10, 3.8), dpi=100, layout="constrained")
     left, right = fig.subplots(1, 2, sharey=True)
     colours = list(PALETTE) + ["#0a3069", "#953800", "#116329", "#6e7781"]

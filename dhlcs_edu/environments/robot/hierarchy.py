@@ -129,7 +129,9 @@ MONOLITHIC = Wiring("monolithic", (
 WIRINGS = {w.name: w for w in (HIERARCHICAL, FLAT, MONOLITHIC)}
 
 
-def _env_slice(spec: str, message_bits: int) -> tuple[int, int]:
+def env_slice(spec: str, message_bits: int) -> tuple[int, int]:
+    """``(start, end)`` of an ``"env:START:END"`` input: bits START..END-1 of the
+    environmental message (bit 0 is the leftmost)."""
     try:
         _, start, end = spec.split(":")
         start, end = int(start), int(end)
@@ -138,6 +140,20 @@ def _env_slice(spec: str, message_bits: int) -> tuple[int, int]:
     if not 0 <= start < end <= message_bits:
         raise ParameterError("inputs", spec, f"bits must lie within 0..{message_bits}")
     return start, end
+
+
+def subtree_behaviours(wiring: Wiring) -> dict[str, frozenset[str]]:
+    """For each node, the basic behaviours whose outputs can reach it (the trainer's
+    ``input_behaviours`` of the coordinators above it)."""
+    out: dict[str, frozenset[str]] = {}
+    for node in wiring.nodes:
+        if node.role in ("chase", "avoid", "escape"):
+            out[node.name] = frozenset([node.role])
+        elif node.role == "monolithic":
+            out[node.name] = frozenset(trainer.PRIORITY)
+        else:
+            out[node.name] = frozenset().union(*(out[s] for s in node.inputs if s in out))
+    return out
 
 
 def check_wiring(wiring: Wiring, message_bits: int) -> None:
@@ -149,7 +165,7 @@ def check_wiring(wiring: Wiring, message_bits: int) -> None:
         check_choice(f"{node.name}.role", node.role, ROLES)
         for spec in node.inputs:
             if spec.startswith("env:"):
-                _env_slice(spec, message_bits)
+                env_slice(spec, message_bits)
             elif spec not in seen:
                 raise ParameterError(f"{node.name}.inputs", spec,
                                      f"must name an earlier node ({', '.join(sorted(seen))})"
@@ -339,21 +355,12 @@ class Controller:
     def _input_plan(self, spec: str) -> tuple[str | None, int, int]:
         """(source node or None for the message, shift, width) of one input."""
         if spec.startswith("env:"):
-            start, end = _env_slice(spec, self.message_bits)
+            start, end = env_slice(spec, self.message_bits)
             return None, self.message_bits - end, end - start
         return spec, 0, OUTPUT_BITS
 
     def _subtree_behaviours(self) -> dict[str, frozenset[str]]:
-        out: dict[str, frozenset[str]] = {}
-        for node in self.wiring.nodes:
-            if node.role in ("chase", "avoid", "escape"):
-                out[node.name] = frozenset([node.role])
-            elif node.role == "monolithic":
-                out[node.name] = frozenset(trainer.PRIORITY)
-            else:
-                out[node.name] = frozenset().union(
-                    *(out[s] for s in node.inputs if s in out))
-        return out
+        return subtree_behaviours(self.wiring)
 
     def _judgements(self, percept: Percept) -> Judgement:
         """The trainer's verdicts for this situation, tabulated (:class:`Judgement`): a

@@ -18,6 +18,14 @@ guide: "compare with references measured on the same seeds"):
   every step, a policy that is consistently wrong. It must score 0 at every
   tolerance the kit allows (0 or 1); if a tolerance let it pass, the measure would
   be broken (tested).
+* ``"lookup"``, the best any policy *on the LCSs' inputs* can do: the controller's
+  wiring (hierarchical by default) with each LCS replaced by a lookup table from its
+  input to the trainer's most frequent target for that input, tabulated while the
+  perfect robot drives the same world (:func:`lookup_tables`). The robot then sees
+  only what its five LCSs see. If it matches the perfect robot, the 4- and 8-bit
+  inputs suffice, and the gap between a learned robot and the ceiling is learning,
+  not sensing. An input the table never saw gets silence (``0000``) or the first
+  input.
 
 Each reference is run on the world of :func:`~dhlcs_edu.environments.robot.hierarchy.world_seed`
 (the same object starts a controller with that seed sees, as long as the
@@ -28,14 +36,25 @@ per-LCS ones.
 
 from __future__ import annotations
 
+from collections import Counter
+
 import numpy as np
 
 from dhlcs_edu.environments.robot import trainer
-from dhlcs_edu.environments.robot.hierarchy import activity_index, world_seed
-from dhlcs_edu.environments.robot.world import Layout, World
+from dhlcs_edu.environments.robot.hierarchy import (
+    HIERARCHICAL,
+    OUTPUT_BITS,
+    Wiring,
+    activity_index,
+    env_slice,
+    subtree_behaviours,
+    world_seed,
+)
+from dhlcs_edu.environments.robot.sensors import DEFAULT_ENCODING, encode, slice_lengths
+from dhlcs_edu.environments.robot.world import Layout, Percept, World
 from dhlcs_edu.errors import check_choice
 
-REFERENCES = ("random", "perfect", "octant-off", "wrong")
+REFERENCES = ("random", "perfect", "lookup", "octant-off", "wrong")
 """The reference policies, floor first."""
 TURNS = {"octant-off": 1, "wrong": 2}
 """Octants the "octant-off" (45°) and "wrong" (90°) policies turn away from the correct
@@ -52,10 +71,83 @@ def policy_move(policy: str, correct: int, rng: np.random.Generator) -> int:
     return trainer.move_code(((correct >> 1) + TURNS[policy]) % 8)
 
 
+MESSAGE_BITS = sum(slice_lengths(DEFAULT_ENCODING))
+
+
+def node_inputs(wiring: Wiring, message: int, outputs: dict[str, int]) -> dict[str, int]:
+    """Each node's joined input (its conditions' bits, in order) given the message and
+    the outputs of the nodes below it; ``outputs`` is filled as it goes by the caller."""
+    joined = {}
+    for node in wiring.nodes:
+        value = 0
+        for spec in node.inputs:
+            if spec.startswith("env:"):
+                start, end = env_slice(spec, MESSAGE_BITS)
+                width = end - start
+                part = (message >> (MESSAGE_BITS - end)) & ((1 << width) - 1)
+            else:
+                width, part = OUTPUT_BITS, outputs[spec]
+            value = (value << width) | part
+        joined[node.name] = value
+    return joined
+
+
+def _right_outputs(wiring: Wiring, p: Percept, message: int) -> tuple[dict, dict]:
+    """What each LCS should answer (the trainer's target; a coordinator: the index of
+    the input it should pass up) and each LCS's joined input, bottom-up."""
+    below = subtree_behaviours(wiring)
+    outputs: dict[str, int] = {}
+    answers: dict[str, int] = {}
+    inputs: dict[str, int] = {}
+    for node in wiring.nodes:
+        inputs[node.name] = node_inputs(Wiring(wiring.name, (node,)), message, outputs)[
+            node.name]
+        if node.role == "coordinator":
+            k = trainer.right_choice([below.get(s, frozenset()) for s in node.inputs], p)
+            answers[node.name], outputs[node.name] = k, outputs[node.inputs[k]]
+        else:
+            value, care = (trainer.correct_move(p)[0], trainer.ALL) if (
+                node.role == "monolithic") else trainer.behaviour_target(node.role, p)
+            answers[node.name] = outputs[node.name] = value if care == trainer.ALL else 0
+    return answers, inputs
+
+
+def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
+                  wiring: Wiring = HIERARCHICAL) -> dict[str, dict[int, int]]:
+    """Per LCS of ``wiring``: input → the trainer's most frequent answer for it, over
+    ``steps`` steps of the perfect robot in the world of ``seed`` (ties: the smaller
+    answer)."""
+    world = World(layout, seed=np.random.default_rng(world_seed(seed)))
+    counts: dict[str, dict[int, Counter]] = {n.name: {} for n in wiring.nodes}
+    for _ in range(steps):
+        p = world.percept()
+        answers, inputs = _right_outputs(wiring, p, encode(p))
+        for name, answer in answers.items():
+            counts[name].setdefault(inputs[name], Counter())[answer] += 1
+        move = trainer.correct_move(p)[0]
+        world.step(move >> 1, True)
+    return {name: {key: min(c, key=lambda a: (-c[a], a)) for key, c in table.items()}
+            for name, table in counts.items()}
+
+
+def lookup_move(tables: dict[str, dict[int, int]], wiring: Wiring, message: int) -> int:
+    """The final move of the lookup controller for one message."""
+    outputs: dict[str, int] = {}
+    for node in wiring.nodes:
+        key = node_inputs(Wiring(wiring.name, (node,)), message, outputs)[node.name]
+        answer = tables[node.name].get(key, 0)
+        outputs[node.name] = (outputs[node.inputs[answer]] if node.role == "coordinator"
+                              else answer)
+    return outputs[wiring.top.name]
+
+
 def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = None,
-                  tolerance: int = trainer.HEADING_TOLERANCE) -> dict[str, np.ndarray]:
-    """``steps`` steps of a reference ``policy`` in the world of ``seed``."""
+                  tolerance: int = trainer.HEADING_TOLERANCE,
+                  wiring: Wiring = HIERARCHICAL) -> dict[str, np.ndarray]:
+    """``steps`` steps of a reference ``policy`` in the world of ``seed`` (``wiring``:
+    the controller the "lookup" policy imitates)."""
     check_choice("reference", policy, REFERENCES)
+    tables = lookup_tables(seed, steps, layout, wiring) if policy == "lookup" else None
     world = World(layout, seed=np.random.default_rng(world_seed(seed)))
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
     final = np.zeros(steps, dtype=bool)
@@ -65,7 +157,8 @@ def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = No
     for t in range(steps):
         percept = world.percept()
         correct, _ = trainer.correct_move(percept)
-        move = policy_move(policy, correct, rng)
+        move = (lookup_move(tables, wiring, encode(percept)) if tables is not None
+                else policy_move(policy, correct, rng))
         activity[t] = activity_index(percept)
         before = world.catches
         world.step(move >> 1, bool(move & 1))
