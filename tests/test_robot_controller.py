@@ -279,7 +279,8 @@ def test_robot_defaults_are_documented_choices():
     assert not exp.params.bucket_brigade and exp.params.punishment == 5.0
     assert exp.params.covering and exp.params.cover_below == 0.2
     assert exp.coordinators == "selector" and exp.coordinator_target == "choice"
-    assert exp.reward_grades == (1.0, 0.5)
+    assert exp.reward_grades == (1.0,) and exp.heading_tolerance == 0
+    assert exp.params.p_cover_hash == 0.0 and exp.params.tax_life == 0.0005
     assert exp.variants[:6] == ("baseline", "A", "B", "C", "D", "E")
     assert exp.seeds == tuple(range(10)) and exp.steps == 20000
     assert np.isclose(exp.params.c_bid, 0.45)
