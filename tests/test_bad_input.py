@@ -76,7 +76,7 @@ PERFECT = "experiments/goldberg_perfect.toml"
     ([PERFECT, "--set", "c_bid=abc"], "must be a number, not str"),
     ([PERFECT, "--workers", "4"], "--workers = 4: applies to robot experiments only"),
     ([PERFECT, "--executor", "dask"], "--executor = 'dask': applies to robot experiments only"),
-    ([PERFECT, "--no-progress"], "--no-progress"),
+    ([PERFECT, "--dask-address", "x"], "--dask-address"),
 ])
 def test_cli_bad_input_is_one_line_and_status_2(args, fragment):
     out = run_cli("run", *args)

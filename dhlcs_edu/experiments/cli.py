@@ -17,6 +17,19 @@ import sys
 import tomllib
 
 from dhlcs_edu.errors import ParameterError
+from dhlcs_edu.experiments.progress import Interrupted, Progress, check_memory
+
+MULTIPLEXER_BYTES = 24
+"""Bytes per cycle of a multiplexer run's results (the move flags, eq. (1) and the
+moving window, 17 bytes, and some room)."""
+SWEEP_BYTES = 24
+"""Bytes per cycle and seed of a sweep (the flags twice, and the CSV's two curves)."""
+ROBOT_BYTES = 24
+"""Bytes per cycle and run of a robot experiment (9 per-step arrays of one byte, kept
+twice while they are stacked, and some room)."""
+ROBOT_OUTPUT_BYTES = 64
+"""Bytes per cycle and seed while the outputs are drawn (float curves of one
+configuration at a time)."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -77,13 +90,14 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--workers", type=int, metavar="N",
                      help="robot experiments: worker processes")
     run.add_argument("--no-progress", action="store_true",
-                     help="robot experiments: hide the progress bar")
+                     help="hide the progress bar (it shows only on a terminal, and never "
+                          "with --json)")
     from dhlcs_edu.teaching.checking import add_check_command  # stdlib-only at import
     add_check_command(sub)
     return parser
 
 
-ROBOT_ONLY = ("--executor", "--dask-address", "--workers", "--no-progress")
+ROBOT_ONLY = ("--executor", "--dask-address", "--workers")
 COMMANDS_HINT = ("give a command: 'run FILE' runs an experiment file "
                  "(e.g. dhlcs run experiments/goldberg_perfect.toml), 'check PATH...' grades "
                  "notebooks; see dhlcs --help")
@@ -92,7 +106,7 @@ COMMANDS_HINT = ("give a command: 'run FILE' runs an experiment file "
 def _robot_only_flags(args) -> list[str]:
     """The robot-only flags given on the command line (the defaults don't count)."""
     given = {"--executor": args.executor != "process", "--dask-address": args.dask_address,
-             "--workers": args.workers is not None, "--no-progress": args.no_progress}
+             "--workers": args.workers is not None}
     return [flag for flag in ROBOT_ONLY if given[flag]]
 
 
@@ -132,7 +146,15 @@ def cmd_run(args) -> int:
         overrides["seed"] = args.seed
     if args.steps is not None:
         overrides["steps"] = args.steps
-    result = run_experiment(load_experiment(args.file, overrides, data=data))
+    exp = load_experiment(args.file, overrides, data=data)
+    check_memory("steps", exp.steps, MULTIPLEXER_BYTES, 1)
+    bar = Progress(exp.steps, "step", "steps", bar=not args.no_progress and not args.json)
+    try:
+        result = run_experiment(exp, progress=lambda t: bar.advance(t - bar.done))
+    except KeyboardInterrupt:
+        raise Interrupted(bar.done, exp.steps, "steps") from None
+    finally:
+        bar.close()
     summary = result.summary()
     out = str(result.write_csv(args.out)) if args.out else None
     if args.json:
@@ -164,18 +186,24 @@ def parse_seeds(text: str) -> list[int]:
 def cmd_sweep(args, overrides: dict, data: dict) -> int:
     """``dhlcs run FILE --seeds N`` on a multiplexer experiment: batched mode, where
     run k equals the single run with seed k."""
-    from dhlcs_edu.environments.multiplexer import run_batch
-    from dhlcs_edu.experiments.compare import mean_ci
-    from dhlcs_edu.experiments.experiment import ENVIRONMENTS, load_experiment, write_sweep_csv
+    from dhlcs_edu.experiments.experiment import load_experiment, write_sweep_csv
+    from dhlcs_edu.experiments.sweep import run_sweep
 
     seeds = parse_seeds(args.seeds)
     if args.steps is not None:
         overrides["steps"] = args.steps
     exp = load_experiment(args.file, overrides, data=data)
-    result = run_batch(exp.params, seeds, exp.steps, rules=exp.rules,
-                       address_bits=ENVIRONMENTS[exp.environment])
-    final = result.correct.mean(axis=1)
-    lo, hi = mean_ci(final)
+    check_memory("steps", exp.steps, SWEEP_BYTES, len(seeds))
+    bar = Progress(len(seeds) * exp.steps, "step", "seeds x steps",
+                   bar=not args.no_progress and not args.json)
+    try:  # chunks of seeds, so the bar moves; the results do not depend on the chunks
+        result = run_sweep(exp, seeds, chunk=max(1, min(16, -(-len(seeds) // 8))),
+                           progress=lambda k, n: bar.advance(k * exp.steps - bar.done))
+    except KeyboardInterrupt:
+        raise Interrupted(bar.done // exp.steps, len(seeds), "seeds") from None
+    finally:
+        bar.close()
+    final, (lo, hi) = result.final, result.ci
     out = str(write_sweep_csv(args.out, seeds, result.correct, exp.window)) if args.out else None
     summary = {"proportion_correct": float(final.mean()), "ci_low": lo, "ci_high": hi,
                "steps": exp.steps, "seeds": seeds, "approach": exp.params.approach,
@@ -226,6 +254,8 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     if args.workers is not None:
         overrides["workers"] = args.workers
     exp = load_robot_experiment(args.file, overrides, data=data)
+    runs = len(exp.seeds) * (len(exp.runs()) + len(exp.references))
+    check_memory("steps", exp.steps, 1, ROBOT_BYTES * runs + ROBOT_OUTPUT_BYTES * len(exp.seeds))
     out = Path(args.out or Path("out") / Path(args.file).stem)
     client = None
     executor = None
@@ -236,7 +266,10 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     finally:
         if client is not None:
             client.close()
-    paths = write_outputs(comparison, out)
+    try:
+        paths = write_outputs(comparison, out)
+    except KeyboardInterrupt:
+        raise Interrupted(runs, runs, "runs", f"the files in {out} are partial") from None
     rows = comparison.summary()
     if args.json:
         print(json.dumps({"steps": exp.steps, "seeds": list(exp.seeds), "wiring": exp.wiring,
@@ -255,6 +288,18 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     return 0
 
 
+def interruptible(command, args) -> int:
+    """Run ``command(args)``; a Ctrl-C prints one line (what was done, what was
+    written) and gives exit status 130, the shell's for SIGINT."""
+    try:
+        return command(args)
+    except Interrupted as err:
+        print(f"dhlcs: {err.line()}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("dhlcs: interrupted; nothing written", file=sys.stderr)
+    return 130
+
+
 def cmd_check(args) -> int:
     from dhlcs_edu.teaching.checking import cmd_check as check
     return check(args)
@@ -265,7 +310,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         return fail(COMMANDS_HINT)
     try:
-        return {"run": cmd_run, "check": cmd_check}[args.command](args)
+        if args.command == "run":
+            return interruptible(cmd_run, args)
+        return {"check": cmd_check}[args.command](args)
     except (ValueError, OSError) as err:
         return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
     except MemoryError:

@@ -32,9 +32,12 @@ from __future__ import annotations
 
 import csv
 import math
+import multiprocessing
 import os
+import queue
+import signal
 from collections.abc import Sequence
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Executor, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,6 +47,7 @@ from dhlcs_edu.engine.performance import moving_window, proportion_correct
 from dhlcs_edu.environments.robot.batch import run_controllers
 from dhlcs_edu.environments.robot.references import run_reference
 from dhlcs_edu.environments.robot.trainer import ACTIVITIES, NO_MOVE
+from dhlcs_edu.experiments.progress import Interrupted, Progress
 from dhlcs_edu.experiments.robot import RobotExperiment
 
 CONFIDENCE = 0.95
@@ -54,14 +58,34 @@ METRICS = ("final", "heading_error", "activity", "caught")
 """The per-step arrays every run and reference returns; the rest are per-LCS."""
 
 
+PROGRESS_EVERY = 100
+"""A worker of the local pool reports its job's progress every 100 lockstep steps."""
+_REPORTS = None
+"""In a worker of :func:`compare`'s own pool: the queue its jobs report progress to."""
+
+
+def _worker_init(reports) -> None:
+    """A worker of :func:`compare`'s pool: Ctrl-C is the parent's to handle (it cancels
+    the queued jobs and ends the workers), and progress goes to ``reports``."""
+    global _REPORTS
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _REPORTS = reports
+
+
 def batch_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
-              seeds: Sequence[int]) -> list[tuple[str, int, dict[str, np.ndarray]]]:
+              seeds: Sequence[int], job: int = -1
+              ) -> list[tuple[str, int, dict[str, np.ndarray]]]:
     """The runs of several seeds in lockstep (:func:`run_controllers`): for each seed,
     exactly ``exp.controller(variant, seed, wiring).run(exp.steps)``, computed faster (a
-    top-level function, so process pools and dask workers can import it)."""
+    top-level function, so process pools and dask workers can import it). In a worker
+    of :func:`compare`'s pool, ``(job, steps done)`` goes to its progress queue every
+    :data:`PROGRESS_EVERY` steps."""
     controllers = [exp.controller(variant, s, wiring) for s in seeds]
+    reports = _REPORTS
+    progress = None if reports is None else (lambda t: reports.put((job, t)))
     return [(label, s, arrays) for s, arrays in zip(
-        seeds, run_controllers(controllers, exp.steps), strict=True)]
+        seeds, run_controllers(controllers, exp.steps, progress, PROGRESS_EVERY),
+        strict=True)]
 
 
 def reference_job(exp: RobotExperiment, policy: str,
@@ -204,32 +228,91 @@ def _sem(values: np.ndarray) -> np.ndarray:
 def compare(exp: RobotExperiment, executor: Executor | None = None,
             progress: bool = True) -> Comparison:
     """Run every (configuration, seed) job of ``exp`` and its references on
-    ``executor`` (default: a local process pool with ``exp.workers`` or all cores)."""
-    from tqdm import tqdm
+    ``executor`` (default: a local process pool with ``exp.workers`` or all cores).
 
+    ``progress``: a bar of the steps done (per block of lockstep steps inside each
+    job on the local pool; per finished job elsewhere) with an ETA, and one line with
+    the estimated duration of a long run. A Ctrl-C (KeyboardInterrupt) cancels the
+    queued jobs, ends the local pool's worker processes and raises :class:`Interrupted`
+    with the number of runs finished."""
     own = executor is None
+    reports = None
     if own:
-        executor = ProcessPoolExecutor(max_workers=exp.workers or os.cpu_count() or 1)
+        context = multiprocessing.get_context()
+        reports = context.Queue()
+        executor = ProcessPoolExecutor(max_workers=exp.workers or os.cpu_count() or 1,
+                                       mp_context=context, initializer=_worker_init,
+                                       initargs=(reports,))
     results: dict[tuple[str, int], dict[str, np.ndarray]] = {}
     refs: dict[tuple[str, int], dict[str, np.ndarray]] = {}
+    jobs = [(batch_job, (exp, label, w, v, chunk), len(chunk))
+            for label, w, v in exp.runs() for chunk in _chunks(exp.seeds, exp.batch)]
+    jobs += [(reference_job, (exp, p, s), 1) for p in exp.references for s in exp.seeds]
+    total = sum(n for _, _, n in jobs)
+    bar = Progress(total * exp.steps, "step", "runs", bar=progress)
+    bar.note(f"0/{total} runs")
+    steps_done = [0] * len(jobs)  # per job, in steps x seeds
+    futures: dict = {}
     try:
-        futures = [executor.submit(batch_job, exp, label, w, v, chunk)
-                   for label, w, v in exp.runs() for chunk in _chunks(exp.seeds, exp.batch)]
-        futures += [executor.submit(reference_job, exp, p, s)
-                    for p in exp.references for s in exp.seeds]
-        total = len(exp.runs()) * len(exp.seeds) + len(exp.references) * len(exp.seeds)
-        bar = tqdm(total=total, desc="runs", unit="run", disable=None if progress else True)
-        for future in as_completed(futures):
-            for label, seed, arrays in future.result():
-                (refs if label in exp.references and label not in exp.labels
-                 else results)[(label, seed)] = arrays
-                bar.update(1)
+        for k, (fn, fargs, _) in enumerate(jobs):
+            extra = (k,) if fn is batch_job else ()
+            futures[executor.submit(fn, *fargs, *extra)] = k
+        pending = set(futures)
+        while pending:
+            done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+            for job, t in _drain(reports):
+                n = jobs[job][2] * t
+                bar.advance(n - steps_done[job])
+                steps_done[job] = max(steps_done[job], n)
+            for future in done:
+                k = futures[future]
+                for label, seed, arrays in future.result():
+                    (refs if label in exp.references and label not in exp.labels
+                     else results)[(label, seed)] = arrays
+                bar.advance(jobs[k][2] * exp.steps - steps_done[k])
+                steps_done[k] = jobs[k][2] * exp.steps
+                bar.note(f"{len(results) + len(refs)}/{total} runs")
+    except KeyboardInterrupt:
         bar.close()
+        for future in futures:
+            future.cancel()
+        if own:
+            _end_pool(executor)
+            own = False
+        raise Interrupted(len(results) + len(refs), total, "runs") from None
     finally:
+        bar.close()
         if own:
             executor.shutdown()
     return Comparison(exp, _stack(results, exp.labels, exp.seeds),
                       _stack(refs, exp.references, exp.seeds))
+
+
+def _drain(reports) -> list[tuple[int, int]]:
+    """Every progress report waiting in the queue (none without a queue)."""
+    out = []
+    while reports is not None:
+        try:
+            out.append(reports.get_nowait())
+        except queue.Empty:
+            break
+    return out
+
+
+def _end_pool(executor: ProcessPoolExecutor) -> None:
+    """Cancel the pool's queued jobs and end its worker processes now (SIGTERM, then
+    SIGKILL after a second), without waiting for the running jobs. Python 3.14 has
+    ``terminate_workers()`` for this; before it, the pool's process table is the way."""
+    processes = list((getattr(executor, "_processes", None) or {}).values())
+    executor.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(timeout=1)
+        if p.is_alive():
+            p.kill()
+            p.join(timeout=1)
 
 
 def _chunks(seeds: Sequence[int], size: int) -> list[tuple[int, ...]]:

@@ -27,6 +27,7 @@ from __future__ import annotations
 import csv
 import json
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -174,10 +175,24 @@ class Result:
         return path
 
 
-def run_experiment(exp: Experiment) -> Result:
-    """Run ``exp.steps`` cycles and compute eq. (1) and the moving window."""
+PROGRESS_EVERY = 1000
+"""A run with a progress callback reports every 1,000 cycles."""
+
+
+def run_experiment(exp: Experiment, progress: Callable[[int], None] | None = None) -> Result:
+    """Run ``exp.steps`` cycles and compute eq. (1) and the moving window.
+
+    ``progress(t)``, if given, is called with the cycles done after every
+    :data:`PROGRESS_EVERY` cycles (the run is the same: it is one loop, cut in blocks)."""
     cs, env = build(exp)
-    correct = cs.run(env, exp.steps)
+    if progress is None:
+        correct = cs.run(env, exp.steps)
+    else:
+        correct = np.empty(exp.steps, dtype=bool)
+        for start in range(0, exp.steps, PROGRESS_EVERY):
+            stop = min(start + PROGRESS_EVERY, exp.steps)
+            correct[start:stop] = cs.run(env, stop - start)
+            progress(stop)
     return Result(exp, correct, proportion_correct(correct),
                   moving_window(correct, exp.window), cs)
 

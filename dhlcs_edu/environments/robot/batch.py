@@ -29,7 +29,7 @@ strength is a row of the batch's array, so those functions change it in place.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -51,7 +51,8 @@ coordinator and the monolithic LCS read 12 bits) is the limit. A wiring that rea
 more runs its controllers one by one (the same results, slower)."""
 
 
-def run_controllers(controllers: Sequence[Controller], steps: int
+def run_controllers(controllers: Sequence[Controller], steps: int,
+                    progress: Callable[[int], None] | None = None, every: int = 100
                     ) -> list[dict[str, np.ndarray]]:
     """``steps`` steps of every controller, in lockstep; item k is exactly what
     ``controllers[k].run(steps)`` returns, and controller k is left as that leaves it.
@@ -59,7 +60,9 @@ def run_controllers(controllers: Sequence[Controller], steps: int
     The controllers must be fresh (cycle 0), each given once, and alike in everything
     but the seed: the same parameters, wiring, layout, encoding and trainer settings.
     If the batch stops part-way (an error, or an interrupt), its controllers are in the
-    state of no single run: each is marked with cycle -1, and a batch refuses it."""
+    state of no single run: each is marked with cycle -1, and a batch refuses it.
+    ``progress(t)``, if given, is called after every ``every`` steps and at the end
+    with the steps done so far (for a progress bar; it cannot change the runs)."""
     check_int("steps", steps, 0)
     _check(controllers)
     if not controllers or steps == 0 or any(
@@ -69,6 +72,8 @@ def run_controllers(controllers: Sequence[Controller], steps: int
     try:
         for t in range(steps):
             batch.step(t)
+            if progress is not None and ((t + 1) % every == 0 or t + 1 == steps):
+                progress(t + 1)
     except BaseException:
         for c in controllers:
             c.cycle = STOPPED
