@@ -5,6 +5,11 @@
                    [--executor process|dask] [--dask-address ADDR] [--workers N]
                    [--no-progress]                       (the last four: robot files only)
     dhlcs check PATH... [--csv] [--timeout S]   (dhlcs_edu/teaching/checking.py)
+    dhlcs notebooks DIR                 copy the notebooks into DIR
+    dhlcs lab [DIR] [--dry-run] [-- JUPYTER-ARGS...]   JupyterLab on DIR (--allow-root as root)
+    dhlcs --version
+
+FILE is a path or the name of a shipped experiment (``dhlcs run paper``).
 
 Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
 """
@@ -13,11 +18,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tomllib
 
+from dhlcs_edu import __version__
 from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.experiments.progress import Interrupted, Progress, check_memory
+from dhlcs_edu.kit import experiment_names, find_experiment
 
 MULTIPLEXER_BYTES = 24
 """Bytes per cycle of a multiplexer run's results (the move flags, eq. (1) and the
@@ -62,13 +70,15 @@ def parse_assignment(text: str) -> tuple[str, object]:
 def _parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="dhlcs", description="Run dhlcs-edu experiments.",
                            epilog="Example: dhlcs run experiments/goldberg_perfect.toml")
+    parser.add_argument("--version", action="version", version=f"dhlcs {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     run = sub.add_parser("run", help="run an experiment TOML file",
                          description="Run an experiment file: a multiplexer experiment "
                                      "(experiments/goldberg_*.toml) or a robot experiment "
                                      "(experiments/paper.toml).")
     run.add_argument("file", metavar="FILE",
-                     help="an experiment TOML file, e.g. experiments/goldberg_perfect.toml")
+                     help="an experiment TOML file, e.g. experiments/goldberg_perfect.toml, "
+                          "or the name of a shipped one: " + ", ".join(experiment_names()))
     run.add_argument("--seed", type=int, metavar="N",
                      help="the seed (overrides the file's seed); a robot file then runs "
                           "this one seed")
@@ -94,6 +104,22 @@ def _parser() -> argparse.ArgumentParser:
                           "with --json)")
     from dhlcs_edu.teaching.checking import add_check_command  # stdlib-only at import
     add_check_command(sub)
+    books = sub.add_parser("notebooks", help="copy the notebooks into a folder",
+                           description="Copy the kit's Jupyter notebooks into DIR (created if "
+                                       "need be; a notebook already there is never "
+                                       "overwritten), e.g. to work on them from an installed "
+                                       "kit.")
+    books.add_argument("dir", metavar="DIR", help="the folder to copy them into")
+    lab = sub.add_parser("lab", help="open JupyterLab on the notebooks",
+                         description="Start JupyterLab on DIR. As root (uid 0: containers, CI, "
+                                     "cloud shells) Jupyter refuses to start unless given "
+                                     "--allow-root; this adds it and says so.")
+    lab.add_argument("dir", metavar="DIR", nargs="?",
+                     help="the notebooks' folder (default: notebooks/ of this checkout)")
+    lab.add_argument("--dry-run", action="store_true",
+                     help="print the jupyter command instead of running it")
+    lab.set_defaults(jupyter_args=[])
+    lab.epilog = "Arguments after -- go to jupyter lab: dhlcs lab DIR -- --no-browser"
     return parser
 
 
@@ -132,6 +158,7 @@ def cmd_run(args) -> int:
     if args.seed is not None and args.seeds is not None:
         raise ParameterError("--seed/--seeds", f"{args.seed} and {args.seeds}",
                              "give one of them, not both")
+    args.file = find_experiment(args.file)
     data = read_toml(args.file)  # the file is read once; everything below uses ``data``
     if {**data, **overrides}.get("environment") == "robot":
         return cmd_robot(args, overrides, data)
@@ -300,19 +327,71 @@ def interruptible(command, args) -> int:
     return 130
 
 
+def cmd_notebooks(args) -> int:
+    from dhlcs_edu.kit import copy_notebooks
+
+    copied = copy_notebooks(args.dir)
+    print(f"copied {len(copied)} notebooks to {args.dir}; open them with: dhlcs lab {args.dir}")
+    return 0
+
+
+def lab_command(directory: str, extra: list[str], uid: int | None = None) -> list[str]:
+    """The ``jupyter lab`` command line for ``directory``; as root (``uid`` 0) it holds
+    ``--allow-root``, without which Jupyter refuses to start."""
+    uid = os.geteuid() if uid is None and hasattr(os, "geteuid") else uid
+    command = [sys.executable, "-m", "jupyterlab", directory, *extra]
+    if uid == 0 and "--allow-root" not in extra:
+        command.append("--allow-root")
+    return command
+
+
+def cmd_lab(args) -> int:
+    from pathlib import Path
+
+    from dhlcs_edu.kit import CHECKOUT
+
+    directory = args.dir
+    if directory is None:
+        if not (CHECKOUT / "notebooks").is_dir():
+            raise ParameterError("DIR", None, "give the notebooks' folder (an installed kit: "
+                                 "dhlcs notebooks DIR copies them there first)")
+        directory = str(CHECKOUT / "notebooks")
+    if not Path(directory).is_dir():
+        raise ParameterError("DIR", directory, "is not a folder (dhlcs notebooks DIR makes one)")
+    extra = args.jupyter_args
+    command = lab_command(directory, extra)
+    if "--allow-root" in command and "--allow-root" not in extra:
+        print("dhlcs: running as root (uid 0), so adding --allow-root: Jupyter refuses to "
+              "start as root without it", file=sys.stderr)
+    if args.dry_run:
+        print(" ".join(command))
+        return 0
+    sys.stdout.flush()
+    os.execv(command[0], command)  # Jupyter takes over this process (and its Ctrl-C)
+    return 0  # pragma: no cover
+
+
 def cmd_check(args) -> int:
     from dhlcs_edu.teaching.checking import cmd_check as check
     return check(args)
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    extra: list[str] = []
+    if argv[:1] == ["lab"] and "--" in argv:  # dhlcs lab DIR -- JUPYTER-ARGS
+        k = argv.index("--")
+        argv, extra = argv[:k], argv[k + 1:]
     args = _parser().parse_args(argv)
+    if args.command == "lab":
+        args.jupyter_args = extra
     if args.command is None:
         return fail(COMMANDS_HINT)
     try:
         if args.command == "run":
             return interruptible(cmd_run, args)
-        return {"check": cmd_check}[args.command](args)
+        return {"check": cmd_check, "notebooks": cmd_notebooks,
+                "lab": cmd_lab}[args.command](args)
     except (ValueError, OSError) as err:
         return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
     except MemoryError:

@@ -272,14 +272,16 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
                 bar.advance(jobs[k][2] * exp.steps - steps_done[k])
                 steps_done[k] = jobs[k][2] * exp.steps
                 bar.note(f"{len(results) + len(refs)}/{total} runs")
-    except KeyboardInterrupt:
+    except BaseException as err:  # a Ctrl-C, or a job that failed: the rest would be waste
         bar.close()
         for future in futures:
             future.cancel()
         if own:
             _end_pool(executor)
             own = False
-        raise Interrupted(len(results) + len(refs), total, "runs") from None
+        if isinstance(err, KeyboardInterrupt):
+            raise Interrupted(len(results) + len(refs), total, "runs") from None
+        raise
     finally:
         bar.close()
         if own:

@@ -140,6 +140,10 @@ class RobotExperiment:
             return load_layout()
         path = Path(self.layout)
         path = path if path.is_absolute() else Path(self.base_dir) / path
+        if not path.is_file():
+            raise ParameterError("layout", self.layout, "allowed: 'default' (the shipped "
+                                 "layout) or the path of a layout TOML file, relative to the "
+                                 f"experiment file; there is no file {path}")
         try:
             return load_layout(path)
         except OSError as err:

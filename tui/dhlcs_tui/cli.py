@@ -17,6 +17,7 @@ import argparse
 import os
 import sys
 
+from dhlcs_edu import __version__
 from dhlcs_edu.environments.robot.world import render_ascii
 from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.experiments.cli import OneLineParser
@@ -36,6 +37,7 @@ def fail(message: str) -> int:
 
 def parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="dhlcs-tui", description="Watch five LCSs drive the robot.")
+    p.add_argument("--version", action="version", version=f"dhlcs-tui {__version__}")
     p.add_argument("--seed", type=int, help="seed of the run (default: the config's first)")
     p.add_argument("--approach", help="baseline, A..E, A-intended, B-intended, E-intended")
     p.add_argument("--config", metavar="FILE", help="a robot experiment TOML")
