@@ -141,8 +141,8 @@ def test_readme_install_line_works_under_pep_668(tmp_path):
 
 @pytest.mark.slow
 def test_the_wheel_runs_the_paper_experiment_in_a_fresh_environment(tmp_path):
-    """Build the wheel, install it offline (uv's cache holds the dependencies) into a
-    new venv, and run the first 100 steps of the paper experiment by name from a folder
+    """Build the wheel, install it offline (uv's cache holds the locked dependencies)
+    into a new venv, and run the first 100 steps of the paper experiment by name from a folder
     outside the checkout: the same summary as the checkout gives."""
     uv = shutil.which("uv")
     if uv is None:
@@ -160,9 +160,17 @@ def test_the_wheel_runs_the_paper_experiment_in_a_fresh_environment(tmp_path):
     subprocess.run([uv, "venv", "--python", sys.executable, str(venv)], check=True,
                    capture_output=True, timeout=300)
     python = venv / "bin" / "python"
-    out = subprocess.run([uv, "pip", "install", "--offline", "--python", str(python),
-                          str(wheel)], capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stderr[-2000:]
+    # The dependencies as uv.lock pins them (uv sync filled the cache from its URLs, so
+    # no index is needed), then the wheel itself.
+    lock = tmp_path / "lock" / "pylock.toml"
+    lock.parent.mkdir()
+    subprocess.run([uv, "export", "--no-dev", "--format", "pylock.toml", "--no-emit-project",
+                    "--frozen", "-o", str(lock)], cwd=ROOT, check=True, capture_output=True,
+                   timeout=300)
+    for args in (["-r", str(lock)], ["--no-deps", str(wheel)]):
+        out = subprocess.run([uv, "pip", "install", "--offline", "--python", str(python), *args],
+                             capture_output=True, text=True, timeout=600)
+        assert out.returncode == 0, out.stderr[-2000:]
     work = tmp_path / "work"
     work.mkdir()
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "PYTHONPATH")}
