@@ -67,9 +67,14 @@ def check_choice(name: str, value: object, allowed: tuple[str, ...] | list[str])
                              + suggestion(str(value), allowed))
 
 
-def suggestion(word: str, candidates) -> str:
+KEY_CUTOFF = 0.7
+"""How alike (difflib's ratio) an unknown key must be to a known one to be suggested:
+'layot' -> 'layout' (0.91) is, 'colour' -> 'layout' (0.50) is not."""
+
+
+def suggestion(word: str, candidates, cutoff: float = 0.5) -> str:
     """``" (did you mean 'x'?)"`` for the nearest candidate, or ``""``."""
-    near = difflib.get_close_matches(word, [str(c) for c in candidates], n=1, cutoff=0.5)
+    near = difflib.get_close_matches(word, [str(c) for c in candidates], n=1, cutoff=cutoff)
     return f" (did you mean {near[0]!r}?)" if near else ""
 
 
@@ -78,5 +83,5 @@ def check_keys(data: dict, known, source: str) -> None:
     for key in data:
         if key not in known:
             raise ParameterError(f"{source}: key {key!r}", data[key],
-                                 "unknown key" + (suggestion(key, known) or
+                                 "unknown key" + (suggestion(key, known, KEY_CUTOFF) or
                                                   f"; known keys: {', '.join(known)}"))

@@ -153,3 +153,90 @@ def test_cli_bad_seeds(args, fragment):
     out = run_cli("run", PERFECT, *args)
     assert out.returncode == 2 and fragment in out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
+
+
+# -- the message nits a newcomer met (issue 20) ------------------------------------------
+
+def one_error_line(*args, cwd=None) -> str:
+    out = run_cli("run", *args, cwd=cwd)
+    assert out.returncode == 2 and out.stdout == "", out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("dhlcs: error: "), out.stderr
+    assert "Traceback" not in out.stderr
+    return lines[0]
+
+
+def test_a_binary_file_is_named_and_called_not_text(tmp_path):
+    path = tmp_path / "picture.toml"
+    path.write_bytes(b"\x89PNG\r\n\x1a\n\xf0\x00\xff")
+    line = one_error_line(str(path))
+    assert f"FILE = '{path}': is not a text file" in line
+    assert "codec" not in line
+
+
+def test_an_unknown_layout_lists_default(tmp_path):
+    path = tmp_path / "exp.toml"
+    path.write_text('environment = "robot"\nlayout = "maze"\nsteps = 10\nseeds = 1\n')
+    line = one_error_line(str(path))
+    assert line.startswith("dhlcs: error: layout = 'maze': allowed: 'default'")
+    assert "FILE =" not in line and str(tmp_path / "maze") in line
+
+
+@pytest.mark.parametrize("file", [PERFECT, "experiments/paper.toml"])
+def test_an_unknown_set_key_blames_set_not_the_file(file):
+    line = one_error_line(file, "--set", "colour=red")
+    assert line.startswith("dhlcs: error: --set: key 'colour' = 'red': unknown key")
+    assert ".toml" not in line.split("known keys")[0]
+
+
+@pytest.mark.parametrize("file", [PERFECT, "experiments/paper.toml"])
+def test_no_did_you_mean_for_an_unrelated_key(file):
+    line = one_error_line(file, "--set", "colour=red")
+    assert "did you mean" not in line and "known keys: " in line
+
+
+def test_a_near_miss_key_still_gets_did_you_mean():
+    assert "did you mean 'layout'" in one_error_line("experiments/paper.toml", "--set",
+                                                     "layot=x")
+
+
+@pytest.mark.parametrize("file", [PERFECT, "experiments/paper.toml"])
+def test_duplicate_seeds_are_refused(file):
+    line = one_error_line(file, "--seeds", "3,5,3", "--steps", "10")
+    assert line.startswith("dhlcs: error: --seeds = '3,5,3': seed 3 is given twice")
+
+
+def test_an_existing_file_as_out_is_refused_before_the_run(tmp_path):
+    taken = tmp_path / "results.txt"
+    taken.write_text("keep me")
+    line = one_error_line(PERFECT, "--steps", "10", "--out", str(taken))
+    assert line == (f"dhlcs: error: --out = '{taken}': is an existing file; --out names a "
+                    "folder (created if need be) for the output files")
+    assert "Errno" not in line and taken.read_text() == "keep me"
+
+
+@pytest.mark.parametrize("text, blamed", [
+    ('rules = ["##00:0", "###000:1", "1#1000:1"]\n', "rules item 1, column 1: the condition "
+     "of '##00:0' has 4 symbols; multiplexer6 needs 6"),
+    ('rules = ["###000:1", "##00:0", "1#1000:1"]\n', "rules item 2, column 1: the condition "
+     "of '##00:0' has 4 symbols"),
+    ('rules = """\n###000:0\n111000:1 1#10:1\n"""\n', "line 4, column 10: the condition of "
+     "'1#10:1' has 4 symbols"),
+])
+def test_mixed_length_rules_blame_the_wrong_rule(tmp_path, text, blamed):
+    path = tmp_path / "exp.toml"
+    path.write_text("steps = 10\n" + text)
+    assert f"exp.toml: {blamed}" in one_error_line(str(path))
+
+
+@pytest.mark.parametrize("text, where", [
+    ("steps = 10\nc_bid = = 3\n", "line 2, column 9: invalid value"),
+    ("steps = 10\nsteps = 20\n", "line 2, column 11: cannot overwrite a value"),
+    ("steps = 10\nrules = [\n", "line 2 (the end of the file)"),
+])
+def test_invalid_toml_gives_the_line(tmp_path, text, where):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    line = one_error_line(str(path))
+    assert line.startswith(f"dhlcs: error: FILE = '{path}': is not valid TOML: line ")
+    assert where in line

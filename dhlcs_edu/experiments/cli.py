@@ -160,7 +160,10 @@ def cmd_run(args) -> int:
                              "give one of them, not both")
     args.file = find_experiment(args.file)
     data = read_toml(args.file)  # the file is read once; everything below uses ``data``
-    if {**data, **overrides}.get("environment") == "robot":
+    robot = {**data, **overrides}.get("environment") == "robot"
+    _check_set_keys(overrides, robot)
+    _check_out(args.out)
+    if robot:
         return cmd_robot(args, overrides, data)
     flags = _robot_only_flags(args)
     if flags:
@@ -193,6 +196,26 @@ def cmd_run(args) -> int:
     return 0
 
 
+def _check_set_keys(overrides: dict, robot: bool) -> None:
+    """A ``--set`` key the experiment does not know is --set's error, not the file's."""
+    from dhlcs_edu.errors import check_keys
+
+    if robot:
+        from dhlcs_edu.experiments.robot import KEYS
+    else:
+        from dhlcs_edu.experiments.experiment import KEYS
+    check_keys(overrides, KEYS, "--set")
+
+
+def _check_out(out: str | None) -> None:
+    """``--out`` names a folder: refuse an existing file before any work is done."""
+    from pathlib import Path
+
+    if out is not None and Path(out).exists() and not Path(out).is_dir():
+        raise ParameterError("--out", out, "is an existing file; --out names a folder "
+                             "(created if need be) for the output files")
+
+
 def parse_seeds(text: str) -> list[int]:
     """``--seeds``: a count ``N`` (seeds 0..N-1) or a comma-separated list."""
     try:
@@ -204,10 +227,14 @@ def parse_seeds(text: str) -> list[int]:
         seeds = [int(s) for s in text.split(",")]
         if any(s < 0 for s in seeds):
             raise ValueError
-        return seeds
     except ValueError:
         raise ParameterError("--seeds", text, "a count >= 1 or a list of integers >= 0 "
                              "like 3,5,8") from None
+    twice = next((s for k, s in enumerate(seeds) if s in seeds[:k]), None)
+    if twice is not None:
+        raise ParameterError("--seeds", text, f"seed {twice} is given twice; give each seed "
+                             "once (a repeated seed is the same run counted again)")
+    return seeds
 
 
 def cmd_sweep(args, overrides: dict, data: dict) -> int:
@@ -281,6 +308,7 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     if args.workers is not None:
         overrides["workers"] = args.workers
     exp = load_robot_experiment(args.file, overrides, data=data)
+    _check_out(str(Path("out") / Path(args.file).stem) if args.out is None else None)
     runs = len(exp.seeds) * (len(exp.runs()) + len(exp.references))
     check_memory("steps", exp.steps, 1, ROBOT_BYTES * runs + ROBOT_OUTPUT_BYTES * len(exp.seeds))
     out = Path(args.out or Path("out") / Path(args.file).stem)
@@ -392,6 +420,9 @@ def main(argv: list[str] | None = None) -> int:
             return interruptible(cmd_run, args)
         return {"check": cmd_check, "notebooks": cmd_notebooks,
                 "lab": cmd_lab}[args.command](args)
+    except BrokenPipeError:  # e.g. `dhlcs run paper | head -1`: the reader has gone
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except (ValueError, OSError) as err:
         return fail(str(err).splitlines()[0] if str(err) else type(err).__name__)
     except MemoryError:

@@ -75,6 +75,8 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
     env = data.get("environment", "multiplexer6")
     check_choice("environment", env, list(ENVIRONMENTS))
     rules = data.get("rules")
+    if isinstance(rules, str | list):
+        _check_lengths(rules, env)
     if isinstance(rules, str):
         parse_rules(rules)  # errors give the line and column within the string
         rules = tuple(rules.split())
@@ -86,6 +88,27 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
     return Experiment(params, _int_key("seed", data.get("seed", 0), 0),
                       _int_key("steps", data.get("steps", 10000), 1), env, rules,
                       _int_key("window", data.get("window", WINDOW), 1))
+
+
+def _check_lengths(rules: str | list, environment: str) -> None:
+    """Blame the first rule whose condition length is not the environment's (rather
+    than a right rule that differs from a wrong first one); RuleSyntaxError with the
+    line and column of the rule in the string, or its item number in the list."""
+    bits = ENVIRONMENTS[environment]
+    length = 2 ** bits + bits
+    if isinstance(rules, str):
+        places = [(k, m.start() + 1, m.group()) for k, line in
+                  enumerate(rules.splitlines(), start=1) for m in re.finditer(r"\S+", line)]
+        where = "rule line"
+    else:
+        places = [(k, 1, r) for k, r in enumerate(rules, start=1) if isinstance(r, str)]
+        where = "rules item"
+    for line, column, rule in places:
+        condition = rule.split(":")[0]
+        if ":" in rule and ";" not in condition and len(condition) != length:
+            raise RuleSyntaxError(f"the condition of {rule!r} has {len(condition)} symbols; "
+                                  f"{environment} needs {length}", line, column, rule,
+                                  where=where)
 
 
 def load_experiment(path: str | Path, overrides: dict | None = None,
