@@ -169,9 +169,12 @@ def test_runs_that_cannot_fit_in_memory_are_refused_before_they_start(args, caps
 def test_check_memory_names_the_size_it_needs():
     from dhlcs_edu.errors import ParameterError
     with pytest.raises(ParameterError, match=r"steps = 1000: needs about 24.0 KB .* "
-                                             r"1.0 KB is available; at most about 41 fit"):
+                                             r"1.0 KB is available \(a run may use 80% of "
+                                             r"it\); at most about 33 steps fit"):
         progress_module.check_memory("steps", 1000, 24, 1, available=1000)
-    progress_module.check_memory("steps", 1000, 24, 1, available=24000)  # fits: no error
+    progress_module.check_memory("steps", 1000, 24, 1, available=30000)  # fits: no error
+    with pytest.raises(ParameterError):
+        progress_module.check_memory("steps", 1000, 24, 1, available=29000)
 
 
 def test_progress_blocks_do_not_change_a_multiplexer_run():

@@ -19,6 +19,8 @@ from dhlcs_edu.errors import ParameterError
 
 ESTIMATE_ABOVE = 180.0
 """Seconds: a run whose estimated duration exceeds this gets a one-line estimate."""
+MEMORY_SHARE = 0.8
+"""A run may plan to use this share of the memory available when it starts."""
 TIMING = 2.0
 """Seconds of a run's own work after which its duration is estimated."""
 
@@ -117,8 +119,9 @@ def check_memory(name: str, value: int, per_unit: float, units_per_value: float,
     if available is None:
         return
     need = per_unit * units_per_value * value
-    if need > available:
-        most = int(available // (per_unit * units_per_value))
+    budget = MEMORY_SHARE * available
+    if need > budget:
+        most = int(budget // (per_unit * units_per_value))
         raise ParameterError(name, value, f"needs about {_size(need)} of memory for its "
-                             f"results and {_size(available)} is available; at most "
-                             f"about {most:,} fit")
+                             f"results and {_size(available)} is available (a run may use "
+                             f"{MEMORY_SHARE:.0%} of it); at most about {most:,} {name} fit")
