@@ -163,7 +163,7 @@ def test_runs_that_cannot_fit_in_memory_are_refused_before_they_start(args, caps
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert err[0].startswith(f"dhlcs: error: steps = {args[2]}: needs about ")
-    assert "of memory for its results and" in err[0] and "is available; at most about" in err[0]
+    assert "of memory for its results and" in err[0] and "steps fit" in err[0]
 
 
 def test_check_memory_names_the_size_it_needs():
