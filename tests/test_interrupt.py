@@ -185,3 +185,30 @@ def test_progress_blocks_do_not_change_a_multiplexer_run():
     with_bar = run_experiment(exp, progress=seen.append)
     assert seen == [1000, 2000, 2500]
     assert (with_bar.correct == run_experiment(exp).correct).all()
+
+
+def test_the_robot_bar_moves_from_inside_the_jobs(monkeypatch):
+    """The local pool's jobs report every PROGRESS_EVERY lockstep steps, so the bar
+    moves by a block of steps x seeds before a job ends; the results are the same."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from dhlcs_edu.experiments import compare
+    from dhlcs_edu.experiments.robot import load_robot_experiment
+
+    advances = []
+
+    class Recording(progress_module.Progress):
+        def advance(self, units):
+            advances.append(units)
+            super().advance(units)
+
+    monkeypatch.setattr(compare, "Progress", Recording)
+    exp = load_robot_experiment("experiments/paper.toml", {
+        "steps": 400, "seeds": [0, 1], "variants": ["baseline"], "references": [],
+        "workers": 1})
+    result = compare.compare(exp, progress=False)
+    assert sum(a for a in advances if a > 0) == 2 * 400
+    assert 2 * compare.PROGRESS_EVERY in advances  # one block of a running job
+    with ThreadPoolExecutor(1) as threads:  # no progress queue: one advance per job
+        alone = compare.compare(exp, threads, progress=False)
+    assert (alone.runs["baseline"]["final"] == result.runs["baseline"]["final"]).all()

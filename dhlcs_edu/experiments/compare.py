@@ -36,8 +36,10 @@ import multiprocessing
 import os
 import queue
 import signal
+import threading
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, ProcessPoolExecutor, wait
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -277,7 +279,8 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
         for future in futures:
             future.cancel()
         if own:
-            _end_pool(executor)
+            with _no_interrupts():  # a second Ctrl-C must not leave workers behind
+                _end_pool(executor)
             own = False
         if isinstance(err, KeyboardInterrupt):
             raise Interrupted(len(results) + len(refs), total, "runs") from None
@@ -299,6 +302,19 @@ def _drain(reports) -> list[tuple[int, int]]:
         except queue.Empty:
             break
     return out
+
+
+@contextmanager
+def _no_interrupts():
+    """SIGINT ignored inside the block (only the main thread can set handlers)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _end_pool(executor: ProcessPoolExecutor) -> None:
