@@ -320,7 +320,12 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
         comparison = compare(exp, executor, progress=not args.no_progress and not args.json)
     finally:
         if client is not None:
+            cluster = None if args.dask_address else client.cluster  # ours: close it too
+            import logging  # closing a cluster mid-job (Ctrl-C) logs cancelled tasks
+            logging.getLogger("distributed").setLevel(logging.ERROR)
             client.close()
+            if cluster is not None:
+                cluster.close()
     try:
         paths = write_outputs(comparison, out)
     except KeyboardInterrupt:
