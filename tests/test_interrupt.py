@@ -212,3 +212,17 @@ def test_the_robot_bar_moves_from_inside_the_jobs(monkeypatch):
     with ThreadPoolExecutor(1) as threads:  # no progress queue: one advance per job
         alone = compare.compare(exp, threads, progress=False)
     assert (alone.runs["baseline"]["final"] == result.runs["baseline"]["final"]).all()
+
+
+def test_interrupt_while_writing_a_multiplexer_csv_says_it_is_partial(tmp_path, monkeypatch,
+                                                                       capsys):
+    from dhlcs_edu.experiments import experiment
+
+    def stop(self, directory):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(experiment.Result, "write_csv", stop)
+    out = tmp_path / "o"
+    assert main(["run", "goldberg_perfect", "--steps", "200", "--out", str(out)]) == 130
+    assert capsys.readouterr().err.strip() == (
+        f"dhlcs: interrupted after 200 of 200 steps; the files in {out} are partial")

@@ -2,8 +2,9 @@
 
     dhlcs run FILE [--seed N | --seeds N|LIST] [--steps N] [--set key=value ...]
                    [--json] [--out DIR]
+                   [--no-progress]
                    [--executor process|dask] [--dask-address ADDR] [--workers N]
-                   [--no-progress]                       (the last four: robot files only)
+                                                         (the last three: robot files only)
     dhlcs check PATH... [--csv] [--timeout S]   (dhlcs_edu/teaching/checking.py)
     dhlcs notebooks DIR                 copy the notebooks into DIR
     dhlcs lab [DIR] [--dry-run] [-- JUPYTER-ARGS...]   JupyterLab on DIR (--allow-root as root)
@@ -125,8 +126,8 @@ def _parser() -> argparse.ArgumentParser:
 
 ROBOT_ONLY = ("--executor", "--dask-address", "--workers")
 COMMANDS_HINT = ("give a command: 'run FILE' runs an experiment file "
-                 "(e.g. dhlcs run experiments/goldberg_perfect.toml), 'check PATH...' grades "
-                 "notebooks; see dhlcs --help")
+                 "(e.g. dhlcs run paper), 'check PATH...' grades notebooks, 'notebooks DIR' "
+                 "copies them, 'lab' opens JupyterLab; see dhlcs --help")
 
 
 def _robot_only_flags(args) -> list[str]:
@@ -186,7 +187,7 @@ def cmd_run(args) -> int:
     finally:
         bar.close()
     summary = result.summary()
-    out = str(result.write_csv(args.out)) if args.out else None
+    out = _write(lambda: str(result.write_csv(args.out)), args.out, exp.steps, "steps")
     if args.json:
         if out:
             summary["csv"] = out
@@ -194,6 +195,16 @@ def cmd_run(args) -> int:
     else:
         print(_summary_text(summary, out))
     return 0
+
+
+def _write(write, out: str | None, total: int, unit: str) -> str | None:
+    """``write()`` if ``--out`` was given; a Ctrl-C meanwhile says the file is partial."""
+    if out is None:
+        return None
+    try:
+        return write()
+    except KeyboardInterrupt:
+        raise Interrupted(total, total, unit, f"the files in {out} are partial") from None
 
 
 def _check_set_keys(overrides: dict, robot: bool) -> None:
@@ -258,7 +269,8 @@ def cmd_sweep(args, overrides: dict, data: dict) -> int:
     finally:
         bar.close()
     final, (lo, hi) = result.final, result.ci
-    out = str(write_sweep_csv(args.out, seeds, result.correct, exp.window)) if args.out else None
+    out = _write(lambda: str(write_sweep_csv(args.out, seeds, result.correct, exp.window)),
+                 args.out, len(seeds), "seeds")
     summary = {"proportion_correct": float(final.mean()), "ci_low": lo, "ci_high": hi,
                "steps": exp.steps, "seeds": seeds, "approach": exp.params.approach,
                "environment": exp.environment,
