@@ -138,12 +138,20 @@ def test_interrupt_while_writing_says_the_files_are_partial(tmp_path, monkeypatc
     assert err == f"dhlcs: interrupted after 1 of 1 runs; the files in {tmp_path / 'o'} are partial"
 
 
-def test_a_long_run_gets_an_estimate_line(monkeypatch, capsys):
+@pytest.mark.parametrize("extra", [[], ["--no-progress"], ["--seeds", "16"]])
+def test_a_long_run_gets_an_estimate_line(monkeypatch, capsys, extra):
     monkeypatch.setattr(progress_module, "TIMING", 0.0)
     monkeypatch.setattr(progress_module, "ESTIMATE_ABOVE", 0.0)
-    assert main(["run", "experiments/goldberg_perfect.toml", "--steps", "3000"]) == 0
+    assert main(["run", "experiments/goldberg_perfect.toml", "--steps", "3000", *extra]) == 0
     err = capsys.readouterr().err
-    assert "dhlcs: this run will take about " in err and "Ctrl-C stops it" in err
+    assert err.count("dhlcs: this run will take about ") == 1 and "Ctrl-C stops it" in err
+
+
+def test_json_output_gets_no_estimate_line(monkeypatch, capsys):
+    monkeypatch.setattr(progress_module, "TIMING", 0.0)
+    monkeypatch.setattr(progress_module, "ESTIMATE_ABOVE", 0.0)
+    assert main(["run", "experiments/goldberg_perfect.toml", "--steps", "3000", "--json"]) == 0
+    assert capsys.readouterr().err == ""
 
 
 def test_a_short_run_gets_no_estimate_line(capsys):

@@ -179,7 +179,8 @@ def cmd_run(args) -> int:
         overrides["steps"] = args.steps
     exp = load_experiment(args.file, overrides, data=data)
     check_memory("steps", exp.steps, MULTIPLEXER_BYTES, 1)
-    bar = Progress(exp.steps, "step", "steps", bar=not args.no_progress and not args.json)
+    bar = Progress(exp.steps, "step", "steps", bar=not args.no_progress and not args.json,
+                   estimate=not args.json)
     try:
         result = run_experiment(exp, progress=lambda t: bar.advance(t - bar.done))
     except KeyboardInterrupt:
@@ -260,7 +261,7 @@ def cmd_sweep(args, overrides: dict, data: dict) -> int:
     exp = load_experiment(args.file, overrides, data=data)
     check_memory("steps", exp.steps, SWEEP_BYTES, len(seeds))
     bar = Progress(len(seeds) * exp.steps, "step", "seeds x steps",
-                   bar=not args.no_progress and not args.json)
+                   bar=not args.no_progress and not args.json, estimate=not args.json)
     try:  # chunks of seeds, so the bar moves; the results do not depend on the chunks
         result = run_sweep(exp, seeds, chunk=max(1, min(16, -(-len(seeds) // 8))),
                            progress=lambda k, n: bar.advance(k * exp.steps - bar.done))
@@ -329,7 +330,8 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     if args.executor == "dask":
         client, executor = _dask_executor(args.dask_address)
     try:
-        comparison = compare(exp, executor, progress=not args.no_progress and not args.json)
+        comparison = compare(exp, executor, progress=not args.no_progress and not args.json,
+                             estimate=not args.json)
     finally:
         if client is not None:
             cluster = None if args.dask_address else client.cluster  # ours: close it too

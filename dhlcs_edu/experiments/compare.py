@@ -228,13 +228,13 @@ def _sem(values: np.ndarray) -> np.ndarray:
 
 
 def compare(exp: RobotExperiment, executor: Executor | None = None,
-            progress: bool = True) -> Comparison:
+            progress: bool = True, estimate: bool | None = None) -> Comparison:
     """Run every (configuration, seed) job of ``exp`` and its references on
     ``executor`` (default: a local process pool with ``exp.workers`` or all cores).
 
     ``progress``: a bar of the steps done (per block of lockstep steps inside each
     job on the local pool; per finished job elsewhere) with an ETA, and one line with
-    the estimated duration of a long run. A Ctrl-C (KeyboardInterrupt) cancels the
+    the estimated duration of a long run (``estimate``, default: as ``progress``). A Ctrl-C (KeyboardInterrupt) cancels the
     queued jobs, ends the local pool's worker processes and raises :class:`Interrupted`
     with the number of runs finished."""
     own = executor is None
@@ -251,7 +251,8 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
             for label, w, v in exp.runs() for chunk in _chunks(exp.seeds, exp.batch)]
     jobs += [(reference_job, (exp, p, s), 1) for p in exp.references for s in exp.seeds]
     total = sum(n for _, _, n in jobs)
-    bar = Progress(total * exp.steps, "step", "runs", bar=progress)
+    bar = Progress(total * exp.steps, "step", "runs", bar=progress,
+                   estimate=progress if estimate is None else estimate)
     bar.note(f"0/{total} runs")
     steps_done = [0] * len(jobs)  # per job, in steps x seeds
     futures: dict = {}

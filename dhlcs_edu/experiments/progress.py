@@ -49,15 +49,16 @@ def _duration(seconds: float) -> str:
 
 class Progress:
     """``total`` units of work; :meth:`advance` adds done units. Draws a bar (when
-    ``bar`` and stderr is a terminal) and prints the estimate line at most once."""
+    ``bar`` and stderr is a terminal) and prints the estimate line at most once (unless
+    not ``estimate``), on stderr, also when the bar is hidden."""
 
     def __init__(self, total: int, unit: str, desc: str, bar: bool = True,
-                 prog: str = "dhlcs"):
+                 prog: str = "dhlcs", estimate: bool = True):
         from tqdm import tqdm
 
         self.total, self.done, self.prog = total, 0, prog
         self.start = time.monotonic()
-        self.estimated = False
+        self.estimated = not estimate
         self.bar = tqdm(total=total, unit=unit, desc=desc, unit_scale=True, smoothing=0.1,
                         disable=None if bar else True, dynamic_ncols=True)
 
