@@ -27,6 +27,7 @@ from __future__ import annotations
 import csv
 import json
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -74,6 +75,8 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
     env = data.get("environment", "multiplexer6")
     check_choice("environment", env, list(ENVIRONMENTS))
     rules = data.get("rules")
+    if isinstance(rules, str | list):
+        _check_lengths(rules, env)
     if isinstance(rules, str):
         parse_rules(rules)  # errors give the line and column within the string
         rules = tuple(rules.split())
@@ -85,6 +88,27 @@ def experiment_from_dict(data: dict, source: str = "experiment") -> Experiment:
     return Experiment(params, _int_key("seed", data.get("seed", 0), 0),
                       _int_key("steps", data.get("steps", 10000), 1), env, rules,
                       _int_key("window", data.get("window", WINDOW), 1))
+
+
+def _check_lengths(rules: str | list, environment: str) -> None:
+    """Blame the first rule whose condition length is not the environment's (rather
+    than a right rule that differs from a wrong first one); RuleSyntaxError with the
+    line and column of the rule in the string, or its item number in the list."""
+    bits = ENVIRONMENTS[environment]
+    length = 2 ** bits + bits
+    if isinstance(rules, str):
+        places = [(k, m.start() + 1, m.group()) for k, line in
+                  enumerate(rules.splitlines(), start=1) for m in re.finditer(r"\S+", line)]
+        where = "rule line"
+    else:
+        places = [(k, 1, r) for k, r in enumerate(rules, start=1) if isinstance(r, str)]
+        where = "rules item"
+    for line, column, rule in places:
+        condition = rule.split(":")[0]
+        if ":" in rule and ";" not in condition and len(condition) != length:
+            raise RuleSyntaxError(f"the condition of {rule!r} has {len(condition)} symbols; "
+                                  f"{environment} needs {length}", line, column, rule,
+                                  where=where)
 
 
 def load_experiment(path: str | Path, overrides: dict | None = None,
@@ -174,10 +198,24 @@ class Result:
         return path
 
 
-def run_experiment(exp: Experiment) -> Result:
-    """Run ``exp.steps`` cycles and compute eq. (1) and the moving window."""
+PROGRESS_EVERY = 1000
+"""A run with a progress callback reports every 1,000 cycles."""
+
+
+def run_experiment(exp: Experiment, progress: Callable[[int], None] | None = None) -> Result:
+    """Run ``exp.steps`` cycles and compute eq. (1) and the moving window.
+
+    ``progress(t)``, if given, is called with the cycles done after every
+    :data:`PROGRESS_EVERY` cycles (the run is the same: it is one loop, cut in blocks)."""
     cs, env = build(exp)
-    correct = cs.run(env, exp.steps)
+    if progress is None:
+        correct = cs.run(env, exp.steps)
+    else:
+        correct = np.empty(exp.steps, dtype=bool)
+        for start in range(0, exp.steps, PROGRESS_EVERY):
+            stop = min(start + PROGRESS_EVERY, exp.steps)
+            correct[start:stop] = cs.run(env, stop - start)
+            progress(stop)
     return Result(exp, correct, proportion_correct(correct),
                   moving_window(correct, exp.window), cs)
 
