@@ -36,6 +36,7 @@ per-LCS ones.
 
 from __future__ import annotations
 
+import functools
 from collections import Counter
 
 import numpy as np
@@ -44,6 +45,7 @@ from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.hierarchy import (
     HIERARCHICAL,
     OUTPUT_BITS,
+    Node,
     Wiring,
     activity_index,
     env_slice,
@@ -74,22 +76,30 @@ def policy_move(policy: str, correct: int, rng: np.random.Generator) -> int:
 MESSAGE_BITS = sum(slice_lengths(DEFAULT_ENCODING))
 
 
-def node_inputs(wiring: Wiring, message: int, outputs: dict[str, int]) -> dict[str, int]:
-    """Each node's joined input (its conditions' bits, in order) given the message and
-    the outputs of the nodes below it; ``outputs`` is filled as it goes by the caller."""
-    joined = {}
+@functools.lru_cache(maxsize=8)
+def input_plan(wiring: Wiring) -> tuple[tuple[Node, tuple[tuple[str | None, int, int], ...]], ...]:
+    """Per node, bottom-up: its inputs as ``(source node or None for the message, shift,
+    width)``, read from the wiring once."""
+    plan = []
     for node in wiring.nodes:
-        value = 0
+        parts = []
         for spec in node.inputs:
             if spec.startswith("env:"):
                 start, end = env_slice(spec, MESSAGE_BITS)
-                width = end - start
-                part = (message >> (MESSAGE_BITS - end)) & ((1 << width) - 1)
+                parts.append((None, MESSAGE_BITS - end, end - start))
             else:
-                width, part = OUTPUT_BITS, outputs[spec]
-            value = (value << width) | part
-        joined[node.name] = value
-    return joined
+                parts.append((spec, 0, OUTPUT_BITS))
+        plan.append((node, tuple(parts)))
+    return tuple(plan)
+
+
+def joined_input(parts, message: int, outputs: dict[str, int]) -> int:
+    """One node's conditions' bits, in order, from the message and the outputs below."""
+    value = 0
+    for source, shift, width in parts:
+        part = (message >> shift) & ((1 << width) - 1) if source is None else outputs[source]
+        value = (value << width) | part
+    return value
 
 
 def _right_outputs(wiring: Wiring, p: Percept, message: int) -> tuple[dict, dict]:
@@ -99,9 +109,8 @@ def _right_outputs(wiring: Wiring, p: Percept, message: int) -> tuple[dict, dict
     outputs: dict[str, int] = {}
     answers: dict[str, int] = {}
     inputs: dict[str, int] = {}
-    for node in wiring.nodes:
-        inputs[node.name] = node_inputs(Wiring(wiring.name, (node,)), message, outputs)[
-            node.name]
+    for node, parts in input_plan(wiring):
+        inputs[node.name] = joined_input(parts, message, outputs)
         if node.role == "coordinator":
             k = trainer.right_choice([below.get(s, frozenset()) for s in node.inputs], p)
             answers[node.name], outputs[node.name] = k, outputs[node.inputs[k]]
@@ -119,9 +128,14 @@ def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
     answer)."""
     world = World(layout, seed=np.random.default_rng(world_seed(seed)))
     counts: dict[str, dict[int, Counter]] = {n.name: {} for n in wiring.nodes}
+    seen: dict[tuple, tuple[dict, dict]] = {}  # the answers depend on these alone
     for _ in range(steps):
         p = world.percept()
-        answers, inputs = _right_outputs(wiring, p, encode(p))
+        message = encode(p)
+        key = (trainer.situation(p), message)
+        if key not in seen:
+            seen[key] = _right_outputs(wiring, p, message)
+        answers, inputs = seen[key]
         for name, answer in answers.items():
             counts[name].setdefault(inputs[name], Counter())[answer] += 1
         move = trainer.correct_move(p)[0]
@@ -133,9 +147,8 @@ def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
 def lookup_move(tables: dict[str, dict[int, int]], wiring: Wiring, message: int) -> int:
     """The final move of the lookup controller for one message."""
     outputs: dict[str, int] = {}
-    for node in wiring.nodes:
-        key = node_inputs(Wiring(wiring.name, (node,)), message, outputs)[node.name]
-        answer = tables[node.name].get(key, 0)
+    for node, parts in input_plan(wiring):
+        answer = tables[node.name].get(joined_input(parts, message, outputs), 0)
         outputs[node.name] = (outputs[node.inputs[answer]] if node.role == "coordinator"
                               else answer)
     return outputs[wiring.top.name]
@@ -148,6 +161,7 @@ def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = No
     the controller the "lookup" policy imitates)."""
     check_choice("reference", policy, REFERENCES)
     tables = lookup_tables(seed, steps, layout, wiring) if policy == "lookup" else None
+    moves: dict[int, int] = {}  # the lookup controller is a function of the message
     world = World(layout, seed=np.random.default_rng(world_seed(seed)))
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
     final = np.zeros(steps, dtype=bool)
@@ -157,8 +171,13 @@ def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = No
     for t in range(steps):
         percept = world.percept()
         correct, _ = trainer.correct_move(percept)
-        move = (lookup_move(tables, wiring, encode(percept)) if tables is not None
-                else policy_move(policy, correct, rng))
+        if tables is None:
+            move = policy_move(policy, correct, rng)
+        else:
+            message = encode(percept)
+            if message not in moves:
+                moves[message] = lookup_move(tables, wiring, message)
+            move = moves[message]
         activity[t] = activity_index(percept)
         before = world.catches
         world.step(move >> 1, bool(move & 1))
