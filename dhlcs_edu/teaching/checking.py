@@ -242,27 +242,80 @@ def csv_text(reports: list[NotebookReport]) -> str:
 
 def add_check_command(subparsers) -> None:
     """Add ``dhlcs check`` to the ``dhlcs`` command line (cli.py calls this)."""
-    check = subparsers.add_parser("check", help="execute notebooks headless and grade "
-                                  "their exercises")
+    import os
+
+    check = subparsers.add_parser("check", help="grade notebooks: each runs in a sandbox, "
+                                  "its answers are judged outside it")
     check.add_argument("paths", nargs="+", metavar="PATH", help="notebooks or folders")
-    check.add_argument("--csv", action="store_true", help="print a CSV gradebook instead")
+    check.add_argument("--csv", action="store_true", help="write a CSV gradebook")
+    check.add_argument("--out", metavar="FILE", help="write the gradebook to FILE "
+                       "('-' or no --out: standard output)")
     check.add_argument("--timeout", type=int, default=DEFAULT_TIMEOUT,
                        help=f"seconds per cell (default {DEFAULT_TIMEOUT})")
+    check.add_argument("--notebook-timeout", type=int, default=NOTEBOOK_TIMEOUT,
+                       help=f"seconds per notebook (default {NOTEBOOK_TIMEOUT})")
+    check.add_argument("--memory-mb", type=int, default=MEMORY_MB,
+                       help=f"address space per process, MB (default {MEMORY_MB})")
+    check.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                       help="notebooks graded at once (default: the number of cores)")
+    check.add_argument("--notebook", metavar="NN", help="grade every PATH as notebook NN "
+                       "(default: from the file name, NN_...)")
+    check.add_argument("--full-sizes", action="store_true", help="run with the notebooks' "
+                       "own sizes instead of their '# tests:' sizes")
+    check.add_argument("--unsafe-no-sandbox", action="store_true", help="grade without "
+                       "bubblewrap (limits and a private copy only; student code runs as you)")
+
+
+NOTEBOOK_TIMEOUT = 600
+MEMORY_MB = 4096
 
 
 def cmd_check(args) -> int:
-    """``dhlcs check``: 0 when every notebook ran, 1 when one errored (bad input: 2,
-    through ParameterError)."""
-    if args.timeout < 1:
-        raise ParameterError("--timeout", args.timeout, "must be an integer >= 1 (seconds)")
+    """``dhlcs check``: 0 when every notebook ran, 1 when one errored, 2 for bad input
+    (through ParameterError), 130 when interrupted."""
+    from dhlcs_edu.teaching.grading import gradebook, grader, sandbox
+
+    for name, value, low in (("--timeout", args.timeout, 1),
+                             ("--notebook-timeout", args.notebook_timeout, 1),
+                             ("--memory-mb", args.memory_mb, 256), ("--jobs", args.jobs, 1)):
+        if value < low:
+            raise ParameterError(name, value, f"must be an integer >= {low}")
+    if args.notebook is not None and not ID_NUMBER.match(args.notebook):
+        raise ParameterError("--notebook", args.notebook, "must be two digits, e.g. 03")
     paths = notebook_paths(args.paths)
-    reports = []
-    for p in paths:
-        if not args.csv:
+    gradebook_wanted = args.csv or args.out is not None
+    problem = None if args.unsafe_no_sandbox else sandbox.bwrap_problem()
+    if problem:
+        if gradebook_wanted:
+            raise ParameterError("--unsafe-no-sandbox", None, f"{problem}; refusing to grade "
+                                 "other people's notebooks without a sandbox (pass "
+                                 "--unsafe-no-sandbox to run them as you, with limits only)")
+        print(f"no sandbox: {problem}; checking your own notebook with limits only",
+              file=sys.stderr)
+    options = grader.Options(
+        cell_timeout=args.timeout, notebook=args.notebook,
+        unsafe=bool(problem) or args.unsafe_no_sandbox, test_sizes=not args.full_sizes,
+        limits=sandbox.Limits(wall_seconds=args.notebook_timeout, memory_mb=args.memory_mb))
+    if not gradebook_wanted:
+        for p in paths:
             print(f"checking {p} ...", file=sys.stderr, flush=True)
-        reports.append(check_notebook(p, args.timeout))
-    print(csv_text(reports) if args.csv else table(reports), end="" if args.csv else "\n")
-    return 1 if any(r.error for r in reports) else 0
+    try:
+        subs = grader.grade_all(paths, options, min(args.jobs, len(paths)))
+    except (KeyboardInterrupt, sandbox.Interrupted) as stop:
+        n = stop.args[0] if isinstance(stop, sandbox.Interrupted) else sandbox.kill_all()
+        print(f"interrupted: stopped {n} running sandbox{'' if n == 1 else 'es'}; "
+              "no gradebook written", file=sys.stderr)
+        return 130
+    text = gradebook.csv_text(subs) if args.csv else gradebook.table(subs) + "\n"
+    if args.out is None or args.out == "-":
+        sys.stdout.write(text)
+    else:
+        Path(args.out).write_text(text, encoding="utf-8")
+        print(f"gradebook written to {args.out}: {len(subs)} notebooks", file=sys.stderr)
+    return 1 if any(s.problems for s in subs) else 0
+
+
+ID_NUMBER = re.compile(r"^\d\d$")
 
 
 def _count(n: int, noun: str) -> str:

@@ -456,16 +456,27 @@ class FunctionExercise(Exercise):
         if not callable(value):
             raise Wrong(f"expected a function, got {describe(value)}")
         cases = self.cases()
-        for args in cases:
-            want = self.reference(*args)
-            try:
-                with time_limit(CALL_SECONDS):
-                    got = value(*args)
-            except TooSlow:
+        return self.judge_outcomes(cases, run_cases(value, cases))
+
+    def judge_outcomes(self, cases: list[tuple], outcomes: list[dict]) -> str:
+        """Judge what the student's function did on ``cases`` (``outcomes[i]`` is
+        ``{"returned": value}``, ``{"raised": "Name: message"}``, ``{"too_slow": True}``
+        or ``{"invalid": "what it returned"}``;
+        a missing outcome means the run was stopped). The reference outputs are
+        computed here, after every call of the student's function has returned, so
+        the function can never read them (``dhlcs check`` calls this in the grader
+        with outcomes from a sandboxed process)."""
+        for k, args in enumerate(cases):
+            outcome = outcomes[k] if k < len(outcomes) else {"too_slow": True}
+            if "too_slow" in outcome:
                 raise Wrong(f"{self._call(args)} did not finish within {CALL_SECONDS:g} s: "
-                            "is there an endless loop?") from None
-            except Exception as err:
-                raise Wrong(f"{self._call(args)} raised {one_line(err)}") from None
+                            "is there an endless loop?")
+            if "raised" in outcome:
+                raise Wrong(f"{self._call(args)} raised {outcome['raised']}")
+            if "invalid" in outcome:
+                raise Wrong(f"{self._call(args)} {outcome['invalid']}")
+            got = outcome.get("returned")
+            want = self.reference(*args)
             if got is None and want is not None:
                 raise Wrong(f"{self._call(args)} returned None: did you forget `return`?")
             if type(want) is bool and not isinstance(got, bool | np.bool_):
@@ -478,6 +489,25 @@ class FunctionExercise(Exercise):
 
     def _call(self, args: tuple) -> str:
         return f"{self.var}({', '.join(repr(a) for a in args)})"
+
+
+def run_cases(func: Callable, cases: list[tuple]) -> list[dict]:
+    """Call ``func`` on a copy of every case (:data:`CALL_SECONDS` each), before any
+    reference output exists; the outcomes :meth:`FunctionExercise.judge_outcomes` reads."""
+    import copy
+
+    outcomes: list[dict] = []
+    for args in cases:
+        try:
+            with time_limit(CALL_SECONDS):
+                outcomes.append({"returned": func(*copy.deepcopy(args))})
+        except TooSlow:
+            outcomes.append({"too_slow": True})
+            break
+        except Exception as err:
+            outcomes.append({"raised": one_line(err)})
+            break
+    return outcomes
 
 
 # -- explain in words ---------------------------------------------------------------------
