@@ -304,10 +304,10 @@ def _run_and_judge(sub, nb, exercises, tagged, options, slot, work) -> Submissio
     if type(cells.get("fatal")) is str:
         sub.problems.append(plain_text(cells["fatal"]))
     tagged_set = {i for ids in tagged.values() for i in ids}
-    for i in sorted(errors):
-        if i not in tagged_set and 0 <= i < len(nb.cells):
-            sub.problems.append(f"cell {i + 1} raised {errors[i]}")
-            break
+    others = [i for i in sorted(errors) if i not in tagged_set and 0 <= i < len(nb.cells)]
+    for i in others[:5]:
+        verb = "" if errors[i].startswith("ran past") else "raised "
+        sub.problems.append(f"cell {i + 1} {verb}{errors[i]}")
     for ex in exercises:
         sub.rows.append(_row(ex, nb, tagged, errors, answers, options, slot, work))
     return sub
@@ -318,7 +318,8 @@ def _row(ex, nb, tagged, errors, answers, options, slot, work) -> Row:
         return Row(ex.id, MISSING, f"no cell is tagged {ex.id} (tag removed or cell deleted)")
     raised = [errors[i] for i in tagged[ex.id] if i in errors]
     if raised:
-        return Row(ex.id, INCORRECT, f"the answer cell raised {raised[-1]}")
+        verb = "" if raised[-1].startswith("ran past") else "raised "
+        return Row(ex.id, INCORRECT, f"the answer cell {verb}{raised[-1]}")
     if answers is None:
         return Row(ex.id, ERROR, "no answers came back from the notebook's run")
     data = answers.get(ex.id)

@@ -75,6 +75,8 @@ def run_notebook(job_path: str) -> None:
                         fatal = f"the kernel died in cell {i + 1}"
                         break
                     err = _first_error(cell)
+                    if err and err.startswith("KeyboardInterrupt"):  # interrupt_on_timeout
+                        err = f"ran past the {job['cell_timeout']} s cell limit (interrupted)"
                     if err:
                         errors[str(i)] = err
                 if fatal is None:
