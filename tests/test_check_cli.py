@@ -1,10 +1,18 @@
 """`dhlcs check`: a notebook with a mix of correct, wrong and untouched answers, one
-that raises, one that is not a notebook at all; bad input is one line and exit 2."""
+that raises, one that is not a notebook at all, one whose name says no notebook number;
+the gradebook's format and hygiene; the `# tests:` sizes; no sandbox; Ctrl-C; bad input
+is one line and exit 2. The attacks are in tests/test_grading_attacks.py."""
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import nbformat
@@ -12,14 +20,35 @@ import pytest
 from notebook_helpers import NOTEBOOK_DIR, inject, read
 
 from dhlcs_edu.experiments.cli import main
-from dhlcs_edu.teaching.checking import ExerciseRow, NotebookReport, table
+from dhlcs_edu.teaching.grading import gradebook, sandbox
+from dhlcs_edu.teaching.grading.gradebook import Row, Submission
 
 SOURCE = NOTEBOOK_DIR / "01_matching.ipynb"
+needs_bwrap = pytest.mark.skipif(sandbox.bwrap_problem() is not None,
+                                 reason=f"no sandbox here: {sandbox.bwrap_problem()}")
 
 
 def write(nb, path: Path) -> Path:
     nbformat.write(nb, path)
     return path
+
+
+def tiny(answer: str, parameters: str = "") -> nbformat.NotebookNode:
+    """Notebook 00 in miniature (its one exercise: c_bid = 0.45)."""
+    nb = nbformat.v4.new_notebook()
+    if parameters:
+        nb.cells.append(nbformat.v4.new_code_cell(parameters))
+        nb.cells[-1].metadata["tags"] = ["parameters"]
+    nb.cells.append(nbformat.v4.new_code_cell(
+        "from dhlcs_edu.teaching.exercises import bind\nbind(globals())"))
+    nb.cells.append(nbformat.v4.new_code_cell(answer))
+    nb.cells[-1].metadata["tags"] = ["exercise", "00.1"]
+    return nb
+
+
+def by_row(text: str) -> dict:
+    return {(Path(r["notebook"]).name, r["exercise"]): r
+            for r in csv.DictReader(io.StringIO(text))}
 
 
 @pytest.fixture
@@ -30,21 +59,22 @@ def student_notebooks(tmp_path):
         "01.4": "sigma = 'two thirds'",           # wrong: a str
         "01.5": "rule_set = undefined_name",      # the answer cell raises
     })
-    raises = read(SOURCE)
-    code = [i for i, c in enumerate(raises.cells) if c.cell_type == "code"]
-    raises.cells[code[3]].source = "raise RuntimeError('the student broke a demo cell')"
-    inject(raises, {"01.1": "n_messages = 8"})
+    raises = tiny("c_bid = 0.45")
+    raises.cells.insert(1, nbformat.v4.new_code_cell("raise RuntimeError('the student broke "
+                                                     "a demo cell')"))
     broken = tmp_path / "03_broken.ipynb"
     broken.write_text("{ this is not json")
-    return write(mixed, tmp_path / "01_mixed.ipynb"), write(raises, tmp_path / "02_raises.ipynb"), broken
+    nameless = write(tiny("c_bid = 0.45"), tmp_path / "homework.ipynb")
+    return (write(mixed, tmp_path / "01_mixed.ipynb"), write(raises, tmp_path / "00_raises.ipynb"),
+            broken, nameless)
 
 
+@needs_bwrap
 def test_check_grades_a_mix_and_survives_errors(student_notebooks, capsys):
-    mixed, raises, broken = student_notebooks
-    status = main(["check", str(mixed), str(raises), str(broken), "--csv"])
+    mixed, raises, broken, nameless = student_notebooks
+    status = main(["check", str(mixed), str(raises), str(broken), str(nameless), "--csv"])
     out = capsys.readouterr().out
-    rows = list(csv.DictReader(io.StringIO(out)))
-    by = {(Path(r["notebook"]).name, r["exercise"]): r for r in rows}
+    by = by_row(out)
     assert status == 1  # a notebook errored; the others were still checked
     assert by["01_mixed.ipynb", "01.1"]["status"] == "correct"
     assert by["01_mixed.ipynb", "01.2"]["status"] == "incorrect"
@@ -53,24 +83,73 @@ def test_check_grades_a_mix_and_survives_errors(student_notebooks, capsys):
     assert by["01_mixed.ipynb", "01.5"]["message"].startswith("the answer cell raised NameError")
     for untouched in ("01.3", "01.6"):
         assert by["01_mixed.ipynb", untouched]["status"] == "not attempted"
-    assert ("01_mixed.ipynb", "-") not in by  # the mixed notebook itself ran fine
-    error = by["02_raises.ipynb", "-"]
+    assert ("01_mixed.ipynb", "(notebook)") not in by  # the mixed notebook itself ran fine
+    error = by["00_raises.ipynb", "(notebook)"]
     assert error["status"] == "error" and "RuntimeError" in error["message"]
-    assert by["02_raises.ipynb", "01.1"]["status"] == "correct"  # still graded
-    assert by["03_broken.ipynb", "-"]["status"] == "error"
-    assert "not a readable notebook" in by["03_broken.ipynb", "-"]["message"]
+    assert by["00_raises.ipynb", "00.1"]["status"] == "correct"  # still graded
+    assert by["03_broken.ipynb", "(notebook)"]["status"] == "error"
+    assert "not a readable notebook" in by["03_broken.ipynb", "(notebook)"]["message"]
+    assert {by["03_broken.ipynb", f"03.{k}"]["status"] for k in range(1, 7)} == {"error"}
+    assert "pass --notebook NN" in by["homework.ipynb", "(notebook)"]["message"]
+    assert by["01_mixed.ipynb", "01.1"]["sha256"] == hashlib.sha256(mixed.read_bytes()).hexdigest()
     assert "Traceback" not in out
 
 
+@needs_bwrap
+def test_notebook_option_names_the_exercise_list(student_notebooks, capsys):
+    nameless = student_notebooks[3]
+    assert main(["check", str(nameless), "--csv", "--notebook", "00"]) == 0
+    assert by_row(capsys.readouterr().out)["homework.ipynb", "00.1"]["status"] == "correct"
+
+
+@needs_bwrap
+def test_the_tests_sizes_are_used_and_stated(tmp_path, capsys):
+    nb = write(tiny("c_bid = 0.45 if STEPS == 50 else 0.0",
+                    "STEPS = 2000  # tests: 50 (cycles per run)"), tmp_path / "00_sizes.ipynb")
+    out = tmp_path / "book.csv"
+    assert main(["check", str(nb), "--csv", "--out", str(out)]) == 0
+    assert capsys.readouterr().out == ""  # the gradebook went to --out only
+    r = by_row(out.read_text())["00_sizes.ipynb", "00.1"]
+    assert r["status"] == "correct" and "# tests: sizes STEPS = 50" in r["run"]
+    main(["check", str(nb), "--csv", "--full-sizes"])
+    r = by_row(capsys.readouterr().out)["00_sizes.ipynb", "00.1"]
+    assert r["status"] == "incorrect" and "its own sizes" in r["run"]
+
+
 def test_table_has_a_row_per_exercise_and_a_total():
-    reports = [NotebookReport(Path("a/01_x.ipynb"), [ExerciseRow("01.1", "correct", "ok"),
-                                                      ExerciseRow("01.2", "incorrect", "too large")]),
-               NotebookReport(Path("b/02_y.ipynb"), error="cell 3 raised KeyError: 'x'")]
-    text = table(reports)
+    subs = [Submission(Path("a/01_x.ipynb"), "ab" * 32, [Row("01.1", "correct", "ok"),
+                                                         Row("01.2", "incorrect", "too large")]),
+            Submission(Path("b/02_y.ipynb"), "cd" * 32, problems=["cell 3 raised KeyError: 'x'"])]
+    text = gradebook.table(subs)
     assert "01_x.ipynb: ran to the end; 1 correct, 1 incorrect, 0 not attempted" in text
     assert "  01.2   incorrect      too large" in text
-    assert "02_y.ipynb: ERROR: cell 3 raised KeyError" in text
+    assert "02_y.ipynb: ERROR" in text and "! cell 3 raised KeyError" in text
     assert text.splitlines()[-1].startswith("total: 2 notebooks, 1 correct, 1 incorrect")
+
+
+def test_gradebook_cells_cannot_be_formulas_or_forge_lines():
+    sub = Submission(Path("=evil.ipynb"), "0" * 64,
+                     [Row("00.1", "for review", "answer:\nx,y,correct\r\x1b[2J"),
+                      Row("00.2", "excellent", "@SUM(A1)")])
+    text = gradebook.csv_text([sub])
+    rows = list(csv.reader(io.StringIO(text)))
+    assert len(text.splitlines()) == 3 and len(rows) == 3
+    assert rows[1][0] == "'=evil.ipynb" and "\\n" in rows[1][4] and "\x1b" not in text
+    assert rows[2][3] == "error" and "unknown status 'excellent'" in rows[2][4]
+    assert gradebook.cell("-1") == "'-1" and gradebook.cell("+x") == "'+x"
+
+
+def test_without_bwrap_it_refuses_a_gradebook_but_self_checks(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(sandbox, "bwrap_problem", lambda: "bwrap is not installed")
+    nb = write(tiny("c_bid = 0.45"), tmp_path / "00_mine.ipynb")
+    assert main(["check", str(nb), "--csv"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "bwrap is not installed" in err[0] and \
+        "--unsafe-no-sandbox" in err[0]
+    assert main(["check", str(nb)]) == 0
+    captured = capsys.readouterr()
+    assert captured.err.splitlines()[0].startswith("no sandbox: bwrap is not installed")
+    assert "00.1   correct" in captured.out and "UNSAFE, no sandbox" in captured.out
 
 
 @pytest.mark.parametrize("args, expected", [
@@ -78,6 +157,9 @@ def test_table_has_a_row_per_exercise_and_a_total():
     (["README.md"], "not a notebook"),
     (["EMPTY"], "holds no .ipynb notebooks"),
     (["notebooks", "--timeout", "0"], "--timeout = 0"),
+    (["notebooks", "--jobs", "0"], "--jobs = 0"),
+    (["notebooks", "--memory-mb", "10"], "--memory-mb = 10"),
+    (["notebooks", "--notebook", "3"], "--notebook = '3': must be two digits"),
     ([], "the following arguments are required: PATH"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, expected, tmp_path, capsys, monkeypatch):
@@ -92,11 +174,50 @@ def test_bad_input_is_one_line_and_exit_2(args, expected, tmp_path, capsys, monk
     assert len(err) == 1 and expected in err[0], err
 
 
-def test_check_prints_no_kernel_warnings(student_notebooks, capfd):
-    """The kernel's own log (ipykernel warns about its local TCP sockets) stays out of
-    what a student reads: stderr holds only the progress lines."""
-    mixed, _, _ = student_notebooks
-    main(["check", str(mixed)])
+@needs_bwrap
+def test_check_prints_no_kernel_warnings(tmp_path, capfd):
+    """The kernel's own output and log stay out of what the user reads: stderr holds
+    only the progress lines."""
+    nb = write(tiny("import sys\nprint('noise', file=sys.stderr)\nc_bid = 0.45"),
+               tmp_path / "00_noise.ipynb")
+    main(["check", str(nb)])
     err = capfd.readouterr().err
-    assert "WARNING" not in err and "IPKernelApp" not in err
-    assert err.strip().startswith("checking ")
+    assert err.strip().splitlines() == [f"checking {nb} ..."]
+
+
+def _running(marker: str) -> list[str]:
+    found = []
+    for entry in Path("/proc").iterdir():
+        try:
+            if marker in (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode():
+                found.append(entry.name)
+        except OSError:
+            continue
+    return found
+
+
+@pytest.mark.slow
+@needs_bwrap
+def test_ctrl_c_stops_within_5_s_and_kills_every_sandbox(tmp_path):
+    hang = tiny("c_bid = 0.45\nimport subprocess, time\n"
+                "subprocess.Popen(['sleep', '4244'], start_new_session=True)\n"
+                "while True:\n    time.sleep(1)")
+    for k in range(2):
+        write(hang, tmp_path / f"00_hang{k}.ipynb")
+    proc = subprocess.Popen([sys.executable, "-m", "dhlcs_edu.experiments.cli", "check",
+                             str(tmp_path), "--csv", "--out", str(tmp_path / "book.csv"),
+                             "--jobs", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.monotonic() + 120
+    while len(_running("sleep 4244")) < 2 and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert len(_running("sleep 4244")) == 2
+    start = time.monotonic()
+    os.kill(proc.pid, signal.SIGINT)
+    out, err = proc.communicate(timeout=30)
+    assert time.monotonic() - start < 5
+    assert proc.returncode == 130 and out == ""
+    assert err.strip().splitlines() == ["interrupted: stopped 2 running sandboxes; no "
+                                        "gradebook written"]
+    time.sleep(0.5)
+    assert _running("sleep 4244") == [] and not (tmp_path / "book.csv").exists()
