@@ -17,7 +17,8 @@ the environments never import it.
       plots_sweep.py    seed-sweep curves: eq. (1) and the moving window with 95% bands
       sweeps.py         seed sweeps in a notebook: progress bar, summary table,
                         shipped_experiment("goldberg_perfect")
-      checking.py       dhlcs check: run notebooks headless, grade, table or CSV
+      checking.py       dhlcs check's command line; in-kernel grading for the notebook tests
+      grading/          the gradebook: export as plain data, bubblewrap sandbox, judge outside
       clean.py          strip outputs and widget state before committing a notebook
 
 Authoring guide: adding notebook NN

@@ -1,16 +1,18 @@
-"""``dhlcs check PATH...``: run student notebooks headless and grade their exercises.
+"""``dhlcs check PATH...``: the command line, and in-kernel grading for the kit's tests.
 
-Each notebook is executed top to bottom in a fresh kernel (nbclient), with
-errors allowed so that one broken cell does not hide the other answers. One
-extra cell at the end evaluates every exercise of the notebook against the
-kernel's variables and prints the results as one JSON line, which this module
-reads back. An answer cell that raised is graded "incorrect" with the error's
-first line; an error in any other cell, a timeout or a dead kernel marks the
-*notebook* as errored, and the other notebooks are still checked.
+``dhlcs check`` (:func:`cmd_check`) grades with :mod:`dhlcs_edu.teaching.grading`: each
+notebook runs in a bubblewrap sandbox, its kernel only exports the answers as plain
+data, and the verdicts are computed outside it, one row per exercise of the
+instructor's list (README, "Grading: ``dhlcs check``").
 
-Exit status: 0 when every notebook ran, 1 when one or more errored, 2 for bad
-input (a path that does not exist, a file that is not ``.ipynb``, a folder
-with no notebooks), reported in one line by ``dhlcs``.
+The older functions below (:func:`grade`, :func:`grade_variants`, :func:`report_line`)
+grade *inside* the kernel, as a student's own ``check()`` does: the notebook tests use
+them to run the shipped notebooks with injected answers quickly. They trust the
+notebook, so they are not for grading other people's work.
+
+Exit status of ``dhlcs check``: 0 when every notebook ran, 1 when one or more errored,
+2 for bad input (a path that does not exist, a file that is not ``.ipynb``, a folder
+with no notebooks), reported in one line by ``dhlcs``; 130 on Ctrl-C.
 
 This module imports only the standard library at import time, so the ``dhlcs``
 command line stays light; nbclient is imported when a notebook runs.
