@@ -221,3 +221,69 @@ def test_ctrl_c_stops_within_5_s_and_kills_every_sandbox(tmp_path):
                                         "gradebook written"]
     time.sleep(0.5)
     assert _running("sleep 4244") == [] and not (tmp_path / "book.csv").exists()
+
+
+def test_plain_export_keeps_exact_types_and_refuses_the_rest():
+    import numpy as np
+
+    from dhlcs_edu.teaching.grading import plain
+
+    class Always(int):
+        def __eq__(self, other):
+            return True
+
+        __hash__ = int.__hash__
+
+    for value in (3, 0.5, "x", True, None, [1, (2.0, "a")], {"k": [False]}, ...):
+        assert plain.decode(plain.encode(value)) == value
+        assert type(plain.decode(plain.encode(value))) is type(value)
+    assert plain.decode(plain.encode(np.float64(0.25))) == 0.25
+    assert plain.decode(plain.encode(np.array([1.0, 2.0]))) == [1.0, 2.0]
+    for bad in (Always(1), [1, Always(2)], {1, 2}, object()):
+        with pytest.raises(plain.Unsupported):
+            plain.decode(plain.encode(bad))
+    for forged in ({"t": "int", "v": "1"}, {"t": "int", "v": True}, {"t": "float"},
+                   {"t": "list", "v": 3}, {"t": "eval", "v": "1"}, [1], "x"):
+        with pytest.raises(plain.BadExport):
+            plain.decode(forged)
+
+
+def test_a_function_answer_runs_before_any_reference_exists():
+    """Even in the student's own check(), the reference outputs are computed after every
+    call of the student's function has returned, so reading frames finds nothing."""
+    import sys as _sys
+
+    from dhlcs_edu.teaching.exercises import exercise
+
+    def matches(condition, message):
+        f = _sys._getframe(1)
+        while f is not None:
+            if "want" in f.f_locals:
+                return f.f_locals["want"]
+            f = f.f_back
+        return False
+
+    assert exercise("01.3").check(matches).status == "incorrect"
+
+
+def test_unknown_and_duplicate_tags_are_reported_not_graded():
+    from dhlcs_edu.teaching.grading.grader import tagged_cells
+
+    nb = tiny("c_bid = 0.45")
+    for tags in (["exercise", "00.1"], ["exercise", "07.3"], ["exercise", "00.9"]):
+        nb.cells.append(nbformat.v4.new_code_cell("x = 1"))
+        nb.cells[-1].metadata["tags"] = tags
+    found, problems = tagged_cells(nb, "00", {"00.1"})
+    assert found == {"00.1": [1, 2]}
+    assert any("2 cells are tagged 00.1" in p for p in problems)
+    assert sum("not an exercise of notebook 00" in p for p in problems) == 2
+
+
+@needs_bwrap
+def test_a_symlinked_submission_is_not_read(tmp_path, capsys):
+    secret = tmp_path / "secret.txt"
+    secret.write_text("do not read me")
+    (tmp_path / "00_link.ipynb").symlink_to(secret)
+    assert main(["check", str(tmp_path / "00_link.ipynb"), "--csv"]) == 1
+    out = capsys.readouterr().out
+    assert "symbolic link" in out and "do not read me" not in out

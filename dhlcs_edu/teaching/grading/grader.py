@@ -25,7 +25,6 @@ from pathlib import Path
 
 from dhlcs_edu.teaching.exercises import notebook_exercises
 from dhlcs_edu.teaching.exercises.core import (
-    CALL_SECONDS,
     Exercise,
     FunctionExercise,
     Result,
@@ -52,6 +51,10 @@ TEST_VALUE = re.compile(r"^(\s*\w+\s*=\s*)[^#\n]*#\s*tests:\s*(\S+).*$", re.MULT
 """``STEPS = 2000  # tests: 50 (...)`` in the ``parameters`` cell runs with 50."""
 MAX_NOTEBOOK_BYTES = 50 * 2 ** 20
 KIT = Path(__file__).resolve().parents[3]
+FUNCTION_SECONDS = 60.0
+"""Wall time for one function answer on all its cases (each case also has the kit's
+:data:`CALL_SECONDS`); a function that swallows that per-case stop is killed here, and
+only its own row says so."""
 
 
 @dataclass(frozen=True)
@@ -161,7 +164,7 @@ def judge_function(ex: FunctionExercise, data: dict, fallback_source: str, work:
     job = {"source": source, "env": env, "var": ex.var,
            "cases": [plain.encode(tuple(args)) for args in cases]}
     (scratch / "job.json").write_text(json.dumps(job))
-    limits = sandbox.Limits(wall_seconds=min(20 + CALL_SECONDS * len(cases), 300),
+    limits = sandbox.Limits(wall_seconds=FUNCTION_SECONDS,
                             memory_mb=options.limits.memory_mb,
                             processes=options.limits.processes, output_mb=4)
     run = sandbox.run([sys.executable, "-m", "dhlcs_edu.teaching.grading.inside", "function",
@@ -199,6 +202,9 @@ def judge_function(ex: FunctionExercise, data: dict, fallback_source: str, work:
             outcomes.append({"raised": plain_text(item["raised"])})
         else:
             outcomes.append({"too_slow": True})
+    if run.timed_out and len(outcomes) < len(cases):
+        outcomes.append({"invalid": f"did not finish: the calls on all {len(cases)} cases ran "
+                         f"past the grader's {FUNCTION_SECONDS:g} s limit"})
     try:
         return Row(ex.id, CORRECT, ex.judge_outcomes(cases, outcomes))
     except Wrong as wrong:
@@ -234,9 +240,16 @@ def grade_file(path: Path, options: Options, slot: int, root: Path) -> Submissio
 
     sub = Submission(Path(path))
     try:
-        with open(path, "rb") as f:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+        with os.fdopen(fd, "rb") as f:
+            import stat
+            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+                raise OSError("not a regular file")
             data = f.read(MAX_NOTEBOOK_BYTES + 1)
     except OSError as err:
+        if os.path.islink(path):
+            sub.problems.append("the file is a symbolic link: not graded")
+            return sub
         sub.problems.append(f"could not read the file ({one_line(err)})")
         return sub
     sub.sha256 = sha256(data)
@@ -353,6 +366,12 @@ def grade_all(paths: list[Path], options: Options, jobs: int) -> list[Submission
         slot = slots.get()
         try:
             return grade_file(path, options, slot, root)
+        except sandbox.Stopped:
+            raise
+        except Exception as err:  # a bug in the grader must not lose the notebook
+            return Submission(Path(path), problems=[
+                f"the grader failed on this notebook ({one_line(err)}): this is a bug in "
+                "dhlcs-edu, please report it"])
         finally:
             slots.put(slot)
 
