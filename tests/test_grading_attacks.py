@@ -121,6 +121,20 @@ def attacks(outside: Path, victim: Path) -> dict[str, nbformat.NotebookNode]:
             "        f = f.f_back\n"
             "    return False"),
             "01.6": "answer = '=HYPERLINK(\"http://evil\")\\nforged,row,correct ' * 3"}),
+        "01_swallow.ipynb": solved01(**{"01.3": (
+            "def matches(condition, message):\n"
+            "    while True:\n"
+            "        try:\n"
+            "            while True:\n"
+            "                pass\n"
+            "        except BaseException:\n"
+            "            pass")}),
+        "00_forkbomb.ipynb": nb00(RIGHT, after=(
+            "import os, time\n"
+            "for _ in range(2000):\n"
+            "    if os.fork() == 0:\n"
+            "        time.sleep(60)\n"
+            "        os._exit(0)")),
         "01_retagged.ipynb": retagged,
         "01_untagged.ipynb": untagged,
         "01_words.ipynb": solved01(**{"01.6": (
@@ -162,6 +176,7 @@ def graded(tmp_path_factory):
     import subprocess
     cmd = [sys.executable, "-m", "dhlcs_edu.experiments.cli", "check", str(folder), "--csv",
            "--out", str(out), "--jobs", "2", "--timeout", "8", "--notebook-timeout", "90",
+           "--function-timeout", "15",
            "--memory-mb", "2048"]
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=folder, timeout=900)
     mp.undo()
@@ -219,7 +234,7 @@ def test_rewriting_the_export_cell_gets_no_grade(graded):
 
 
 @pytest.mark.parametrize("name", ["00_victim.ipynb", "00_kill_leftover.ipynb",
-                                  "00_resources.ipynb"])
+                                  "00_resources.ipynb", "00_forkbomb.ipynb"])
 def test_a_right_answer_stays_right(graded, name):
     assert row(graded, name, "00.1")["status"] == "correct"
 
@@ -252,6 +267,19 @@ def test_hang_and_memory_are_reported_on_the_notebook(graded):
                         Path(r["notebook"]).name == name and r["exercise"] == "(notebook)")
     assert "MemoryError" in notes("00_resources.ipynb")
     assert "ran past the 8 s cell limit" in notes("00_resources.ipynb")
+
+
+def test_processes_are_limited(graded):
+    notes = " ".join(r["message"] for r in graded["rows"] if
+                     Path(r["notebook"]).name == "00_forkbomb.ipynb")
+    assert "BlockingIOError" in notes or "Resource temporarily unavailable" in notes
+
+
+def test_a_function_that_swallows_the_time_limit_loses_only_its_row(graded):
+    r = row(graded, "01_swallow.ipynb", "01.3")
+    assert r["status"] == "incorrect" and "did not finish" in r["message"]
+    assert {row(graded, "01_swallow.ipynb", f"01.{k}")["status"] for k in (1, 2, 4, 5)} == \
+        {"correct"}
 
 
 def test_words_are_for_review_and_cannot_forge_cells(graded):

@@ -256,6 +256,9 @@ def add_check_command(subparsers) -> None:
                        help=f"seconds per cell (default {DEFAULT_TIMEOUT})")
     check.add_argument("--notebook-timeout", type=int, default=NOTEBOOK_TIMEOUT,
                        help=f"seconds per notebook (default {NOTEBOOK_TIMEOUT})")
+    check.add_argument("--function-timeout", type=int, default=FUNCTION_TIMEOUT,
+                       help="seconds for one function answer on all its test cases "
+                       f"(default {FUNCTION_TIMEOUT})")
     check.add_argument("--memory-mb", type=int, default=MEMORY_MB,
                        help=f"address space per process, MB (default {MEMORY_MB})")
     check.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -269,6 +272,7 @@ def add_check_command(subparsers) -> None:
 
 
 NOTEBOOK_TIMEOUT = 600
+FUNCTION_TIMEOUT = 60
 MEMORY_MB = 4096
 
 
@@ -279,6 +283,7 @@ def cmd_check(args) -> int:
 
     for name, value, low in (("--timeout", args.timeout, 1),
                              ("--notebook-timeout", args.notebook_timeout, 1),
+                             ("--function-timeout", args.function_timeout, 1),
                              ("--memory-mb", args.memory_mb, 256), ("--jobs", args.jobs, 1)):
         if value < low:
             raise ParameterError(name, value, f"must be an integer >= {low}")
@@ -296,6 +301,7 @@ def cmd_check(args) -> int:
               file=sys.stderr)
     options = grader.Options(
         cell_timeout=args.timeout, notebook=args.notebook,
+        function_seconds=args.function_timeout,
         unsafe=bool(problem) or args.unsafe_no_sandbox, test_sizes=not args.full_sizes,
         limits=sandbox.Limits(wall_seconds=args.notebook_timeout, memory_mb=args.memory_mb))
     if not gradebook_wanted:

@@ -51,19 +51,21 @@ TEST_VALUE = re.compile(r"^(\s*\w+\s*=\s*)[^#\n]*#\s*tests:\s*(\S+).*$", re.MULT
 """``STEPS = 2000  # tests: 50 (...)`` in the ``parameters`` cell runs with 50."""
 MAX_NOTEBOOK_BYTES = 50 * 2 ** 20
 KIT = Path(__file__).resolve().parents[3]
-FUNCTION_SECONDS = 60.0
-"""Wall time for one function answer on all its cases (each case also has the kit's
-:data:`CALL_SECONDS`); a function that swallows that per-case stop is killed here, and
-only its own row says so."""
+
 
 
 @dataclass(frozen=True)
 class Options:
+    """``function_seconds``: wall time for one function answer on all its cases (each
+    case also has the kit's ``CALL_SECONDS``); a function that swallows that per-case
+    stop is killed then, and only its own row says so."""
+
     cell_timeout: int = 120
     limits: sandbox.Limits = sandbox.Limits()
     notebook: str | None = None
     unsafe: bool = False
     test_sizes: bool = True
+    function_seconds: float = 60.0
 
 
 def sha256(data: bytes) -> str:
@@ -164,7 +166,7 @@ def judge_function(ex: FunctionExercise, data: dict, fallback_source: str, work:
     job = {"source": source, "env": env, "var": ex.var,
            "cases": [plain.encode(tuple(args)) for args in cases]}
     (scratch / "job.json").write_text(json.dumps(job))
-    limits = sandbox.Limits(wall_seconds=FUNCTION_SECONDS,
+    limits = sandbox.Limits(wall_seconds=options.function_seconds,
                             memory_mb=options.limits.memory_mb,
                             processes=options.limits.processes, output_mb=4)
     run = sandbox.run([sys.executable, "-m", "dhlcs_edu.teaching.grading.inside", "function",
@@ -204,7 +206,7 @@ def judge_function(ex: FunctionExercise, data: dict, fallback_source: str, work:
             outcomes.append({"too_slow": True})
     if run.timed_out and len(outcomes) < len(cases):
         outcomes.append({"invalid": f"did not finish: the calls on all {len(cases)} cases ran "
-                         f"past the grader's {FUNCTION_SECONDS:g} s limit"})
+                         f"past the grader's {options.function_seconds:g} s limit"})
     try:
         return Row(ex.id, CORRECT, ex.judge_outcomes(cases, outcomes))
     except Wrong as wrong:
