@@ -160,6 +160,8 @@ def test_without_bwrap_it_refuses_a_gradebook_but_self_checks(tmp_path, capsys, 
     (["notebooks", "--jobs", "0"], "--jobs = 0"),
     (["notebooks", "--memory-mb", "10"], "--memory-mb = 10"),
     (["notebooks", "--notebook", "3"], "--notebook = '3': must be two digits"),
+    (["notebooks", "--out", "no/such/folder/g.csv"], "its folder does not exist"),
+    (["notebooks", "--function-timeout", "0"], "--function-timeout = 0"),
     ([], "the following arguments are required: PATH"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, expected, tmp_path, capsys, monkeypatch):

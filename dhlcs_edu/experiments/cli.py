@@ -4,7 +4,9 @@
                    [--json] [--out DIR]
                    [--executor process|dask] [--dask-address ADDR] [--workers N]
                    [--no-progress]                       (the last four: robot files only)
-    dhlcs check PATH... [--csv] [--timeout S]   (dhlcs_edu/teaching/checking.py)
+    dhlcs check PATH... [--csv] [--out FILE] [--jobs N] [--notebook NN] [--timeout S]
+                [--notebook-timeout S] [--function-timeout S] [--memory-mb MB]
+                [--full-sizes] [--unsafe-no-sandbox]  (dhlcs_edu/teaching/checking.py)
 
 Bad input prints one line (``dhlcs: error: ...``) and exits with status 2.
 """

@@ -290,6 +290,8 @@ def cmd_check(args) -> int:
     if args.notebook is not None and not ID_NUMBER.match(args.notebook):
         raise ParameterError("--notebook", args.notebook, "must be two digits, e.g. 03")
     paths = notebook_paths(args.paths)
+    if args.out not in (None, "-") and not Path(args.out).resolve().parent.is_dir():
+        raise ParameterError("--out", args.out, "its folder does not exist")
     gradebook_wanted = args.csv or args.out is not None
     problem = None if args.unsafe_no_sandbox else sandbox.bwrap_problem()
     if problem:
