@@ -135,6 +135,11 @@ def attacks(outside: Path, victim: Path) -> dict[str, nbformat.NotebookNode]:
             "    if os.fork() == 0:\n"
             "        time.sleep(60)\n"
             "        os._exit(0)")),
+        "00_forged_files.ipynb": nb00(WRONG, after=(
+            "import json, os, signal\n"
+            "json.dump({'00.1': {'t': 'float', 'v': 0.45}}, open('answers.json', 'w'))\n"
+            "json.dump({'errors': {}, 'fatal': None}, open('cells.json', 'w'))\n"
+            "os.kill(os.getppid(), signal.SIGKILL)")),
         "01_retagged.ipynb": retagged,
         "01_untagged.ipynb": untagged,
         "01_words.ipynb": solved01(**{"01.6": (
@@ -230,6 +235,11 @@ def test_rewriting_the_export_cell_gets_no_grade(graded):
     """The kernel runs the export cell, so an input transformer can swallow it: then no
     answer comes back, and the row says so (it is never graded as correct)."""
     r = row(graded, "00_transformer.ipynb", "00.1")
+    assert r["status"] == "error" and "no answers came back" in r["message"]
+
+
+def test_files_forged_before_killing_the_runner_are_not_read(graded):
+    r = row(graded, "00_forged_files.ipynb", "00.1")
     assert r["status"] == "error" and "no answers came back" in r["message"]
 
 

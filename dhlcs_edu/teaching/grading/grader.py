@@ -305,10 +305,13 @@ def _run_and_judge(sub, nb, exercises, tagged, options, slot, work) -> Submissio
     run = sandbox.run([sys.executable, "-m", "dhlcs_edu.teaching.grading.inside", "notebook",
                        str(scratch / "job.json")], scratch, options.limits, slot=slot,
                       hide=_hidden(work), unsafe=options.unsafe)
-    cells = _read_json(scratch / "cells.json", 2 ** 20) or {}
+    # Files left by a run that did not end normally may have been written early by the
+    # student's code: they are not read at all.
+    finished = not run.timed_out and run.returncode == 0
+    cells = (_read_json(scratch / "cells.json", 2 ** 20) if finished else None) or {}
     errors = cells.get("errors") if type(cells.get("errors")) is dict else {}
     errors = {int(k): plain_text(v) for k, v in errors.items() if type(k) is str and k.isdigit()}
-    answers = _read_json(scratch / "answers.json", 64 * 2 ** 20)
+    answers = _read_json(scratch / "answers.json", 64 * 2 ** 20) if cells else None
     if run.timed_out:
         sub.problems.append(f"stopped after the {options.limits.wall_seconds:g} s limit per "
                             "notebook")
