@@ -278,7 +278,19 @@ MEMORY_MB = 4096
 
 def cmd_check(args) -> int:
     """``dhlcs check``: 0 when every notebook ran, 1 when one errored, 2 for bad input
-    (through ParameterError), 130 when interrupted."""
+    (through ParameterError), 130 when interrupted (Ctrl-C: every sandbox is killed)."""
+    from dhlcs_edu.teaching.grading import sandbox
+
+    try:
+        return _check(args)
+    except (KeyboardInterrupt, sandbox.Interrupted) as stop:
+        n = stop.args[0] if isinstance(stop, sandbox.Interrupted) else sandbox.kill_all()
+        print(f"interrupted: stopped {n} running sandbox{'' if n == 1 else 'es'}; "
+              "no gradebook written", file=sys.stderr)
+        return 130
+
+
+def _check(args) -> int:
     from dhlcs_edu.teaching.grading import gradebook, grader, sandbox
 
     for name, value, low in (("--timeout", args.timeout, 1),
@@ -309,13 +321,7 @@ def cmd_check(args) -> int:
     if not gradebook_wanted:
         for p in paths:
             print(f"checking {p} ...", file=sys.stderr, flush=True)
-    try:
-        subs = grader.grade_all(paths, options, min(args.jobs, len(paths)))
-    except (KeyboardInterrupt, sandbox.Interrupted) as stop:
-        n = stop.args[0] if isinstance(stop, sandbox.Interrupted) else sandbox.kill_all()
-        print(f"interrupted: stopped {n} running sandbox{'' if n == 1 else 'es'}; "
-              "no gradebook written", file=sys.stderr)
-        return 130
+    subs = grader.grade_all(paths, options, min(args.jobs, len(paths)))
     text = gradebook.csv_text(subs) if args.csv else gradebook.table(subs) + "\n"
     if args.out is None or args.out == "-":
         sys.stdout.write(text)
