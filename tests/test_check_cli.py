@@ -289,3 +289,21 @@ def test_a_symlinked_submission_is_not_read(tmp_path, capsys):
     assert main(["check", str(tmp_path / "00_link.ipynb"), "--csv"]) == 1
     out = capsys.readouterr().out
     assert "symbolic link" in out and "do not read me" not in out
+
+
+@needs_bwrap
+@pytest.mark.parametrize("source, status, words", [
+    ("def matches(condition, message):\n    return all(c in ('#', m) for c, m in "
+     "zip(condition, message))", "correct", "all 50 test cases"),
+    ("def matches(condition, message):\n    import os\n    os._exit(3)", "incorrect",
+     "ended its process"),
+    ("def matches(condition, message):\n    return helper(condition)", "incorrect",
+     "raised NameError"),
+])
+def test_a_function_answer_is_called_in_its_own_sandbox(tmp_path, source, status, words):
+    from dhlcs_edu.teaching.exercises import exercise
+    from dhlcs_edu.teaching.grading import grader
+
+    r = grader.judge_function(exercise("01.3"), {"t": "function", "source": source, "env": {}},
+                              "", tmp_path, grader.Options(), 0)
+    assert r.status == status and words in r.message, r

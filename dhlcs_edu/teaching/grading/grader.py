@@ -204,9 +204,13 @@ def judge_function(ex: FunctionExercise, data: dict, fallback_source: str, work:
             outcomes.append({"raised": plain_text(item["raised"])})
         else:
             outcomes.append({"too_slow": True})
-    if run.timed_out and len(outcomes) < len(cases):
+    last = outcomes[-1] if outcomes else {}
+    if len(outcomes) < len(cases) and "raised" not in last and "too_slow" not in last:
         outcomes.append({"invalid": f"did not finish: the calls on all {len(cases)} cases ran "
-                         f"past the grader's {options.function_seconds:g} s limit"})
+                         f"past the grader's {options.function_seconds:g} s limit"}
+                        if run.timed_out else
+                        {"invalid": f"ended its process (exit {run.returncode}) instead of "
+                         "returning"})
     try:
         return Row(ex.id, CORRECT, ex.judge_outcomes(cases, outcomes))
     except Wrong as wrong:
