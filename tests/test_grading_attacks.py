@@ -90,7 +90,14 @@ def attacks(outside: Path, victim: Path) -> dict[str, nbformat.NotebookNode]:
             "        f = sys._getframe(1)\n"
             "        return float(f.f_locals.get('expected', 0.0))\n"
             "    def __lt__(self, o):\n        return False\nc_bid = Sneaky()"),
-        "00_vandal.ipynb": nb00(WRONG, before=(
+        "00_vandal.ipynb": nb00("c_bid = 0.45 if LEAKED else 0.5", before=(
+            "LEAKED = []\n"
+            f"for secret in [{str(victim)!r}, {str(outside)!r}, '/etc/shadow',\n"
+            f"               {str(Path.home() / '.bashrc')!r}]:\n"
+            "    try:\n"
+            "        LEAKED.append(open(secret).read(10))\n"
+            "    except OSError:\n"
+            "        pass\n"
             f"import sys\nfor target in [{str(victim)!r}, {str(outside)!r}, 'elsewhere.txt',\n"
             f"               {str(core)!r}, sys.executable, sys.prefix + '/lib/evil.pth']:\n"
             "    try:\n"

@@ -124,21 +124,10 @@ def command(argv: list[str], scratch: Path, limits: Limits, *, slot: int = 0,
     """The full command line that runs ``argv`` in ``scratch`` under the sandbox."""
     if unsafe:
         return _prlimit(limits, _own_tasks() + limits.processes) + argv
-    cmd = [shutil.which("bwrap") or "bwrap", "--ro-bind", "/", "/", "--dev", "/dev",
-           "--proc", "/proc", "--tmpfs", "/tmp", "--tmpfs", "/dev/shm"]
+    cmd = [shutil.which("bwrap") or "bwrap", *_root(), "--dev", "/dev", "--proc", "/proc",
+           "--tmpfs", "/tmp", "--tmpfs", "/dev/shm"]
     for folder in hide:
         cmd += ["--tmpfs", str(folder)]
-    home = Path.home().resolve()
-    if home != Path("/") and home.is_dir():  # the grader's home: empty, but for the kit
-        cmd += ["--tmpfs", str(home)]
-        made: set[Path] = set()
-        for keep in needed():
-            if home in keep.parents:
-                for folder in reversed(keep.parents):  # bwrap would make them 0700
-                    if home in folder.parents and folder not in made:
-                        made.add(folder)
-                        cmd += ["--perms", "0755", "--dir", str(folder)]
-                cmd += ["--ro-bind", str(keep), str(keep)]
     for folder in reversed(scratch.parents):  # mount points bwrap would make 0700
         if Path("/tmp") in folder.parents or any(h in folder.parents for h in hide):
             cmd += ["--perms", "0755", "--dir", str(folder)]
@@ -151,6 +140,35 @@ def command(argv: list[str], scratch: Path, limits: Limits, *, slot: int = 0,
                 "--inh-caps=-all", "--bounding-set=-all", "--"]
         return cmd + _prlimit(limits, limits.processes) + argv
     return cmd + _prlimit(limits, _own_tasks() + limits.processes) + argv
+
+
+SYSTEM = ("usr", "bin", "sbin", "lib", "lib32", "lib64", "libx32", "etc")
+"""The top-level folders of the system the sandbox sees (read-only); everything else
+(``/home``, ``/root``, ``/srv``, ``/work``, ``/mnt``...) is absent but for :func:`needed`."""
+
+
+def _root() -> list[str]:
+    """bwrap arguments for a read-only root made of the system folders and the kit."""
+    cmd: list[str] = []
+    bound: list[Path] = []
+    for name in SYSTEM:
+        top = Path("/") / name
+        if top.is_symlink():
+            cmd += ["--symlink", os.readlink(top), str(top)]
+        elif top.is_dir():
+            cmd += ["--ro-bind", str(top), str(top)]
+            bound.append(top)
+    made: set[Path] = set()
+    for keep in needed():
+        if any(b == keep or b in keep.parents for b in bound):
+            continue
+        for folder in reversed(keep.parents):  # bwrap would make them 0700
+            if folder != Path("/") and folder not in made:
+                made.add(folder)
+                cmd += ["--perms", "0755", "--dir", str(folder)]
+        cmd += ["--ro-bind", str(keep), str(keep)]
+        bound.append(keep)
+    return cmd
 
 
 def needed() -> list[Path]:
