@@ -299,6 +299,8 @@ def _check(args) -> int:
                              ("--memory-mb", args.memory_mb, 256), ("--jobs", args.jobs, 1)):
         if value < low:
             raise ParameterError(name, value, f"must be an integer >= {low}")
+    if args.jobs > sandbox.MAX_SLOTS:
+        raise ParameterError("--jobs", args.jobs, f"must be at most {sandbox.MAX_SLOTS}")
     if args.notebook is not None and not ID_NUMBER.match(args.notebook):
         raise ParameterError("--notebook", args.notebook, "must be two digits, e.g. 03")
     paths = notebook_paths(args.paths)

@@ -28,9 +28,14 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-SLOT_UID = 61000
-"""Uid of parallel slot 0 when grading as root (slot k: SLOT_UID + k); an id no account
-uses, so the process limit counts only that sandbox."""
+MAX_SLOTS = 256
+
+
+def slot_uid(slot: int) -> int:
+    """The uid a parallel slot runs as when grading as root: one no account uses, and
+    different for each slot and each ``dhlcs check`` process, so the process limit
+    counts only that sandbox."""
+    return 100_000 + (os.getpid() % 10_000) * MAX_SLOTS + slot % MAX_SLOTS
 
 
 DEBUG = "DHLCS_CHECK_DEBUG"
@@ -135,7 +140,7 @@ def command(argv: list[str], scratch: Path, limits: Limits, *, slot: int = 0,
             "--unshare-ipc", "--unshare-uts", "--die-with-parent", "--new-session",
             "--chdir", str(scratch), "--"]
     if os.getuid() == 0:
-        uid = str(SLOT_UID + slot)
+        uid = str(slot_uid(slot))
         cmd += ["setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups",
                 "--inh-caps=-all", "--bounding-set=-all", "--"]
         return cmd + _prlimit(limits, limits.processes) + argv
@@ -183,7 +188,7 @@ def give_to_slot(scratch: Path, slot: int) -> None:
     """As root, hand the scratch folder to the slot's unprivileged uid."""
     if os.getuid() != 0:
         return
-    uid = SLOT_UID + slot
+    uid = slot_uid(slot)
     for path in [scratch, *scratch.rglob("*")]:
         os.chown(path, uid, uid)
 
