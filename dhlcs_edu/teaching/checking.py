@@ -301,8 +301,15 @@ def _check(args) -> int:
             raise ParameterError(name, value, f"must be an integer >= {low}")
     if args.jobs > sandbox.MAX_SLOTS:
         raise ParameterError("--jobs", args.jobs, f"must be at most {sandbox.MAX_SLOTS}")
-    if args.notebook is not None and not ID_NUMBER.match(args.notebook):
-        raise ParameterError("--notebook", args.notebook, "must be two digits, e.g. 03")
+    if args.notebook is not None:
+        from dhlcs_edu.teaching.exercises import all_exercises, notebook_exercises
+
+        if not ID_NUMBER.match(args.notebook):
+            raise ParameterError("--notebook", args.notebook, "must be two digits, e.g. 03")
+        if not notebook_exercises(args.notebook):
+            known = sorted({e.id.split(".")[0] for e in all_exercises()})
+            raise ParameterError("--notebook", args.notebook, "the kit has no exercises for "
+                                 f"this notebook; known: {', '.join(known)}")
     paths = notebook_paths(args.paths)
     if args.out not in (None, "-") and not Path(args.out).resolve().parent.is_dir():
         raise ParameterError("--out", args.out, "its folder does not exist")

@@ -79,6 +79,7 @@ def run_notebook(job_path: str) -> None:
                         err = f"ran past the {job['cell_timeout']} s cell limit (interrupted)"
                     if err:
                         errors[str(i)] = err
+                    cell.outputs = []  # only errors are needed: keep the runner small
                 if fatal is None:
                     export = nbformat.v4.new_code_cell(EXPORT_CELL.format(
                         wanted=job["wanted"], path=str(here / "answers.json")))
