@@ -308,3 +308,19 @@ def test_a_function_answer_is_called_in_its_own_sandbox(tmp_path, source, status
     r = grader.judge_function(exercise("01.3"), {"t": "function", "source": source, "env": {}},
                               "", tmp_path, grader.Options(), 0)
     assert r.status == status and words in r.message, r
+
+
+@pytest.mark.slow
+@needs_bwrap
+def test_a_notebook_that_ignores_interrupts_is_stopped_at_its_limit(tmp_path, capsys):
+    nb = write(tiny("c_bid = 0.45\nimport signal, subprocess\n"
+                    "signal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+                    "subprocess.Popen(['sleep', '4245'], start_new_session=True)\n"
+                    "while True:\n    pass"), tmp_path / "00_stuck.ipynb")
+    status = main(["check", str(nb), "--csv", "--timeout", "3", "--notebook-timeout", "15"])
+    by = by_row(capsys.readouterr().out)
+    assert status == 1
+    assert "stopped after the 15 s limit per notebook" in by["00_stuck.ipynb", "(notebook)"][
+        "message"]
+    assert by["00_stuck.ipynb", "00.1"]["status"] == "error"  # never graded from a dead run
+    assert _running("sleep 4245") == []

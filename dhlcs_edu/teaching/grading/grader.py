@@ -135,8 +135,15 @@ def verdict(ex: Exercise, value) -> Row:
         if not isinstance(value, str):
             return Row(ex.id, INCORRECT, f"expected the explanation as a str, got a "
                        f"{type(value).__name__}")
-        return Row(ex.id, FOR_REVIEW, f"answer in words ({len(value.split())} words), to "
-                   f"read: {value}")
+        try:  # the kit's own reading, as a note for the person who reviews it
+            out = ex.judge(value)
+            note = out.message if isinstance(out, Result) else "it names the key points"
+        except Wrong as wrong:
+            note = str(wrong)
+        except Exception:
+            note = "none"
+        return Row(ex.id, FOR_REVIEW, f"answer in words ({len(value.split())} words; the "
+                   f"kit's note: {note}), to read: {value}")
     try:
         out = ex.judge(value)
     except Wrong as wrong:
