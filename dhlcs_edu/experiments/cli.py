@@ -5,7 +5,9 @@
                    [--no-progress]
                    [--executor process|dask] [--dask-address ADDR] [--workers N]
                                                          (the last three: robot files only)
-    dhlcs check PATH... [--csv] [--timeout S]   (dhlcs_edu/teaching/checking.py)
+    dhlcs check PATH... [--csv] [--out FILE] [--jobs N] [--notebook NN] [--timeout S]
+                [--notebook-timeout S] [--function-timeout S] [--memory-mb MB]
+                [--full-sizes] [--unsafe-no-sandbox]  (dhlcs_edu/teaching/checking.py)
     dhlcs notebooks DIR                 copy the notebooks into DIR
     dhlcs lab [DIR] [--dry-run] [-- JUPYTER-ARGS...]   JupyterLab on DIR (--allow-root as root)
     dhlcs --version
