@@ -187,3 +187,13 @@ def test_mean_ci_equals_scipy_stats_t_interval(values):
         half = stats.t.ppf(0.975, len(v) - 1) * stats.sem(v)
         assert lo == pytest.approx(v.mean() - half, abs=1e-12)
         assert hi == pytest.approx(v.mean() + half, abs=1e-12)
+
+
+def test_cli_robot_run_prints_exactness_and_what_a_loss_is(tmp_path, capsys):
+    assert main(["run", "experiments/paper.toml", "--steps", "150", "--seed", "1",
+                 "--set", 'variants=["baseline"]', "--workers", "1", "--no-progress",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "exact headings" in out and "within one octant" in out
+    assert "the trainer's own heading, exactly" in out
+    assert "the object reached the goal first" in out

@@ -311,7 +311,13 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     """``dhlcs run`` on a robot experiment: every variant and seed, then the outputs."""
     from pathlib import Path
 
-    from dhlcs_edu.experiments.compare import compare, summary_markdown, write_outputs
+    from dhlcs_edu.experiments.compare import (
+        LEGEND,
+        compare,
+        judged_text,
+        summary_markdown,
+        write_outputs,
+    )
     from dhlcs_edu.experiments.robot import load_robot_experiment
 
     if args.seed is not None:
@@ -360,6 +366,7 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
               f"steps, {len(exp.labels)} configurations, references: "
               f"{', '.join(exp.references) or 'none'}")
         print(summary_markdown(rows, exp.final_window))
+        print(f"\n{judged_text(exp)} {LEGEND}")
         print(f"wrote {', '.join(str(p) for p in paths.values())}")
     return 0
 
