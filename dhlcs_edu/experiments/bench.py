@@ -114,16 +114,21 @@ def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float,
         exp.references) * len(exp.seeds)
 
 
-def robot_rows(steps: int) -> list[tuple]:
-    rows = [("full step (world + 5 LCSs), no records, best of 3",
-             bench_controller(steps, False), "steps/s", ">= 10,000"),
-            ("full step (world + 5 LCSs), StepRecord each, best of 3",
-             bench_controller(steps // 2, True), "steps/s", ""),
-            ("full step, 10 robots in lockstep, per robot",
-             bench_lockstep(steps), "steps/s", ">= 10,000")]
+def robot_rows(steps: int, naive: float) -> list[tuple]:
+    """The robot's rows; ``naive``: the naive reference's cycles/s of the same run, so
+    each speed is also stated as a multiple of it (hosts of one kind differ by up to 2x)."""
+    rows = [(label, v, "steps/s", target, v / naive) for label, v, target in (
+        ("full step (world + 5 LCSs), no records, best of 3",
+         bench_controller(steps, False), ">= 1.0x naive"),
+        ("full step (world + 5 LCSs), StepRecord each, best of 3",
+         bench_controller(steps // 2, True), ""),
+        ("full step, 10 robots in lockstep, per robot",
+         bench_lockstep(steps), ">= 2.5x naive"))]
     seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
-              seconds, "s wall", "<= 90"),
+              seconds, "s wall", ""),
+             ("paper experiment: wall time x naive cycles/s", seconds * naive, "(work)",
+              "<= 1,000,000 (issue 15); <= 540,000 (issue 18)"),
              ("paper experiment peak memory (largest process)", peak_mib, "MiB", "<= 1,024")]
     return rows
 
@@ -137,7 +142,10 @@ def print_table(rows) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m dhlcs_edu.experiments.bench")
+    parser = argparse.ArgumentParser(
+        prog="python -m dhlcs_edu.experiments.bench",
+        description="Speed of the engine and the robot, each beside the naive pure-Python "
+                    "reference of the same run (wall clock; tests never depend on it).")
     parser.add_argument("--steps", type=int, default=45000,
                         help="cycles per run (default 45,000, Goldberg's Fig. 6.22)")
     parser.add_argument("--batch-steps", type=int, default=None,
@@ -149,12 +157,13 @@ def main(argv: list[str] | None = None) -> int:
           f"numpy {np.__version__}")
     print("workload: 6-multiplexer, 100 random rules, GA every 5,000 cycles, "
           f"{args.steps:,} cycles")
-    print_table(engine_rows(args.steps, args.batch_steps or args.steps))
+    rows = engine_rows(args.steps, args.batch_steps or args.steps)
+    print_table(rows)
     if not args.skip_robot:
         print()
         print("robot: the paper's hierarchical controller on the default layout "
               "(experiments/paper.toml)")
-        print_table(robot_rows(10000))
+        print_table(robot_rows(10000, rows[0][1]))
     return 0
 
 
