@@ -60,7 +60,7 @@ def test_unknown_experiment_name_lists_the_shipped_ones(capsys):
     assert main(["run", "papr"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("dhlcs: error: FILE = 'papr': cannot be read")
-    assert "paper, paper_long" in err and "did you mean 'paper'" in err
+    assert "paper, paper_half_reward, paper_long" in err and "did you mean 'paper'" in err
 
 
 def test_notebooks_command_copies_them_and_never_overwrites(tmp_path, capsys):
