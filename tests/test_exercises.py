@@ -1,6 +1,7 @@
 """Every registered exercise, through the package (no notebook): the starter is
-"not attempted", the reference solution "correct", every typical wrong answer
-"incorrect" with a one-line message that does not give the answer away."""
+"not attempted", the reference solution "correct" (an answer in words: "for review",
+never "correct"), every typical wrong answer "incorrect" with a one-line message that
+does not give the answer away."""
 
 from __future__ import annotations
 
@@ -71,7 +72,7 @@ def test_starter_is_not_attempted(ex):
 @pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
 def test_solution_is_correct(ex):
     result = ex.check_source(ex.solution_code)
-    assert result.status == "correct", result
+    assert result.status == ("for review" if ex.kind == "explain" else "correct"), result
 
 
 @pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
@@ -201,6 +202,107 @@ ANYTHING = st.recursive(
 @pytest.mark.parametrize("ex", EXERCISES, ids=IDS)
 def test_any_value_gets_one_line_never_an_exception(ex, value):
     result = ex.evaluate({ex.var: value})
-    assert result.status in ("correct", "incorrect", "not attempted")
+    assert result.status in ("correct", "incorrect", "not attempted", "for review")
+    if ex.kind == "explain":
+        assert result.status != "correct"
     assert "\n" not in result.message and "Traceback" not in result.message
     assert "bug in dhlcs-edu" not in result.message, result.message
+
+
+# -- answers in words: never "correct", the statements judged exactly ------------------------
+EXPLAIN = [e for e in EXERCISES if isinstance(e, ExplainExercise)]
+EXPLAIN_IDS = [e.id for e in EXPLAIN]
+
+ISSUE_SENTENCES = {
+    "01.6": "The general rule always wins on 00;00 because it has the larger bid there",
+    "03.6": "Tax_life should be large so that exceptions die quickly",
+    "04.6": "My own cat sat on the keyboard, syntax error",
+    "05.5": "Crowding replaces the strongest similar rule",
+    "07.6": "As printed, E divides the mean specificity by nclassifier = 164, so only all-# "
+            "rules pass; A's fraction is 1, so every matching rule passes and A is the "
+            "baseline. The intended readings are a typesetting slip kept apart by the kit.",
+    "09.5": "The windowed curve is drawn so that the plot looks nicer",
+    "10.4": "the luck of the seed does not cancel, it adds up",
+}
+
+
+def test_every_explain_exercise_has_statements_with_wrong_ones_and_a_rubric():
+    assert len(EXPLAIN) == 10
+    for ex in EXPLAIN:
+        truths = [truth for _, truth, _ in ex.statements]
+        assert len(truths) >= 4 and any(truths) and not all(truths), ex.id
+        assert len(ex.rubric) >= 2, ex.id
+        assert all(why.strip() for _, _, why in ex.statements), ex.id
+
+
+@pytest.mark.parametrize("ex", EXPLAIN, ids=EXPLAIN_IDS)
+def test_no_text_is_ever_correct(ex):
+    """The issue's wrong sentences, a bare list of the hint keywords, the model answer:
+    with the right statements "for review", with no statements or wrong ones "incorrect"."""
+    keywords = " ".join(w for accepted, _ in ex.points for w in accepted)
+    texts = [ISSUE_SENTENCES.get(ex.id, "it is fine"), keywords, ex.explanation]
+    for text in texts:
+        right = ex.check({"true": ex.true_letters, "why": text})
+        assert right.status == "for review", right
+        assert "Correct" not in str(right) and "\n" not in right.message
+        assert ex.check(text).status == "incorrect"  # the statements are missing
+        wrong = [chr(65 + i) for i, (_, truth, _) in enumerate(ex.statements) if not truth]
+        assert ex.check({"true": ex.true_letters + wrong[:1], "why": text}).status == \
+            "incorrect"
+
+
+@pytest.mark.parametrize("ex", EXPLAIN, ids=EXPLAIN_IDS)
+def test_each_statement_is_judged_exactly(ex):
+    """Flip each statement of the right set: "incorrect", naming a statement; other
+    spellings of the right letters are accepted."""
+    right = ex.true_letters
+    for i in range(len(ex.statements)):
+        letter = chr(65 + i)
+        flipped = [x for x in right if x != letter] if letter in right else right + [letter]
+        result = ex.check({"true": flipped, "why": "some text of my own"})
+        assert result.status == "incorrect", (letter, result)
+        assert f"statement {letter}" in result.message
+    for spelling in (" ".join(right).lower(), "".join(right), tuple(right), set(right)):
+        assert ex.check({"true": spelling, "why": "my own words"}).status == "for review"
+    assert ex.check({"true": right, "why": "..."}).status == "incorrect"
+    assert "now explain" in ex.check({"true": right, "why": "..."}).message
+    assert ex.check({"true": ["Z"], "why": "x"}).message.startswith("'Z' under 'true'")
+
+
+def test_keywords_give_hints_never_verdicts():
+    ex = exercise("04.6")
+    result = ex.check({"true": ex.true_letters, "why": "It pays its bid to itself."})
+    assert result.status == "for review"
+    assert "you have not mentioned: what does a repeated winner pay" in result.message
+    assert "syntax" in ex.check({"true": ex.true_letters, "why": "syntax"}).message
+
+
+@pytest.mark.parametrize("ex", EXPLAIN, ids=EXPLAIN_IDS)
+def test_solution_shows_model_answer_rubric_and_statements(ex):
+    text = ex.solution_text()
+    assert ex.explanation.strip() in text and "[ ]" in text
+    assert all(point in text for point in ex.rubric)
+    assert str(ex.true_letters) in text
+
+
+def test_for_review_is_its_own_status_everywhere():
+    from dhlcs_edu.teaching.checking import STATUSES, ExerciseRow, NotebookReport, table
+    from dhlcs_edu.teaching.exercises import FOR_REVIEW, OUTCOMES
+
+    assert FOR_REVIEW == "for review" and FOR_REVIEW in OUTCOMES and FOR_REVIEW in STATUSES
+    r = Result("07.6", FOR_REVIEW, "compare")
+    assert str(r) == "[07.6] For review: compare" and not r.correct
+    from pathlib import Path
+    text = table([NotebookReport(Path("07_x.ipynb"), [ExerciseRow("07.6", FOR_REVIEW, "t")])])
+    assert "0 correct" in text and "1 for review" in text
+
+
+@settings(max_examples=60, deadline=None)
+@given(text=st.text(max_size=200), letters=st.lists(st.sampled_from("ABCDEF"), max_size=6))
+def test_explain_never_correct_for_any_text(text, letters):
+    for ex in EXPLAIN:
+        status = ex.evaluate({ex.var: {"true": letters, "why": text}}).status
+        assert status != "correct"
+        valid = set(letters) <= set("ABCDEFGH"[:len(ex.statements)])
+        if valid and set(letters) == set(ex.true_letters) and text.strip() not in ("", "..."):
+            assert status == "for review"

@@ -77,6 +77,11 @@ def test_structure(path):
             f"{exercise_id}: the answer cell drifted from the exercise's starter"
     if number != "00":
         assert len(cells) >= 2, "every notebook from 01 on has at least two exercises"
+    for index, exercise_id in cells.items():
+        ex = exercise(exercise_id)
+        if ex.kind == "explain":
+            assert ex.statements_text() in nb.cells[index - 1].source, \
+                f"{exercise_id}: the cell above the answer must list the statements"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
@@ -92,5 +97,6 @@ def test_runs_untouched_and_with_solutions(path):
     assert as_is.rows, "no exercise was graded"
     assert {r.status for r in as_is.rows} == {"not attempted"}, as_is.rows
     assert with_solutions.error is None, with_solutions.error
-    wrong = [r for r in with_solutions.rows if r.status != "correct"]
+    wrong = [r for r in with_solutions.rows if r.status != (
+        "for review" if exercise(r.exercise).kind == "explain" else "correct")]
     assert wrong == [], wrong

@@ -32,7 +32,8 @@ from dhlcs_edu.errors import ParameterError
 MARKER = "DHLCS-CHECK-RESULTS "
 EXERCISE_TAG = "exercise"
 ID_TAG = re.compile(r"^\d\d\.\d+$")
-STATUSES = ("correct", "incorrect", "not attempted")
+STATUSES = ("correct", "incorrect", "not attempted", "for review")
+"""``for review``: an answer in words (a person reads it; never counted as correct)."""
 DEFAULT_TIMEOUT = 120
 """Seconds a single cell may run before the notebook counts as errored."""
 

@@ -24,12 +24,14 @@ from functools import cache
 
 from dhlcs_edu.teaching.exercises.core import (
     CORRECT,
+    FOR_REVIEW,
     INCORRECT,
     NOT_ATTEMPTED,
     OUTCOMES,
     ChoiceExercise,
     Exercise,
     ExplainExercise,
+    ForReview,
     FunctionExercise,
     Result,
     RuleExercise,
@@ -37,7 +39,7 @@ from dhlcs_edu.teaching.exercises.core import (
     Wrong,
 )
 
-__all__ = ["CORRECT", "INCORRECT", "NOT_ATTEMPTED", "OUTCOMES", "ChoiceExercise", "Exercise",
+__all__ = ["CORRECT", "FOR_REVIEW", "ForReview", "INCORRECT", "NOT_ATTEMPTED", "OUTCOMES", "ChoiceExercise", "Exercise",
            "ExplainExercise", "FunctionExercise", "Result", "RuleExercise", "ValueExercise",
            "Wrong", "all_exercises", "bind", "bound_namespace", "exercise", "notebook_exercises"]
 

@@ -2,9 +2,13 @@
 implement a function, explain in words.
 
 Every exercise reads the student's answer from one variable (``var``) of the
-notebook's namespace and returns a :class:`Result` with one of three outcomes:
+notebook's namespace and returns a :class:`Result` with one of four outcomes:
 
 - ``correct``;
+- ``for review``: an answer in words, which no program can judge; the
+  structured part (which statements are true) was right, and the text is left
+  for the student to compare with the model answer and rubric, and for the
+  instructor to read (an :class:`ExplainExercise` never says ``correct``);
 - ``not attempted``: the variable is undefined or still the starter
   placeholder (``...``, ``"..."``, or a function whose body is only ``...``);
 - ``incorrect``: a one-line message saying *what* is wrong (wrong type, wrong
@@ -23,6 +27,7 @@ from __future__ import annotations
 import dis
 import math
 import numbers
+import re
 import signal
 import threading
 from collections.abc import Callable, Iterator, Sequence
@@ -35,7 +40,8 @@ import numpy as np
 CORRECT = "correct"
 INCORRECT = "incorrect"
 NOT_ATTEMPTED = "not attempted"
-OUTCOMES = (CORRECT, INCORRECT, NOT_ATTEMPTED)
+FOR_REVIEW = "for review"
+OUTCOMES = (CORRECT, INCORRECT, NOT_ATTEMPTED, FOR_REVIEW)
 
 _MISSING = object()
 CALL_SECONDS = 5.0
@@ -73,6 +79,12 @@ class Wrong(Exception):
     """Raised inside a checker to report an incorrect answer (one line)."""
 
 
+class ForReview(Wrong):
+    """Raised by :meth:`ExplainExercise.judge` when the judgeable part is right and the
+    text needs a human. A subclass of :class:`Wrong`, so a caller that knows only
+    ``Wrong`` counts it as not correct, never as correct."""
+
+
 @dataclass(frozen=True)
 class Result:
     """The outcome of one check: ``status`` (one of :data:`OUTCOMES`) and a one-line
@@ -87,8 +99,8 @@ class Result:
         return self.status == CORRECT
 
     def __str__(self) -> str:
-        label = {CORRECT: "Correct", INCORRECT: "Not yet",
-                 NOT_ATTEMPTED: "Not attempted"}[self.status]
+        label = {CORRECT: "Correct", INCORRECT: "Not yet", NOT_ATTEMPTED: "Not attempted",
+                 FOR_REVIEW: "For review"}[self.status]
         return f"[{self.exercise_id}] {label}: {self.message}" if self.message else \
             f"[{self.exercise_id}] {label}"
 
@@ -96,8 +108,10 @@ class Result:
 
     def _repr_html_(self) -> str:
         import html
-        colour = {CORRECT: "#1a7f37", INCORRECT: "#b35900", NOT_ATTEMPTED: "#57606a"}
-        mark = {CORRECT: "&#10004;", INCORRECT: "&#10008;", NOT_ATTEMPTED: "&#9711;"}
+        colour = {CORRECT: "#1a7f37", INCORRECT: "#b35900", NOT_ATTEMPTED: "#57606a",
+                  FOR_REVIEW: "#0969da"}
+        mark = {CORRECT: "&#10004;", INCORRECT: "&#10008;", NOT_ATTEMPTED: "&#9711;",
+                FOR_REVIEW: "&#9998;"}
         return (f'<div style="color:{colour[self.status]}; font-weight:600">'
                 f"{mark[self.status]} {html.escape(str(self))}</div>")
 
@@ -110,6 +124,10 @@ def is_placeholder(value: Any) -> bool:
         return value.strip() in ("", "...", "…")
     if isinstance(value, list | tuple) and value and all(v is Ellipsis for v in value):
         return True
+    if isinstance(value, dict) and value and all(
+            isinstance(v, str | type(Ellipsis) | type(None)) and is_placeholder(v)
+            for v in value.values()):
+        return True  # an explain exercise's untouched {"true": ..., "why": "..."}
     if callable(value) and hasattr(value, "__code__"):
         return is_stub(value)
     return False
@@ -213,6 +231,8 @@ class Exercise:
                           f"`{self.var}` is still the starter placeholder: replace the ...")
         try:
             praise = self.judge(value)
+        except ForReview as review:
+            return Result(self.id, FOR_REVIEW, str(review))
         except Wrong as wrong:
             return Result(self.id, INCORRECT, str(wrong))
         except Exception as err:  # a bug in the checker, not the student's fault
@@ -481,31 +501,143 @@ class FunctionExercise(Exercise):
 
 
 # -- explain in words ---------------------------------------------------------------------
+LETTERS = "ABCDEFGH"
+REVIEW_CHARS = 400
+"""How much of the student's text a for-review message quotes (for the gradebook)."""
+
+
 @dataclass
 class ExplainExercise(Exercise):
-    """A short answer in words, with a model answer (``solution()``).
+    """An answer in words, in two parts; it never says "correct".
 
-    ``points`` lists what a good answer mentions: each is a tuple of accepted
-    words (any of them counts, case-insensitive) and the message shown when
-    the answer mentions none of them, phrased as a question so it does not
-    give the point away. ``min_words`` guards against one-word answers.
+    - ``statements``: ``(text, true?, why)`` claims, lettered A, B, ...; the student
+      lists the letters of the true ones under ``"true"``. Among them are
+      plausible wrong claims that capture the usual misconceptions. This part is
+      judged exactly; a wrong pick gets that statement's ``why``.
+    - the explanation in the student's own words, under ``"why"``. No program can
+      judge it, so once the statements are right the status is
+      :data:`FOR_REVIEW`: ``solution()`` shows the model answer (``explanation``)
+      and the ``rubric`` (points to tick), and the gradebook shows the text to the
+      instructor. ``points`` (accepted words, a question) only give *hints*: the
+      question is shown when the text mentions none of the words; a keyword never
+      decides a verdict.
+
+    The answer is ``{"true": ["A", "C"], "why": "..."}`` (``"true"`` may also be a
+    str such as ``"A C"``); without ``statements`` it is the text alone.
     """
 
+    statements: Sequence[tuple[str, bool, str]] = ()
+    rubric: Sequence[str] = ()
     points: Sequence[tuple[tuple[str, ...], str]] = ()
     min_words: int = 8
     kind: str = field(default="explain", init=False)
 
+    @property
+    def true_letters(self) -> list[str]:
+        return [LETTERS[i] for i, (_, truth, _) in enumerate(self.statements) if truth]
+
+    def statements_text(self) -> str:
+        """The statements as the notebook shows them (one per line, lettered)."""
+        return "\n".join(f"- **{LETTERS[i]}**: {text}"
+                          for i, (text, _, _) in enumerate(self.statements))
+
     def judge(self, value: Any) -> str:
+        if not self.statements:
+            return self._review(self._text(value))
+        if not isinstance(value, dict):
+            raise Wrong(f"expected a dict {{'true': [letters], 'why': your text}}, got "
+                        f"{describe(value)}")
+        unknown = [k for k in value if k not in ("true", "why")]
+        if unknown or "true" not in value or "why" not in value:
+            raise Wrong("the answer needs exactly two keys: 'true' (the letters of the true "
+                        "statements) and 'why' (your explanation)")
+        self._judge_statements(value["true"])
+        why = value["why"]
+        if why is Ellipsis or (isinstance(why, str) and is_placeholder(why)):
+            raise Wrong("the statements are right; now explain in your own words under "
+                        "'why' (the text is for review, not graded by keywords)")
+        return self._review(self._text(why))
+
+    def _letters(self, marked: Any) -> set[str]:
+        n = len(self.statements)
+        if marked is Ellipsis:
+            raise Wrong(f"list the letters of the true statements under 'true' "
+                        f"(A..{LETTERS[n - 1]}; [] if none is true)")
+        if isinstance(marked, str):
+            items = marked.replace(",", " ").split()
+            if len(items) == 1 and len(items[0]) > 1:
+                items = list(items[0])
+        elif isinstance(marked, list | tuple | set | frozenset):
+            items = list(marked)
+        else:
+            raise Wrong(f"'true' should be a list of letters such as ['A', 'C'], got "
+                        f"{describe(marked)}")
+        letters = set()
+        for item in items:
+            if not isinstance(item, str) or item.strip().upper() not in LETTERS[:n]:
+                raise Wrong(f"{item!r} under 'true' is not a statement letter: use "
+                            f"A..{LETTERS[n - 1]}")
+            letters.add(item.strip().upper())
+        return letters
+
+    def _judge_statements(self, marked: Any) -> None:
+        letters = self._letters(marked)
+        wrong = [i for i, (_, truth, _) in enumerate(self.statements)
+                 if (LETTERS[i] in letters) != truth]
+        if not wrong:
+            return
+        first = wrong[0]
+        text, truth, why = self.statements[first]
+        verdict = "is true" if truth else "is not true"
+        more = (f" ({len(wrong) - 1} more of your {len(self.statements)} choices "
+                f"{'is' if len(wrong) == 2 else 'are'} wrong too)" if len(wrong) > 1 else "")
+        raise Wrong(f"statement {LETTERS[first]} {verdict}: {why}{more}")
+
+    def _text(self, value: Any) -> str:
         if not isinstance(value, str):
             raise Wrong(f"expected your explanation as a str, got {describe(value)}")
-        words = value.split()
-        if len(words) < self.min_words:
-            raise Wrong(f"too short ({len(words)} words): explain in a sentence or two")
-        text = value.lower()
+        return value
+
+    def _review(self, text: str) -> str:
+        words = len(text.split())
+        notes = []
+        if words < self.min_words:
+            notes.append(f"it is very short ({words} words): explain in a sentence or two")
         for accepted, question in self.points:
-            if not any(word.lower() in text for word in accepted):
-                raise Wrong(question)
-        return "you covered the key points; compare with the model answer: solution()"
+            if not any(re.search(r"(?<!\w)" + re.escape(w.lower()), text.lower())
+                       for w in accepted):
+                notes.append(f"you have not mentioned: {question}")
+        quoted = " ".join(text.split())
+        if len(quoted) > REVIEW_CHARS:
+            quoted = quoted[:REVIEW_CHARS - 3] + "..."
+        head = "statements right; " if self.statements else ""
+        raise ForReview(
+            f"{head}your text is for review (no program can judge it): compare it with the "
+            "model answer and tick the rubric in solution()"
+            + ("; hints: " + "; ".join(notes) if notes else "")
+            + f" | your text: \"{quoted}\"")
 
     def solution_text(self) -> str:
-        return f"Model answer to {self.id} ({self.title}):\n{self.explanation.strip()}"
+        text = f"Model answer to {self.id} ({self.title}):\n{self.explanation.strip()}"
+        if self.statements:
+            text += "\n\nThe statements:"
+            for i, (statement, truth, why) in enumerate(self.statements):
+                text += f"\n  {LETTERS[i]} ({'true' if truth else 'false'}): {statement} {why}"
+            text += f"\nTrue: {self.true_letters}"
+        if self.rubric:
+            text += "\n\nTick what your text says (a good answer makes every point):"
+            text += "".join(f"\n  [ ] {point}" for point in self.rubric)
+        return text
+
+
+def explain_starter(var: str, length: str = "two or three sentences") -> str:
+    """The answer cell of an :class:`ExplainExercise` with statements."""
+    return (f'{var} = {{\n'
+            f'    "true": ...,       # the letters of the true statements, e.g. ["A", "C"]\n'
+            f'    "why": """...""",  # your explanation in your own words: {length}\n'
+            f'}}\n')
+
+
+def explain_source(var: str, true: Sequence[str], why: str) -> str:
+    """Source that sets ``var`` to an explain answer (for solutions and wrong answers)."""
+    return f'{var} = {{"true": {list(true)!r}, "why": {why!r}}}\n'

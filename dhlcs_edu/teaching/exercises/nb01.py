@@ -10,6 +10,8 @@ from dhlcs_edu.teaching.exercises.core import (
     FunctionExercise,
     RuleExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 from dhlcs_edu.teaching.widgets.matching import condition_matches
 
@@ -109,20 +111,46 @@ EXERCISES = [
                     "default on its one pair."),
     ExplainExercise(
         id="01.6", title="why two rules can do the work of four", var="answer",
-        starter='answer = """..."""  # two or three sentences',
+        starter=explain_starter("answer"),
+        statements=[
+            ("The general rule ##;##→11 matches all sixteen pairs and gives the right "
+             "answer on fifteen of them.", True,
+             "With σ = 0 it matches everything; only on 00;00 is 11 wrong."),
+            ("On 00;00 the general rule wins because it has the larger bid there.", False,
+             "On 00;00 the default's 11 is wrong, so the exception must win there, and it "
+             "does because its bid grows with its specificity (σ = 1 against 0)."),
+            ("On 00;00 both rules match, and the set answers correctly only if the exception "
+             "00;00→00 wins the auction there.", True,
+             "This overlap, settled in the exception's favour, is what makes a default "
+             "hierarchy."),
+            ("The two rules never match the same pair, so they never compete.", False,
+             "Both match 00;00: look at which messages each condition matches."),
+            ("It works because the bid ignores specificity, so both rules have the same "
+             "chance on 00;00.", False,
+             "Equal chances would make 00;00 a coin toss; the exception must outbid the "
+             "default, so the bid has to grow with σ (notebook 02)."),
+        ],
+        rubric=["one general rule (all '#', σ = 0) covers all 16 pairs and is right on 15",
+                "on 00;00 both rules match and the exception 00;00→00 must win the auction",
+                "it wins because its bid grows with specificity"],
         points=[(("#", "general", "don't care", "default", "sixteen", "16", "all"),
                  "what lets a single rule cover many messages?"),
                 (("exception", "specific", "outbid", "win", "priority", "00;00"),
                  "on the pair 00;00 both rules match: which one has to act, and why?")],
-        hints=["Look at σ of the two rules of the quasi-homomorphic set.",
-               "Think about what happens on 00;00, where both rules match."],
-        solution_code=('answer = """The general rule ##;##:11 uses don\'t-care symbols, so it '
-                       'matches all sixteen pairs and answers 11, which is right on fifteen '
-                       'of them. The specific exception 00;00:00 must win the auction on '
-                       'the one pair where the default is wrong."""'),
-        wrong_answers=['answer = "because it is smaller"',
-                       'answer = "the second rule has many hash symbols so it covers all '
-                       'the messages of the set"'],
+        hints=["Look at σ of the two rules of the quasi-homomorphic set: which messages "
+               "does each match?",
+               "Think about what happens on 00;00, where both rules match: which answer is "
+               "right there, and which rule bids more?"],
+        solution_code=explain_source("answer", ["A", "C"], (
+            "The general rule ##;##:11 uses don't-care symbols, so it matches all sixteen "
+            "pairs and answers 11, which is right on fifteen of them. The specific exception "
+            "00;00:00 must win the auction on the one pair where the default is wrong, and "
+            "it does because its bid grows with its specificity.")),
+        wrong_answers=[
+            explain_source("answer", ["A", "B"], "The general rule always wins on 00;00 "
+                           "because it has the larger bid there."),
+            explain_source("answer", ["A", "D"], "The rules do not overlap."),
+            'answer = "because it is smaller"'],
         explanation="The default ##;##→11 is fully general (σ = 0) and covers all 16 pairs; "
                     "it is right on 15 of them. The exception 00;00→00 (σ = 1) covers the "
                     "one pair where the default is wrong, and it must win the auction there: "

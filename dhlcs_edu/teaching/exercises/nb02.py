@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from dhlcs_edu.teaching.exercises.core import ChoiceExercise, ExplainExercise, ValueExercise
+from dhlcs_edu.teaching.exercises.core import (
+    ChoiceExercise,
+    ExplainExercise,
+    ValueExercise,
+    explain_source,
+    explain_starter,
+)
 from dhlcs_edu.teaching.widgets.auction import rule_bids, two_rule_win_probability
 
 
@@ -89,7 +95,26 @@ EXERCISES = [
                     "P = Φ(4.5 / 4.243) ≈ 0.86: the stronger bid still loses one time in seven."),
     ExplainExercise(
         id="02.6", title="what C_bid does and does not do", var="c_bid_role",
-        starter='c_bid_role = """..."""  # two or three sentences',
+        starter=explain_starter("c_bid_role"),
+        statements=[
+            ("C_bid multiplies every bid by the same factor, so with no noise it never "
+             "changes which rule bids highest.", True,
+             "A common factor cancels in every comparison of two bids."),
+            ("A larger C_bid gives the most specific rule a larger advantage in the "
+             "auction.", False,
+             "C_bid scales every bid alike; the advantage of specificity comes from "
+             "b1 + b2·σ, and the ratio of two bids does not depend on C_bid."),
+            ("C_bid sets how much strength the winner pays each time it wins.", True,
+             "The winner pays its bid, C_bid·(b1 + b2·σ)·S, in the clearinghouse."),
+            ("C_bid is the fraction of its strength that every rule in the store pays each "
+             "cycle.", False,
+             "That is a tax (notebook 03); C_bid enters only the bids, and only the winner "
+             "pays its bid."),
+        ],
+        rubric=["C_bid is a common factor of all bids: it cancels, so with no noise the "
+                "order and the winner stay",
+                "it sets the price the winner pays (its bid), and so how fast strengths move",
+                "with bid noise, it also sets the bids' size relative to the noise"],
         points=[(("every", "all", "same factor", "scale", "multipl", "proportion", "cancel"),
                  "what does C_bid do to all the bids at once, and can that change their "
                  "order?"),
@@ -97,12 +122,14 @@ EXERCISES = [
                  "what happens to the winner's bid after the auction?")],
         hints=["Move the C_bid slider with no noise: does the winner change?",
                "The winner pays its bid in the clearinghouse (notebook 04)."],
-        solution_code=('c_bid_role = """C_bid multiplies every bid by the same factor, so it '
-                       'never changes their order or the winner. It sets how much the winner '
-                       'pays out of its strength, and so how fast strengths move."""'),
-        wrong_answers=['c_bid_role = "it is 0.45"',
-                       'c_bid_role = "C_bid is the coefficient of the bid of the rule in the '
-                       'paper and its value is 0.45 in section five"'],
+        solution_code=explain_source("c_bid_role", ["A", "C"], (
+            "C_bid multiplies every bid by the same factor, so it never changes their order "
+            "or the winner. It sets how much the winner pays out of its strength, and so "
+            "how fast strengths move.")),
+        wrong_answers=[
+            explain_source("c_bid_role", ["A", "B"], "It makes the specific rules win."),
+            explain_source("c_bid_role", ["C", "D"], "Every rule pays C_bid."),
+            'c_bid_role = "it is 0.45"'],
         explanation="C_bid scales every bid by the same factor, so without noise it never "
                     "changes which rule wins (it cancels in every comparison). What it "
                     "changes is the price: the winner pays C_bid·(b1 + b2·σ)·S in the "

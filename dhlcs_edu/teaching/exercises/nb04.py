@@ -3,7 +3,13 @@ reward, the bucket brigade along a chain, and the self-payment oddity."""
 
 from __future__ import annotations
 
-from dhlcs_edu.teaching.exercises.core import ChoiceExercise, ExplainExercise, ValueExercise
+from dhlcs_edu.teaching.exercises.core import (
+    ChoiceExercise,
+    ExplainExercise,
+    ValueExercise,
+    explain_source,
+    explain_starter,
+)
 from dhlcs_edu.teaching.widgets.bucket_brigade import chain_history
 from dhlcs_edu.teaching.widgets.cycle import cycle_records
 
@@ -82,7 +88,30 @@ EXERCISES = [
                     "itself: the net change is zero."),
     ExplainExercise(
         id="04.6", title="why an always-wrong rule can live forever", var="why_immortal",
-        starter='why_immortal = """..."""  # two or three sentences',
+        starter=explain_starter("why_immortal"),
+        statements=[
+            ("A rule that wins every cycle was also the previous winner, so under the "
+             "bucket brigade it pays its bid to itself.", True,
+             "It pays and receives the same amount: net 0."),
+            ("It keeps its strength because the highest bidder pays nothing.", False,
+             "The winner does pay its bid; the payment goes to the previous winner, which "
+             "is itself when it wins cycle after cycle."),
+            ("Under the paper's taxes the winner pays no Tax_bid and, since it matches, no "
+             "Tax_life; with the kit's punishment of 0 nothing else takes strength from it.",
+             True, "So its strength stays exactly where it is."),
+            ("Goldberg's scheme wears it down because there it cannot pay its bid to "
+             "itself.", False,
+             "The bucket brigade works the same under both schemes; what differs is that "
+             "Goldberg's taxes charge the winner too, every cycle."),
+            ("It survives because it is right often enough to earn its keep.", False,
+             "It is always wrong and earns nothing; it survives because nothing takes "
+             "strength from it."),
+        ],
+        rubric=["winning every cycle it is its own previous winner: it pays its bid to "
+                "itself (net 0)",
+                "the paper's taxes exempt the winner (no Tax_bid; matching, so no "
+                "Tax_life), and the punishment is 0",
+                "Goldberg's taxes also charge the winner, so they wear it down"],
         points=[(("itself", "self", "own", "same rule"),
                  "to whom does a rule that keeps winning pay its bid?"),
                 (("tax", "exempt", "goldberg"),
@@ -91,14 +120,16 @@ EXERCISES = [
         hints=["Look at the run above: after the first cycle the wrong rule's strength is "
                "flat.", "Count what it pays per cycle: its bid (to whom?) and its taxes "
                "(which?)."],
-        solution_code=('why_immortal = """When the same rule wins every cycle, the bucket '
-                       'brigade makes it pay its bid to itself, so the bid costs nothing. The '
-                       "paper's taxes exempt the winner from Tax_bid and it matches, so no "
-                       "Tax_life: with no punishment it never loses strength. Goldberg's "
-                       'taxes charge the winner and wear it down."""'),
-        wrong_answers=['why_immortal = "because it is strong"',
-                       'why_immortal = "it keeps winning the auction because its bid is the '
-                       'highest one in the matching pool every cycle"'],
+        solution_code=explain_source("why_immortal", ["A", "C"], (
+            "When the same rule wins every cycle, the bucket brigade makes it pay its bid to "
+            "itself, so the bid costs nothing. The paper's taxes exempt the winner from "
+            "Tax_bid and it matches, so no Tax_life: with no punishment it never loses "
+            "strength. Goldberg's taxes charge the winner and wear it down.")),
+        wrong_answers=[
+            explain_source("why_immortal", ["B", "C"], "My own cat sat on the keyboard, "
+                           "syntax error"),
+            explain_source("why_immortal", ["A", "C", "D"], "Goldberg stops self-payment."),
+            'why_immortal = "because it is strong"'],
         explanation="A rule that wins cycle after cycle is its own previous winner, so under "
                     "the bucket brigade it pays its bid to itself (net 0). Under the paper's "
                     "taxes the winner pays no Tax_bid and, matching, no Tax_life; with the "

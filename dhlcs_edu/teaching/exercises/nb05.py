@@ -14,6 +14,8 @@ from dhlcs_edu.teaching.exercises.core import (
     ExplainExercise,
     FunctionExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 from dhlcs_edu.teaching.widgets.ga import selection_probabilities
 
@@ -151,7 +153,30 @@ EXERCISES = [
                     "lets the strongest rules' copies overwrite rules of any niche."),
     ExplainExercise(
         id="05.5", title="why the GA needs crowding for a default hierarchy", var="answer",
-        starter='answer = """..."""  # two or three sentences',
+        starter=explain_starter("answer"),
+        statements=[
+            ("An exception fires on few messages, so it is paid seldom and its strength can "
+             "be low although it is right.", True,
+             "Low strength here says 'rare', not 'wrong'."),
+            ("Crowding replaces the strongest rule that resembles the child.", False,
+             "Crowding takes the weakest of a few small random groups and, of those, the "
+             "one most similar to the child."),
+            ("Crowding replaces a weak rule similar to the child, so a child of the general "
+             "default mostly replaces another general rule.", True,
+             "Each niche competes with itself, and a specific exception, unlike those "
+             "children, is seldom the victim."),
+            ("Replacing the weakest rule is safe because a weak rule is always a useless "
+             "one.", False,
+             "An exception is weak because it fires seldom, not because it is wrong; "
+             "'replace the weakest' deletes it whenever it is at the bottom."),
+            ("Crowding makes the GA create more exceptions.", False,
+             "Crowding decides which rule a child replaces, not which children are made; "
+             "it protects the exceptions that exist."),
+        ],
+        rubric=["an exception fires seldom, so it can be weak although it is right",
+                "'replace the weakest' would delete such an exception",
+                "crowding replaces a weak rule *similar to the child*, so the default's "
+                "children replace general rules and the exceptions survive"],
         points=[(("similar", "resembl", "niche", "like the child", "same kind"),
                  "which member does crowding choose to replace, compared with the child?"),
                 (("exception", "rare", "specific", "few messages", "seldom"),
@@ -159,14 +184,16 @@ EXERCISES = [
         hints=["An exception matches few messages, so it wins, is paid and grows seldom; "
                "its strength can be low although it is right.",
                "Compare: replace the weakest rule, or a weak rule that resembles the child."],
-        solution_code=('answer = """Crowding replaces a weak rule that is similar to the '
-                       'child, so a child of the default competes with its own niche. An '
-                       'exception fires rarely and may be weak, but it is unlike the '
-                       'children of the strong default, so it is seldom the victim; '
-                       'replacing the weakest would delete it."""'),
-        wrong_answers=['answer = "crowding is better"',
-                       'answer = "crowding replaces rules that are similar to the child so '
-                       'the population stays diverse and varied over time"'],
+        solution_code=explain_source("answer", ["A", "C"], (
+            "Crowding replaces a weak rule that is similar to the child, so a child of the "
+            "default competes with its own niche. An exception fires rarely and may be "
+            "weak, but it is unlike the children of the strong default, so it is seldom "
+            "the victim; replacing the weakest would delete it.")),
+        wrong_answers=[
+            explain_source("answer", ["A", "B"], "Crowding replaces the strongest similar "
+                           "rule."),
+            explain_source("answer", ["C", "D"], "Weak rules are useless."),
+            'answer = "crowding is better"'],
         explanation="A default hierarchy needs rules of different niches to coexist: a "
                     "strong default and weak-looking exceptions that fire only on a few "
                     "messages. Replacing the weakest rule would delete such an exception "

@@ -9,6 +9,8 @@ from dhlcs_edu.teaching.exercises.core import (
     ExplainExercise,
     RuleExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 from dhlcs_edu.teaching.sweeps import shipped_experiment
 from dhlcs_edu.teaching.widgets.matching import FIG2_HOMOMORPHIC, coverage
@@ -102,8 +104,30 @@ EXERCISES = [
                     "some of them, so eq. (1) stays near 0.94, not 0.998."),
     ExplainExercise(
         id="06.5", title="why plain bids waste a default hierarchy", var="answer",
-        starter='answer = """..."""  # two or three sentences',
-        points=[(("strength", "strong", "S "), "with plain bids, what alone decides who "
+        starter=explain_starter("answer"),
+        statements=[
+            ("With plain bids C_bid·S the bid ignores σ, so only strength (plus the bid "
+             "noise) decides the auction.", True,
+             "The factor b1 + b2·σ is what plain bids drop."),
+            ("With plain bids the exceptions are too specific to match the messages they "
+             "should answer.", False,
+             "They match their signals exactly as before; they lose the auction there "
+             "because the bid no longer rewards specificity."),
+            ("The exceptions end only a little stronger than the default, so the bid noise "
+             "lets the default win on the exceptions' signals part of the time.", True,
+             "Compare the strengths at the end of a plain-bid run."),
+            ("The default wins those signals because it is right more often there.", False,
+             "On an exception's signals the default is always wrong; it wins because its "
+             "bid is about as large."),
+            ("Plain bids make every rule bid the same amount.", False,
+             "The bid is still C_bid·S, so a stronger rule bids more."),
+        ],
+        rubric=["plain bids ignore σ: only strength (plus noise) decides the auction",
+                "the exceptions and the default end with similar strengths, so the noise "
+                "lets the default win on the exceptions' signals",
+                "there the default is always wrong: it wins most of the wrong moves (the "
+                "table above)"],
+        points=[(("strength", "strong"), "with plain bids, what alone decides who "
                  "wins the auction?"),
                 (("noise", "close", "similar", "equal", "tie"), "how far apart are the "
                  "strengths of the default and of an exception, and what tips the balance?"),
@@ -111,14 +135,15 @@ EXERCISES = [
         hints=["Count the winners of the wrong moves in the table above.",
                "Compare the strengths of the exceptions and the default at the end of a "
                "plain-bid run."],
-        solution_code=('answer = """With plain bids the bid is C_bid times strength, so '
-                       'only strength decides. The exceptions and the default end with '
-                       'similar strengths (about 9 and 8), and the bid noise then lets the '
-                       'default ######:1 win on the exceptions\' signals, where it is always '
-                       'wrong."""'),
-        wrong_answers=['answer = "because the bids are plain"',
-                       'answer = "the exceptions are too specific and they do not match '
-                       'enough messages to be useful in the store"'],
+        solution_code=explain_source("answer", ["A", "C"], (
+            "With plain bids the bid is C_bid times strength, so only strength decides. The "
+            "exceptions and the default end with similar strengths, and the bid noise then "
+            "lets the default ######:1 win on the exceptions' signals, where it is always "
+            "wrong.")),
+        wrong_answers=[
+            explain_source("answer", ["B", "C"], "The exceptions are too specific."),
+            explain_source("answer", ["A", "C", "E"], "All bids are equal."),
+            'answer = "because the bids are plain"'],
         explanation="Plain bids C_bid·S ignore σ, so on an exception's signals the winner "
                     "is whichever rule is stronger, plus noise. The exceptions end only a "
                     "little stronger than the default (about 9.0 against 8.3), so the noise "

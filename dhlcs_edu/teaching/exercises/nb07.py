@@ -14,6 +14,8 @@ from dhlcs_edu.teaching.exercises.core import (
     ExplainExercise,
     FunctionExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 
 STORE_RULES = ["####:0", "1###:1", "10##:0", "1#0#:1", "0#11:0", "1011:1", "0000:0", "#1#1:1"]
@@ -150,7 +152,35 @@ EXERCISES = [
                     "matching rule enters the pool, exactly as in the basic cycle."),
     ExplainExercise(
         id="07.6", title="reading the paper critically", var="answer",
-        starter='answer = """..."""  # three or four sentences',
+        starter=explain_starter("answer", "three or four sentences"),
+        statements=[
+            ("As printed, A's threshold Mean_#(σ)/nclassifier is tiny (about 0.003 for 164 "
+             "rules), so only all-'#' rules can pass it.", True,
+             "It is below the smallest positive σ, 1/L."),
+            ("As printed, E admits only the rules more specific than average.", False,
+             "E's fraction (Mean + STDEV)/(Mean + STDEV) is 1 and σ ≤ 1 always holds, so E "
+             "admits every matching rule."),
+            ("As printed, E gives exactly the runs of the baseline, so the paper's finding "
+             "that E is best is a finding about no filter at all.", True,
+             "Exercise 07.5 showed it."),
+            ("As printed, A lets every matching rule through, like the baseline.", False,
+             "That is E; A's threshold is so small that only all-'#' rules pass."),
+            ("The kit quietly uses the intended readings in place of the printed "
+             "formulas.", False,
+             "The kit implements each formula as printed and offers its guesses under "
+             "their own names ('A-intended', 'E-intended')."),
+            ("The filters keep the more specific rules, so they help exceptions outbid "
+             "their defaults.", False,
+             "Every filter keeps the *less* specific rules: it removes exceptions from the "
+             "auction."),
+        ],
+        rubric=["A as printed: a threshold of about 0.003, so only all-'#' rules pass "
+                "(none in a store without one)",
+                "E as printed: the fraction is 1, every matching rule passes: E is the "
+                "baseline",
+                "the intended readings (σ < Mean(σ), σ ≤ Mean(σ) + STDEV(σ)) are guesses",
+                "the kit implements the printed formulas and offers the readings under "
+                "separate names"],
         points=[(("164", "nclassifier", "tiny", "0.003", "small", "divid"),
                  "why is A's threshold so small, and which rules pass it?"),
                 (("= 1", "equals 1", "is 1", "one", "cancel", "baseline", "everything",
@@ -162,15 +192,18 @@ EXERCISES = [
         hints=["Compute A's and E's thresholds for Mean(σ) = 0.5, STDEV(σ) = 0.2, n = 164.",
                "The kit implements each formula as printed and offers 'A-intended' and "
                "'E-intended' under their own names."],
-        solution_code=('answer = """As printed, A divides the mean specificity by nclassifier '
-                       '= 164, so its threshold is about 0.003 and only all-# rules pass. '
-                       'E\'s fraction (Mean + STDEV)/(Mean + STDEV) is 1, so every matching '
-                       'rule passes and E is the baseline. The intended readings are '
-                       'probably σ < Mean(σ) for A and σ ≤ Mean(σ) + STDEV(σ) for E, a '
-                       'typesetting slip; the kit keeps them as separate approaches."""'),
-        wrong_answers=['answer = "E is the best approach"',
-                       'answer = "approach A uses the mean of specificity over the rules '
-                       'with hash and compares each rule with it before the auction runs"'],
+        solution_code=explain_source("answer", ["A", "C"], (
+            "As printed, A divides the mean specificity by nclassifier = 164, so its "
+            "threshold is about 0.003 and only all-# rules pass. E's fraction (Mean + "
+            "STDEV)/(Mean + STDEV) is 1, so every matching rule passes and E is the "
+            "baseline. The intended readings are probably σ < Mean(σ) for A and σ ≤ "
+            "Mean(σ) + STDEV(σ) for E, a typesetting slip; the kit keeps them as separate "
+            "approaches.")),
+        wrong_answers=[
+            explain_source("answer", ["B", "D"], "A and E swapped: A admits everything and "
+                           "E only the specific rules."),
+            explain_source("answer", ["A", "C", "E"], "The kit fixes the paper."),
+            'answer = "E is the best approach"'],
         explanation="Read literally, A's threshold Mean_#(σ)/nclassifier is about 0.003 for "
                     "164 rules, below the smallest positive σ (1/L), so only all-'#' rules "
                     "can enter the pool, and none at all in a store without one. E's "

@@ -9,6 +9,8 @@ from dhlcs_edu.teaching.exercises.core import (
     ExplainExercise,
     RuleExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 
 MESSAGE_081 = "110100010111"
@@ -104,29 +106,55 @@ EXERCISES = [
                     "the three lower LCSs need 27 between them of their 164 each."),
     ExplainExercise(
         id="08.4", title="what does a tolerance of one octant hide?", var="answer",
-        starter='answer = "..."  # a few sentences',
-        points=[(("45", "one octant", "1 octant", "an octant", "closer", "toward"),
+        starter=explain_starter("answer", "a few sentences"),
+        statements=[
+            ("A heading one octant (45°) off still brings the robot closer to its target, "
+             "so the trainer counts it as right.", True,
+             "That is why the trainer has a tolerance at all."),
+            ("A robot that always turns 45° too far scores about 0.5 on eq. (1).", False,
+             "Every such move is within the tolerance, so it scores 1.0 (the last line of "
+             "the cell above): eq. (1) cannot see the sloppiness."),
+            ("A robot that is always one octant off scores 1.0 on eq. (1).", True,
+             "The last line of the cell above."),
+            ("The share of exact headings (or the mean heading error) shows that such a "
+             "robot is sloppy.", True,
+             "It is 0 exact headings for a robot always one octant off."),
+            ("A robot always two octants (90°) off would also score well on eq. (1).", False,
+             "Two octants is outside the tolerance: it scores 0, so the measure cannot be "
+             "gamed that way."),
+        ],
+        rubric=["a heading 45° off still brings the robot closer, so it counts as right",
+                "a robot always one octant off scores 1.0 on eq. (1)",
+                "the share of exact headings or the mean heading error shows the sloppiness "
+                "(the catches may fall too, but they depend on much else)"],
+        points=[(("45", "octant", "closer", "toward"),
                  "why does the trainer accept a heading that is not exactly right?"),
-                (("always", "consistently", "every move", "every step", "systematic"),
+                (("1.0", "always", "consistently", "every move", "every step", "systematic",
+                  "perfect", "full"),
                  "what would a robot that is *always* one octant off score on eq. (1)?"),
-                (("exact", "heading error", "catch"),
+                (("exact", "heading error"),
                  "which other measure would show that such a robot is sloppy?")],
         min_words=20,
         hints=["The trainer counts a move as right when its heading is at most one octant "
                "(45°) off. Why is such a move still 'toward' the target?",
                "Imagine a robot that always turns 45° too far: what is its eq. (1)? What "
-               "is its share of exact headings? How often does it catch the object?"],
-        solution_code=('answer = ("A heading one octant (45°) off still brings the robot '
-                       'closer, so the trainer accepts it; but a robot that is always one '
-                       'octant off would score 1.0 on eq. (1). The share of exact headings, '
-                       'the mean heading error and the catches show what the tolerance hides.")'),
-        wrong_answers=['answer = "it is fine"',
-                       'answer = "The trainer is lenient because the paper says so and we '
-                       'follow the paper in every detail of its robot."'],
+               "is its share of exact headings?"],
+        solution_code=explain_source("answer", ["A", "C", "D"], (
+            "A heading one octant (45°) off still brings the robot closer, so the trainer "
+            "accepts it; but a robot that is always one octant off would score 1.0 on eq. "
+            "(1). The share of exact headings and the mean heading error show what the "
+            "tolerance hides.")),
+        wrong_answers=[
+            explain_source("answer", ["A", "B", "D"], "It scores about a half."),
+            explain_source("answer", ["A", "C", "D", "E"], "Any turn scores well."),
+            'answer = "it is fine"'],
         explanation="A move within 45° of the ideal heading still brings the robot closer, so "
                     "it counts as 'toward'; but a robot that is always one octant off would "
-                    "score 1.0 on eq. (1) while moving crookedly and rarely catching the "
-                    "object. So the experiment reports, beside eq. (1), the share of exact "
-                    "headings, the mean heading error and the catches (and a robot that is "
-                    "always two octants off scores 0: the measure cannot be gamed by it)."),
+                    "score 1.0 on eq. (1) while never once moving straight at its target. "
+                    "So the experiment reports, beside eq. (1), the share of exact headings "
+                    "and the mean heading error, which show such a robot at once (0 exact "
+                    "headings, an error of one octant on every move). The catches may fall "
+                    "too, but they depend on much else (the world, the object's moves), so "
+                    "they are a weak witness. A robot that is always two octants off scores "
+                    "0: the measure cannot be gamed that way."),
 ]

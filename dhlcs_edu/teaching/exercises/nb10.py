@@ -14,6 +14,8 @@ from dhlcs_edu.teaching.exercises.core import (
     ExplainExercise,
     FunctionExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 
 VARIANT_103 = [0.951, 0.934, 0.968, 0.912, 0.957]
@@ -120,7 +122,29 @@ EXERCISES = [
                     "baseline, although it was ahead on four of them."),
     ExplainExercise(
         id="10.4", title="why compare on the same seeds?", var="answer",
-        starter='answer = "..."  # a few sentences',
+        starter=explain_starter("answer", "a few sentences"),
+        statements=[
+            ("Two runs with the same seed meet the same object starts and begin from the "
+             "same random rules.", True,
+             "The seed fixes every random stream the runs share."),
+            ("With the same seeds the luck of the seed does not cancel, it adds up.", False,
+             "The per-seed difference subtracts what the seed does to both runs alike, so "
+             "the shared luck cancels."),
+            ("The per-seed differences vary much less than the runs themselves, so their "
+             "interval is narrower than one built from two independent means.", True,
+             "Compare the spreads printed above."),
+            ("We use the same seeds so that the program runs faster.", False,
+             "The runs take just as long; the same seeds make the comparison fair and the "
+             "interval narrow."),
+            ("With the same seeds both variants give identical results, so any difference "
+             "is due to the variant alone.", False,
+             "The runs part ways as soon as the variants decide differently; pairing "
+             "removes the seed's share of the spread, not all randomness."),
+        ],
+        rubric=["same seed: both variants get the same object starts and initial rules",
+                "take the difference per seed, then its mean and interval",
+                "the shared luck cancels: the differences spread less, so the interval is "
+                "narrower than for two independent means"],
         points=[(("same seed", "same seeds", "same world", "same start", "same initial",
                   "identical start", "same object"),
                  "what do two runs with the same seed have in common?"),
@@ -133,13 +157,16 @@ EXERCISES = [
                "initial rules.",
                "Some seeds are easy for every variant, some hard. What happens to that "
                "seed-to-seed spread when you subtract per seed?"],
-        solution_code=('answer = ("With the same seed both variants get the same world starts '
-                       'and the same initial rules, so we take the difference per seed; the '
-                       'luck of the seed cancels, the spread of the differences is much '
-                       'smaller than that of the runs, and the interval is narrow.")'),
-        wrong_answers=['answer = "because it is faster"',
-                       'answer = "We use the same seeds so that the program runs faster and '
-                       'the figures look nicer in the report."'],
+        solution_code=explain_source("answer", ["A", "C"], (
+            "With the same seed both variants get the same world starts and the same "
+            "initial rules, so we take the difference per seed; the luck of the seed "
+            "cancels, the spread of the differences is much smaller than that of the runs, "
+            "and the interval is narrow.")),
+        wrong_answers=[
+            explain_source("answer", ["A", "B"], "The luck of the seed does not cancel, it "
+                           "adds up."),
+            explain_source("answer", ["A", "C", "E"], "Same seeds, same results."),
+            'answer = "because it is faster"'],
         explanation="With the same seed both variants meet the same object starts and begin "
                     "from the same random rules, so how hard the seed is affects both alike. "
                     "Taking the difference per seed cancels that shared luck: the differences "
