@@ -306,3 +306,80 @@ def test_explain_never_correct_for_any_text(text, letters):
         valid = set(letters) <= set("ABCDEFGH"[:len(ex.statements)])
         if valid and set(letters) == set(ex.true_letters) and text.strip() not in ("", "..."):
             assert status == "for review"
+
+
+# -- numbers: the stated precision, judged as stated -------------------------------------------
+VALUES = [e for e in EXERCISES if isinstance(e, ValueExercise)]
+VALUE_IDS = [e.id for e in VALUES]
+
+
+def _references(ex) -> list[float]:
+    v = ex.expected()
+    return [float(x) for x in (v if isinstance(v, list | tuple) else [v])]
+
+
+def _as_answer(ex, values: list[float]):
+    v = ex.expected()
+    return values if isinstance(v, list | tuple) else values[0]
+
+
+@pytest.mark.parametrize("ex", VALUES, ids=VALUE_IDS)
+def test_every_value_exercise_states_its_precision(ex):
+    assert ex.precision_text() in ex.starter
+    assert ("exact" in ex.precision_text()) == ex.integer
+
+
+@pytest.mark.parametrize("ex", VALUES, ids=VALUE_IDS)
+def test_no_typical_mistake_passes_at_the_stated_precision(ex):
+    for wrong, message in ex.mistakes:
+        try:
+            value = wrong(ex.expected())
+        except (ArithmeticError, TypeError, ValueError):
+            continue
+        assert ex.check(value).status == "incorrect", (value, message)
+
+
+@settings(max_examples=40, deadline=None)
+@given(u=st.floats(-0.49, 0.49), k=st.integers(0, 7), out=st.floats(0.52, 4.0),
+       side=st.sampled_from([-1, 1]))
+@pytest.mark.parametrize("ex", VALUES, ids=VALUE_IDS)
+def test_within_the_stated_precision_accepted_outside_rejected(ex, u, k, out, side):
+    """Round the reference to the stated precision, move within half a unit of the last
+    place: "correct"; move one element further than half a unit: not correct."""
+    refs = _references(ex)
+    if ex.integer:
+        assert ex.check(_as_answer(ex, [int(r) for r in refs])).status == "correct"
+        off = [int(r) for r in refs]
+        off[k % len(off)] += side * max(1, int(out))
+        assert ex.check(_as_answer(ex, off)).status == "incorrect"
+        return
+    inside, outside = [], list(refs)
+    for r in refs:
+        places = ex.places(r)
+        inside.append(round(r, places) + u * 10.0 ** -places)
+    assert ex.check(_as_answer(ex, inside)).status == "correct", inside
+    i = k % len(refs)
+    places = ex.places(refs[i])
+    outside[i] = round(refs[i], places) + side * out * 10.0 ** -places
+    assert ex.check(_as_answer(ex, outside)).status == "incorrect", outside
+
+
+@pytest.mark.parametrize(("exercise_id", "answer"), [
+    ("01.4", 0.67), ("01.4", 0.667), ("05.3", 0.91), ("05.3", 0.908), ("09.3", 0.19),
+    ("09.3", 0.1875), ("10.3", [0.008, -0.001, 0.017]), ("10.3", [0.0078, -0.0013, 0.0169]),
+    ("02.5", 0.86), ("07.4", 0.53), ("00.1", 0.45), ("09.4", [4096, 16])])
+def test_right_answers_at_the_stated_precision_are_correct(exercise_id, answer):
+    assert exercise(exercise_id).check(answer).status == "correct"
+
+
+@pytest.mark.parametrize(("exercise_id", "answer", "words"), [
+    ("09.4", [4097, 16], "off by one"), ("09.4", [16, 4096], "swapped?"),
+    ("09.4", [12, 4], "input bits"), ("01.4", 0.7, "close: give more digits"),
+    ("05.3", 0.9, "close: give more digits"), ("09.3", 0.18, "round (do not cut off)"),
+    ("05.3", 0.904, "first-order"), ("10.3", [0.008, 0.001, 0.014], "z = 1.96"),
+    ("10.3", [0.008, 0.001, 0.017], "wrong sign"), ("02.3", [5.625, 22.5], "swapped?"),
+    ("10.3", [0.008, -0.022, 0.038], "unpaired")])
+def test_close_swapped_and_typical_wrong_values_get_their_message(exercise_id, answer, words):
+    result = exercise(exercise_id).check(answer)
+    assert result.status == "incorrect" and words in result.message, result
+    assert "too large" not in result.message and "too small" not in result.message

@@ -33,6 +33,7 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from decimal import Decimal
 from typing import Any
 
 import numpy as np
@@ -262,42 +263,88 @@ class ValueExercise(Exercise):
 
     ``expected`` is a zero-argument function that computes the answer *with
     the library*, so the exercise and the engine cannot drift apart.
-    ``mistakes`` maps a typical wrong value (a function of the expected one)
-    to the message that explains it, e.g. ``(lambda e: e / 0.45, "you forgot
-    C_bid")``. Off-by-a-factor-of-10/100 and wrong sign are recognised for you.
+
+    The precision is stated (``precision_text()``, appended to the starter's
+    comment) and judged exactly as stated: ``integer=True`` means a whole number,
+    which must be exact; otherwise ``digits`` significant digits or, for values of
+    very different sizes, ``decimals`` decimal places: an answer is right when it
+    rounds, at that precision, to what the reference rounds to (0.67 and 0.6667
+    for 2/3 to 2 significant digits; not 0.66). A value that agrees only to one
+    place fewer is "close: give more digits", never a direction.
+
+    ``mistakes`` maps a typical wrong value (a function of the expected one, a
+    list for a list answer) to the message that explains it, e.g. ``(lambda e:
+    e / 0.45, "you forgot C_bid")``. Off-by-a-factor-of-10/100, a wrong sign and
+    (for lists) swapped positions are recognised for you.
     """
 
     expected: Callable[[], Any] = None
-    rel_tol: float = 1e-3
-    abs_tol: float = 1e-6
+    digits: int | None = None
+    decimals: int | None = None
     mistakes: Sequence[tuple[Callable[[Any], Any], str]] = ()
     integer: bool = False
     kind: str = field(default="value", init=False)
 
-    def _close(self, a: float, b: float) -> bool:
-        return math.isclose(a, b, rel_tol=self.rel_tol, abs_tol=self.abs_tol)
+    def __post_init__(self) -> None:
+        if not self.integer and self.digits is None and self.decimals is None:
+            self.digits = 3
+        if self.starter and "#" in self.starter and self.precision_text() not in self.starter:
+            self.starter = self.starter.rstrip() + f" ({self.precision_text()})"
+
+    def precision_text(self) -> str:
+        each = "each " if self.starter.split("=", 1)[-1].lstrip().startswith("[") else ""
+        if self.integer:
+            return f"{each}exact: a whole number"
+        if self.decimals is not None:
+            return f"{each}to {self.decimals} decimal places or more"
+        return f"{each}to {self.digits} significant digits or more"
+
+    def places(self, reference: float) -> int:
+        """The decimal places the stated precision asks for, for this reference."""
+        if self.decimals is not None:
+            return self.decimals
+        exponent = math.floor(math.log10(abs(reference))) if reference else 0
+        return self.digits - 1 - exponent
+
+    def _close(self, a: float, b: float, fewer: int = 0) -> bool:
+        """Does ``a`` round to what ``b`` rounds to at the stated precision (``fewer``
+        places less)? Integers: exact. Both ends of the rounding cell count."""
+        if self.integer:
+            return a == b
+        k = self.places(b) - fewer
+        rounded = round(b, k)
+        return abs(a - rounded) <= 0.5 * 10.0 ** -k * (1 + 1e-9) + 1e-15
 
     def judge(self, value: Any) -> str:
         expected = self.expected()
         if isinstance(expected, list | tuple | np.ndarray):
             return self._judge_sequence(value, list(np.asarray(expected, dtype=float)))
         number = self._number(value)
-        if self._close(number, float(expected)):
-            return "that is the value the library computes"
+        expected = float(expected)
+        if self._close(number, expected):
+            return "that is the library's value, to the precision asked"
+        close = not self.integer and self._close(number, expected, fewer=1)
+        if close and self._too_few_places(number, expected):
+            raise Wrong(f"close: give more digits ({self.precision_text()})")
         for wrong, message in self.mistakes:
             try:
                 if self._close(number, float(wrong(expected))):
                     raise Wrong(message)
             except (ArithmeticError, TypeError, ValueError):
                 continue
+        if self.integer and abs(number - expected) == 1:
+            raise Wrong("off by one: count again (is the first or the last one included?)")
+        if close:
+            raise Wrong(f"close, but the last digit asked for is off: round (do not cut "
+                        f"off), {self.precision_text()}")
         if expected != 0:
             ratio = number / expected
             for factor in (10, 100, 1000):
-                if math.isclose(ratio, factor, rel_tol=1e-3) or \
-                        math.isclose(ratio, 1 / factor, rel_tol=1e-3):
+                if math.isclose(ratio, factor, rel_tol=1e-2) or \
+                        math.isclose(ratio, 1 / factor, rel_tol=1e-2):
                     raise Wrong(f"off by a factor of {factor}: check the units or a "
                                 "missing percent")
-            if math.isclose(ratio, -1, rel_tol=1e-3):
+            if math.isclose(ratio, -1, rel_tol=1e-2):
                 raise Wrong("right size, wrong sign")
             if ratio > 1:
                 raise Wrong("too large")
@@ -314,6 +361,15 @@ class ValueExercise(Exercise):
             raise Wrong("expected a whole number (a count), got a fraction")
         return number
 
+    def _too_few_places(self, number: float, reference: float) -> bool:
+        """Did the student write fewer decimal places than the precision asks for?"""
+        exponent = Decimal(repr(number)).as_tuple().exponent
+        written = -exponent if isinstance(exponent, int) and exponent < 0 else 0
+        return written < self.places(reference)
+
+    def _all_close(self, got: list[float], want: list[float], fewer: int = 0) -> bool:
+        return all(self._close(a, b, fewer) for a, b in zip(got, want, strict=True))
+
     def _judge_sequence(self, value: Any, expected: list[float]) -> str:
         if isinstance(value, np.ndarray):
             value = value.tolist()
@@ -324,11 +380,45 @@ class ValueExercise(Exercise):
         numbers_ = [self._number(v) for v in value]
         bad = [i for i, (a, b) in enumerate(zip(numbers_, expected, strict=True))
                if not self._close(a, b)]
-        if bad:
-            where = ", ".join(str(i) for i in bad[:4])
-            raise Wrong(f"{len(bad)} of {len(expected)} values are wrong "
-                        f"(position{'s' if len(bad) > 1 else ''} {where}, counting from 0)")
-        return "every value is right"
+        if not bad:
+            return "every value is right, to the precision asked"
+        if not self.integer and self._all_close(numbers_, expected, fewer=1) and any(
+                self._too_few_places(numbers_[i], expected[i]) for i in bad):
+            raise Wrong(f"close: give more digits at position{'s' if len(bad) > 1 else ''} "
+                        f"{', '.join(str(i) for i in bad[:4])} (counting from 0), "
+                        f"{self.precision_text()}")
+        for wrong, message in self.mistakes:
+            try:
+                other = [float(x) for x in wrong(list(expected))]
+            except (ArithmeticError, TypeError, ValueError):
+                continue
+            if len(other) == len(numbers_) and self._all_close(numbers_, other):
+                raise Wrong(message)
+        if len(bad) == 2:
+            i, j = bad
+            swapped = list(numbers_)
+            swapped[i], swapped[j] = swapped[j], swapped[i]
+            if self._all_close(swapped, expected):
+                raise Wrong(f"swapped? positions {i} and {j} (counting from 0) hold each "
+                            "other's values: check the order the comment asks for")
+        if sorted(numbers_) != numbers_ and self._all_close(sorted(numbers_), sorted(expected)):
+            raise Wrong("the right values in the wrong order: check the order the comment "
+                        "asks for")
+        where = ", ".join(str(i) for i in bad[:4])
+        plural = "s" if len(bad) > 1 else ""
+        if all(self._close(-numbers_[i], expected[i]) for i in bad):
+            raise Wrong(f"right size, wrong sign at position{plural} {where} (counting "
+                        "from 0)")
+        if self.integer:
+            if all(abs(numbers_[i] - expected[i]) == 1 for i in bad):
+                raise Wrong(f"off by one at position{plural} {where} (counting from 0): "
+                            "counts must be exact")
+        elif self._all_close(numbers_, expected, fewer=1):
+            raise Wrong(f"close, but the last digit asked for is off at position{plural} "
+                        f"{where} (counting from 0): round (do not cut off), "
+                        f"{self.precision_text()}")
+        raise Wrong(f"{len(bad)} of {len(expected)} values are wrong "
+                    f"(position{plural} {where}, counting from 0)")
 
 
 # -- choose or predict ------------------------------------------------------------------

@@ -9,7 +9,7 @@ EXERCISES = [
     ValueExercise(
         id="00.1", title="practice: the paper's bid coefficient", var="c_bid",
         starter="c_bid = ...  # the paper's C_bid, from section V",
-        expected=lambda: Params().c_bid,
+        expected=lambda: Params().c_bid, digits=2,
         mistakes=[(lambda e: 50, "that is the initial strength; C_bid is the bid "
                    "coefficient next to it"),
                   (lambda e: 164, "that is the number of rules per classifier system")],

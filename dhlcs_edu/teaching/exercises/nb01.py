@@ -36,7 +36,7 @@ EXERCISES = [
     ValueExercise(
         id="01.4", title="the specificity of a condition", var="sigma",
         starter="sigma = ...  # σ of the condition 1#0#11, a number between 0 and 1",
-        expected=lambda: parse_rule("1#0#11:0").specificity,
+        expected=lambda: parse_rule("1#0#11:0").specificity, digits=2,
         mistakes=[(lambda e: 1 - e, "that is the fraction of '#' positions; σ counts the "
                    "other ones"),
                   (lambda e: e * 6, "that is a count of positions (Goldberg's integer "

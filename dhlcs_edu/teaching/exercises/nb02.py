@@ -75,7 +75,7 @@ EXERCISES = [
     ValueExercise(
         id="02.5", title="a win probability with bid noise", var="p_win",
         starter="p_win = ...  # P(the rule bidding 22.5 beats the one bidding 18), noise 3",
-        expected=lambda: two_rule_win_probability(22.5, 18.0, 3.0), abs_tol=0.005,
+        expected=lambda: two_rule_win_probability(22.5, 18.0, 3.0), digits=2,
         mistakes=[(lambda e: two_rule_win_probability(22.5, 18.0, 3.0 / 2 ** 0.5),
                    "both effective bids are noisy: the spread of their difference is "
                    "larger than one noise's"),

@@ -145,7 +145,7 @@ EXERCISES = [
         starter="cycles = ...  # the first cycle after which 50 has fallen below 25",
         expected=lambda: cycles_until_below(
             strength_history("paper", 0.01, 0.001, 800)["never matches"], 25.0),
-        integer=True, rel_tol=0, abs_tol=0.5,
+        integer=True,
         mistakes=[(lambda e: 25 / (50 * 0.001), "you took away a fixed amount every cycle; "
                    "the tax is a fraction of the *current* strength"),
                   (lambda e: e - 1, "off by one: after that many cycles it is still just "

@@ -117,7 +117,7 @@ EXERCISES = [
     ValueExercise(
         id="05.3", title="the chance a child escapes mutation", var="p_unchanged",
         starter="p_unchanged = ...  # P(no position of a 12-symbol genome mutates)",
-        expected=lambda: (1 - Params().p_mutation) ** 12, rel_tol=2e-4,
+        expected=lambda: (1 - Params().p_mutation) ** 12, digits=2,
         mistakes=[(lambda e: 1 - 12 * Params().p_mutation, "that is the first-order "
                    "approximation 1 − 12p; the positions mutate independently, so multiply"),
                   (lambda e: 1 - Params().p_mutation, "that is one position; the genome "

@@ -56,7 +56,7 @@ EXERCISES = [
     ValueExercise(
         id="07.1", title="approach A's threshold over a store", var="threshold_a",
         starter="threshold_a = ...  # A's threshold Mean_#(σ) / nclassifier over the 8 rules",
-        expected=lambda: APPROACHES["A"].threshold_over(small_store()),
+        expected=lambda: APPROACHES["A"].threshold_over(small_store()), digits=2,
         mistakes=[(lambda e: APPROACHES["B"].threshold_over(small_store()),
                    "that mean is over all eight rules; A's step 2 averages only the rules "
                    "with '#'"),
@@ -120,7 +120,7 @@ EXERCISES = [
     ValueExercise(
         id="07.4", title="an 8-bit store without an all-# rule", var="p_no_general",
         starter="p_no_general = ...  # P(164 random 8-bit rules contain no all-# rule)",
-        expected=lambda: (1 - 0.5 ** 8) ** 164, rel_tol=1e-3,
+        expected=lambda: (1 - 0.5 ** 8) ** 164, digits=2,
         mistakes=[(lambda e: 1 - e, "that is the chance that there *is* at least one "
                    "all-# rule"),
                   (lambda e: 1 - 0.5 ** 8, "that is one rule; all 164 must fail to be "

@@ -85,7 +85,7 @@ EXERCISES = [
     ValueExercise(
         id="09.3", title="the random policy's floor", var="floor",
         starter="floor = ...  # expected eq. (1) of a robot that outputs 4 random bits",
-        expected=random_policy_expectation,
+        expected=random_policy_expectation, digits=2,
         mistakes=[(lambda e: 3 / 8, "the output has a move bit too: a robot that stands "
                    "still is never right"),
                   (lambda e: 1 / 16, "the trainer accepts a heading within one octant, not "
@@ -105,6 +105,12 @@ EXERCISES = [
         id="09.4", title="how many messages must each LCS learn?", var="message_counts",
         starter="message_counts = [..., ...]  # [monolithic LCS, one lower LCS]",
         expected=_message_counts, integer=True,
+        mistakes=[(lambda e: [12, 4], "those are the numbers of input bits; an LCS that "
+                   "reads n bits can receive 2**n messages"),
+                  (lambda e: [2 ** 12, 3 * 2 ** 4], "that counts the three lower LCSs "
+                   "together; the question asks for one of them"),
+                  (lambda e: [2 * 12, 2 * 4], "2 * n is not 2 ** n: each extra bit doubles "
+                   "the count")],
         hints=["An LCS that reads n bits can receive 2**n different messages.",
                "The monolithic LCS reads all 12 bits; a lower LCS reads its own 4."],
         solution_code="message_counts = [2 ** 12, 2 ** 4]",

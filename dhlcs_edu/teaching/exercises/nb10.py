@@ -28,6 +28,44 @@ def _paired_103() -> list[float]:
     return [d.mean, d.low, d.high]
 
 
+def _interval_103(half_width) -> list[float]:
+    """[mean, low, high] of the per-seed differences with a given half-width rule."""
+    d = np.array(VARIANT_103) - np.array(BASELINE_103)
+    half = half_width(d)
+    return [float(d.mean()), float(d.mean() - half), float(d.mean() + half)]
+
+
+def _unpaired_103() -> list[float]:
+    """The mistake of ignoring the pairing: Welch's interval for two independent means."""
+    from scipy import stats
+
+    a, b = np.array(VARIANT_103), np.array(BASELINE_103)
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    half = stats.t.ppf(0.975, df) * (va + vb) ** 0.5
+    diff = float(a.mean() - b.mean())
+    return [diff, diff - half, diff + half]
+
+
+def _t(d) -> float:
+    from scipy import stats
+
+    return float(stats.t.ppf(0.975, len(d) - 1))
+
+
+_PAIRED_MISTAKES = [
+    (lambda e: _interval_103(lambda d: 1.96 * d.std(ddof=1) / len(d) ** 0.5),
+     "that is the normal (z = 1.96) interval; with five seeds use Student's t with 4 "
+     "degrees of freedom"),
+    (lambda e: _interval_103(lambda d: _t(d) * d.std(ddof=0) / len(d) ** 0.5),
+     "that uses the population sd (ddof=0); the interval needs the sample sd (n - 1)"),
+    (lambda e: _interval_103(lambda d: _t(d) * d.std(ddof=1)),
+     "that is the spread of the differences, not of their mean: divide the sd by √n"),
+    (lambda e: _unpaired_103(),
+     "that is the unpaired interval of two independent means; subtract per seed first"),
+]
+
+
 def _threshold_cases() -> list[tuple]:
     rng = np.random.default_rng(10)
     cases = [(np.array([0.0, 0.25, 0.5, 1.0]), np.array([True, True, True, False]), 1.25),
@@ -94,7 +132,7 @@ EXERCISES = [
     ValueExercise(
         id="10.3", title="a paired 95% confidence interval", var="paired",
         starter="paired = [..., ..., ...]  # [mean difference, CI low, CI high]",
-        expected=_paired_103, rel_tol=2e-3, abs_tol=2e-4,
+        expected=_paired_103, decimals=3, mistakes=_PAIRED_MISTAKES,
         hints=["Subtract per seed: d_i = variant_i − baseline_i (five numbers).",
                "The interval is mean(d) ± t · sd(d)/√n with the sample sd (n − 1) and t the "
                "97.5% quantile of Student's t with n − 1 = 4 degrees of freedom.",
