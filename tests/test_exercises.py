@@ -383,3 +383,66 @@ def test_close_swapped_and_typical_wrong_values_get_their_message(exercise_id, a
     result = exercise(exercise_id).check(answer)
     assert result.status == "incorrect" and words in result.message, result
     assert "too large" not in result.message and "too small" not in result.message
+
+
+# -- ties: judged and shown as ties, never decided by a hidden seed ----------------------------
+RULES = [e for e in EXERCISES if isinstance(e, RuleExercise)]
+
+
+@pytest.mark.parametrize("ex", RULES, ids=[e.id for e in RULES])
+def test_rule_sets_are_judged_the_same_in_every_order(ex):
+    import random
+
+    ns: dict = {}
+    exec(ex.solution_code, ns)
+    rules = ns[ex.var]
+    if isinstance(rules, str):
+        return
+    for k in range(4):
+        shuffled = list(rules)
+        random.Random(k).shuffle(shuffled)
+        assert ex.check(shuffled).status == "correct", shuffled
+    for source in ex.wrong_answers:
+        ns = {}
+        try:
+            exec(source, ns)
+        except Exception:
+            continue
+        wrong = ns.get(ex.var)
+        if isinstance(wrong, list) and all(isinstance(r, str) for r in wrong):
+            assert ex.check(list(reversed(wrong))).status == "incorrect", wrong
+
+
+def test_08_3_a_plain_bid_tie_is_a_tie_whichever_rule_comes_first():
+    ex = exercise("08.3")
+    exceptions = [f"{k:03b}1:{(k + 4) % 8:03b}1" for k in range(8)]
+    for rules in (["####:0000"] + exceptions, exceptions + ["####:0000"]):
+        result = ex.check(rules)
+        assert result.status == "incorrect" and "a tie on 8 of the 16 messages" in result.message
+        assert "50%" in result.message
+
+
+def test_rule_shares_split_a_tie_and_the_explorer_says_tie():
+    from dhlcs_edu.engine.params import Params
+    from dhlcs_edu.teaching.widgets.matching import (
+        FIG2_QUASI,
+        SPECIFICITY_BIDS,
+        answer_shares,
+        coverage,
+        render_rule_set,
+        rule_shares,
+    )
+
+    plain = Params(ga_period=0)
+    assert rule_shares(FIG2_QUASI, ["00", "00"], plain) == {0: 0.5, 1: 0.5}
+    assert answer_shares(FIG2_QUASI, ["00", "00"], plain) == {"00": 0.5, "11": 0.5}
+    assert rule_shares(FIG2_QUASI, ["00", "00"], Params(ga_period=0, **SPECIFICITY_BIDS)) == \
+        {0: 1.0}
+    assert rule_shares(["00;00:00"], ["01", "00"], plain) == {}
+    assert coverage(FIG2_QUASI, False)[0][0] == "tie 00 50% | 11 50%"
+    for order in (FIG2_QUASI, FIG2_QUASI[::-1]):
+        view = render_rule_set("\n".join(order), "00", "00", False)
+        assert "a tie" in view and "winner: rule" not in view
+    assert "winner: rule 0" in render_rule_set("\n".join(FIG2_QUASI), "00", "00", True)
+    with pytest.raises(ValueError, match="bid_noise"):
+        rule_shares(FIG2_QUASI, ["00", "00"], Params(ga_period=0, bid_noise=0.1))

@@ -517,21 +517,25 @@ class RuleExercise(Exercise):
 
     def _judge_behaviour(self, texts: list[str]) -> str:
         from dhlcs_edu.engine.params import Params
-        from dhlcs_edu.teaching.widgets.matching import system_answer
+        from dhlcs_edu.teaching.widgets.matching import rule_shares
 
         params = Params(**{"ga_period": 0, **self.params})
-        too_much, too_little, wrong_action = [], [], []
+        actions = [t.split(":")[-1] for t in texts]
+        too_much, too_little, wrong_action, tied = [], [], [], []
         for bits in self.messages():
             want = self.target(bits)
-            got = system_answer(texts, bits, params)
+            shares = rule_shares(texts, bits, params)
+            got = {actions[i] for i in shares}  # a tie of rules with one action is no tie
             if self.condition_only:
-                got = None if got is None else "match"
+                got = {"match"} if got else set()
                 want = None if want is None else "match"
-            if got is None and want is not None:
+            if not got and want is not None:
                 too_little.append(bits)
-            elif got is not None and want is None:
+            elif got and want is None:
                 too_much.append(bits)
-            elif got != want:
+            elif len(got) > 1 and want in got:
+                tied.append((bits, sorted(shares)))
+            elif got and got != {want}:
                 wrong_action.append(bits)
         n = len(self.messages())
         if too_much:
@@ -543,6 +547,12 @@ class RuleExercise(Exercise):
         if wrong_action:
             raise Wrong(f"wrong action on {len(wrong_action)} of the {n} messages "
                         f"(e.g. {self._split(wrong_action[0])})")
+        if tied:
+            bits, rules = tied[0]
+            raise Wrong(f"a tie on {len(tied)} of the {n} messages: on "
+                        f"{self._split(bits)} rules {', '.join(map(str, rules))} bid the same "
+                        f"and each would win {1 / len(rules):.0%} of the auctions, one of "
+                        "them with the wrong action; the right rule must bid more")
         return f"it gives the right answer on all {n} messages"
 
 

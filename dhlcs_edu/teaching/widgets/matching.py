@@ -97,22 +97,64 @@ def matching_explorer(condition: str = "1#0", message: str = "100") -> widgets.V
     return box
 
 
-def system_answer(rules: list[str], messages, params: Params) -> str | None:
-    """The action (a bit string) a fresh classifier system with ``rules`` takes on
-    ``messages`` (the auction's winner's; None when nothing matches): steps 1-7 of
-    the engine's cycle, on a system that has not been changed by earlier cycles."""
+def rule_shares(rules: list[str], messages, params: Params) -> dict[int, float]:
+    """Rule index -> the share of the auctions it would win on ``messages``, for a fresh
+    classifier system with ``rules`` (steps 1-4 of the engine's cycle); {} when no rule
+    enters the matching pool. The highest bid wins; ``k`` rules tied at it each win
+    1/k, since the engine breaks a tie with a seeded uniform draw, so no seed decides
+    here. Exact only without bid noise (``bid_noise`` = 0; otherwise ValueError)."""
+    if params.bid_noise > 0:
+        raise ValueError(f"bid_noise = {params.bid_noise}: rule_shares needs 0 (with noise "
+                         "every pool member can win; use auction.win_probabilities)")
     cs = ClassifierSystem(params, rules=rules, seed=0)
-    action = cs.decide(messages)
-    return None if action is None else format(action, f"0{cs.store.action_length}b")
+    cs.read_detectors(messages)
+    cs.match()
+    pool = cs.admit().pool
+    if pool is None or len(pool) == 0:
+        return {}
+    bids = cs.auction().bids
+    best = max(float(bids[i]) for i in pool)
+    tied = [int(i) for i in pool if float(bids[i]) == best]
+    return {i: 1 / len(tied) for i in tied}
+
+
+def answer_shares(rules: list[str], messages, params: Params) -> dict[str, float]:
+    """Action (a bit string) -> the share of auctions whose winner takes it on
+    ``messages`` (see :func:`rule_shares`); {} when nothing matches."""
+    parsed = [parse_rule(r) for r in rules]
+    shares: dict[str, float] = {}
+    for i, share in rule_shares(rules, messages, params).items():
+        action = parsed[i].action
+        shares[action] = shares.get(action, 0.0) + share
+    return shares
+
+
+def system_answer(rules: list[str], messages, params: Params) -> str | None:
+    """The action a fresh classifier system with ``rules`` takes on ``messages``: the
+    auction's winner's (None when nothing matches), or ``"tie"`` when rules with
+    different actions tie at the highest bid (no seed decides a tie here)."""
+    shares = answer_shares(rules, messages, params)
+    if not shares:
+        return None
+    return next(iter(shares)) if len(shares) == 1 else "tie"
 
 
 def coverage(rules: list[str], bid_weights: bool = True) -> list[list[str]]:
     """For a two-condition rule set over 2-bit messages: the answer of the system
-    (the auction's winner's action, or "-" when nothing matches) for each pair of
+    (the auction's winner's action, "-" when nothing matches, or "11|00" when rules
+    with different actions tie: each would win that share) for each pair of
     messages, as a 4 x 4 grid (rows: message 1, columns: message 2)."""
     params = Params(ga_period=0, **(SPECIFICITY_BIDS if bid_weights else {}))
     pairs = ("00", "01", "10", "11")
-    return [[system_answer(rules, [a, b], params) or "-" for b in pairs] for a in pairs]
+    return [[_cell(answer_shares(rules, [a, b], params)) for b in pairs] for a in pairs]
+
+
+def _cell(shares: dict[str, float]) -> str:
+    if not shares:
+        return "-"
+    if len(shares) == 1:
+        return next(iter(shares))
+    return "tie " + " | ".join(f"{a} {s:.0%}" for a, s in shares.items())
 
 
 def render_rule_set(rules_text: str, message1: str, message2: str,
@@ -131,17 +173,30 @@ def render_rule_set(rules_text: str, message1: str, message2: str,
     trace = cs.step([message1, message2])
     matched = set(trace.matched.tolist())
     bids = dict(zip(trace.admitted.tolist(), trace.bids.tolist(), strict=True))
+    shares = rule_shares(rules, [message1, message2], params)
     rows = [[i, r, f"{parse_rule(r).specificity:.2f}", "yes" if i in matched else "no",
-             f"{bids[i]:.2f}" if i in bids else ""] for i, r in enumerate(rules)]
-    winner = trace.winner if trace.winner >= 0 else None
-    answer = (f"winner: rule {trace.winner} <code>{html.escape(trace.winner_rule)}</code>, "
-              f"action <b>{trace.action}</b>" if winner is not None else "no rule matches")
+             f"{bids[i]:.2f}" if i in bids else "",
+             f"{shares[i]:.0%}" if i in shares else ""] for i, r in enumerate(rules)]
+    winner = next(iter(shares)) if len(shares) == 1 else None
+    if winner is not None:
+        answer = (f"winner: rule {winner} <code>{html.escape(rules[winner])}</code>, "
+                  f"action <b>{parse_rule(rules[winner]).action}</b>")
+    elif shares:
+        answer = ("<b>a tie</b>: rules " + ", ".join(str(i) for i in shares)
+                  + " bid the same, so each wins "
+                  + f"{next(iter(shares.values())):.0%} of the auctions (the engine draws "
+                  "lots); the action is " + " or ".join(
+                      sorted({f"<b>{parse_rule(rules[i]).action}</b>" for i in shares})))
+    else:
+        answer = "no rule matches"
     grid = coverage(rules, specificity_bids)
     grid_rows = [[m1] + row for m1, row in zip(("00", "01", "10", "11"), grid, strict=True)]
     return (f"<p>message list: <code>{message1};{message2}</code></p>"
-            + table_html(["rule", "text", "σ", "matches", "bid"], rows, highlight=winner)
+            + table_html(["rule", "text", "σ", "matches", "bid", "wins"], rows,
+                         highlight=winner)
             + f"<p>{answer}</p><p>The system's answer for every message pair "
-              "(rows: message 1, columns: message 2; - = nothing matches):</p>"
+              "(rows: message 1, columns: message 2; - = nothing matches; a tie shows "
+              "each action's share):</p>"
             + table_html(["m1 \\ m2", "00", "01", "10", "11"], grid_rows))
 
 
