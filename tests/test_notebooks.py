@@ -100,3 +100,20 @@ def test_runs_untouched_and_with_solutions(path):
     wrong = [r for r in with_solutions.rows if r.status != (
         "for review" if exercise(r.exercise).kind == "explain" else "correct")]
     assert wrong == [], wrong
+
+
+def test_the_paper_is_cited_in_full_where_the_kit_introduces_it():
+    """Authors' full names, the title and the pointer to the bibliography, in the README,
+    the start notebook and the notes' reading guide; 00.1 is answerable from the notes."""
+    title = "Enhancement Approaches for Supporting Default Hierarchies Formation for Robot"
+    texts = {"README.md": (ROOT / "README.md").read_text(),
+             "course_notes/README.md": (ROOT / "course_notes/README.md").read_text(),
+             "notebook 00": read(NOTEBOOKS[0]).cells[0].source}
+    for where, text in texts.items():
+        flat = " ".join(text.split())
+        assert "Saeed Mohammed Baneamoon" in flat and "Rosalina Abdul Salam" in flat, where
+        assert title in flat and "bibliography.md" in flat, where
+    bibliography = (ROOT / "course_notes/bibliography.md").read_text()
+    assert title in " ".join(bibliography.split()) and "Universiti Sains Malaysia" in bibliography
+    symbols = (ROOT / "course_notes/01_classifier_system.md").read_text()
+    assert "**C_bid = 0.45**" in symbols and "The symbols" in symbols
