@@ -74,6 +74,94 @@ def test_a_bad_threshold_is_refused_in_one_line(bad, message):
     assert "bad" not in APPROACHES
 
 
+def keep_specific(spec, has_hash, matched, strength):
+    """Notebook 07's idea: admit only the specific exceptions (σ >= 0.75)."""
+    return spec >= 0.75
+
+
+@pytest.fixture
+def dynamic():
+    yield "test-dynamic"
+    if "test-dynamic" in APPROACHES:
+        approaches.unregister("test-dynamic")
+
+
+def test_an_admission_function_of_sigma_hash_matched_and_strength(dynamic):
+    approaches.register(dynamic, admission=keep_specific)
+    rules = ["0000:1", "00##:0", "####:1"]
+    cs = ClassifierSystem(Params(approach=dynamic, ga_period=0), rules=rules, seed=0)
+    assert cs.step("0000").admitted.tolist() == [0]   # only σ = 1 admitted
+    strongest = lambda s, h, m, S: S >= S[m].max() if m.any() else m  # noqa: E731
+    approaches.register(dynamic, admission=strongest)
+    cs = ClassifierSystem(Params(approach=dynamic, ga_period=0), rules=rules, seed=0)
+    cs.store.strength[:] = [10.0, 30.0, 20.0]
+    assert cs.step("0000").admitted.tolist() == [1]
+    cs.store.strength[:] = [40.0, 1.0, 20.0]
+    assert cs.step("0000").admitted.tolist() == [0]  # chosen again every cycle, no memo
+
+
+def test_a_dynamic_approach_reading_only_sigma_runs_like_the_same_threshold(dynamic):
+    """Same pools, same runs: the admission function of C-like "σ < 0.5" gives the
+    multiplexer run of the threshold approach bit for bit (GA and covering on)."""
+    from dhlcs_edu.environments.multiplexer import make_run
+
+    approaches.register(dynamic, admission=lambda s, h, m, S: s < 0.5)
+    approaches.register("test-threshold", lambda s, h, x: 0.5)
+    try:
+        runs = []
+        for name in (dynamic, "test-threshold"):
+            p = Params(approach=name, ga_period=50, covering=True)
+            cs, env = make_run(p, 3)
+            runs.append(cs.run(env, 600).tolist())
+            runs.append(cs.store.strength.tolist())
+        assert runs[0] == runs[2] and runs[1] == runs[3]
+    finally:
+        approaches.unregister("test-threshold")
+
+
+@pytest.mark.parametrize("bad, message", [
+    (lambda s, h, m, S: 0.5, "must return a bool array"),
+    (lambda s, h, m, S: s, "float64 array"),
+    (lambda s, h, m, S: m[:1], "one bool per rule"),
+    (lambda s, h, m, S: 1 / 0, "raised ZeroDivisionError"),
+    (lambda s, h, x: s < x, "raised TypeError"),
+    (lambda s, h, m, S: S.sort() or m, "changed its arguments"),
+    (3, "give a function"),
+])
+def test_a_bad_admission_function_is_refused_in_one_line(dynamic, bad, message):
+    with pytest.raises(ValueError, match=message) as info:
+        approaches.register(dynamic, admission=bad)
+    assert "\n" not in str(info.value) and dynamic in str(info.value) or message == \
+        "give a function"
+    assert dynamic not in APPROACHES
+
+
+def test_a_failed_re_registration_removes_the_old_one(dynamic):
+    approaches.register(dynamic, admission=keep_specific)
+    with pytest.raises(ValueError, match="the earlier 'test-dynamic' was removed"):
+        approaches.register(dynamic, admission=lambda s, h, m, S: None)
+    assert dynamic not in APPROACHES
+    with pytest.raises(ValueError, match="approach"):
+        Params(approach=dynamic)
+    approaches.register(dynamic, lambda s, h, x: 0.5)
+    with pytest.raises(ValueError, match="removed"):
+        approaches.register(dynamic, lambda s, h, x: 1 / 0)
+    assert dynamic not in APPROACHES
+    with pytest.raises(ValueError, match="not both"):
+        approaches.register(dynamic, lambda s, h, x: 0.5, admission=keep_specific)
+
+
+def test_batched_multiplexer_refuses_a_dynamic_approach_robots_run_it_singly(dynamic):
+    from dhlcs_edu.environments.multiplexer import run_batch
+    from dhlcs_edu.errors import ParameterError
+
+    approaches.register(dynamic, admission=lambda s, h, m, S: s <= 0.5)
+    with pytest.raises(ParameterError, match="admission function"):
+        run_batch(Params(approach=dynamic), [0, 1], 10)
+    out = run_variants([dynamic], [0, 1], 30)
+    assert out[dynamic]["final"].shape == (2, 30)
+
+
 def test_unregister_unknown_name_lists_what_is_registered():
     with pytest.raises(ValueError, match="not registered"):
         approaches.unregister("never-registered")

@@ -60,6 +60,11 @@ class Approach:
     ``threshold(specificity, has_hash, x)`` is step 2 (its docstring quotes the
     paper); ``inclusive`` tells which comparison step 4 uses. ``printed`` quotes the
     paper's condition and ``summary`` says what it does when read literally.
+
+    A student's approach may instead give ``admission(specificity, has_hash,
+    matched, strength) -> bool array``, which decides the matching pool from the
+    store's arrays in every cycle (it may use the strengths, which change every
+    cycle); then ``threshold`` is unused (NaN) and every rule counts as eligible.
     """
 
     name: str
@@ -67,10 +72,22 @@ class Approach:
     threshold: Callable[[np.ndarray, np.ndarray, float], float]
     inclusive: bool
     summary: str
+    admission: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray] | None \
+        = None
+
+    def admit(self, specificity: np.ndarray, has_hash: np.ndarray, matched: np.ndarray,
+              strength: np.ndarray) -> np.ndarray:
+        """A dynamic approach's pool (``matched`` and ``admission``), checked: a bool
+        array of the store's length; anything else is a ValueError naming the approach."""
+        got = self.admission(specificity, has_hash, matched, strength)
+        return matched & _checked_mask(self.name, got, len(matched))
 
     def eligible(self, specificity: np.ndarray, has_hash: np.ndarray, x: float = X
                  ) -> np.ndarray:
-        """Which classifiers would be admitted if they matched (steps 2 and 4)."""
+        """Which classifiers would be admitted if they matched (steps 2 and 4); every
+        one for a dynamic approach (its ``admission`` decides cycle by cycle)."""
+        if self.admission is not None:
+            return np.ones(len(specificity), dtype=bool)
         t = self.threshold(specificity, has_hash, x)
         return specificity <= t if self.inclusive else specificity < t
 
@@ -245,24 +262,99 @@ BUILT_IN = tuple(APPROACHES)
 """The names shipped with the kit; :func:`register` never replaces them."""
 
 
-def register(name: str, threshold: Callable[[np.ndarray, np.ndarray, float], float],
-             inclusive: bool = False, printed: str = "", summary: str = "") -> Approach:
-    """Add your own approach to :data:`APPROACHES` under ``name``, so that
-    ``Params(approach=name)`` and every experiment can use it.
+def _checked_mask(name: str, got, n: int) -> np.ndarray:
+    """The admission function's answer as a bool array of length ``n``, or ValueError."""
+    if isinstance(got, list | tuple):
+        got = np.array(got)
+    if not isinstance(got, np.ndarray) or got.dtype != bool:
+        kind = type(got).__name__ if not isinstance(got, np.ndarray) else f"{got.dtype} array"
+        raise ValueError(f"approach {name!r}: admission(specificity, has_hash, matched, "
+                         f"strength) must return a bool array (True = admit), got a {kind}")
+    if got.shape != (n,):
+        raise ValueError(f"approach {name!r}: admission(...) must return one bool per rule "
+                         f"(shape ({n},)), got shape {got.shape}")
+    return got
 
-    ``threshold(specificity, has_hash, x) -> float`` is step 2: it receives the σ of
-    every rule in the store (a float array), which rules hold a '#' (a bool array)
-    and X, and returns the threshold; step 4 admits a matching rule when
-    ``σ < threshold`` (``σ ≤`` with ``inclusive``). Registering a name again
-    replaces your earlier version; the built-in names (:data:`BUILT_IN`) are
-    refused. The registry lives in this process only: run experiments with your
-    approach in the same process (``dhlcs_edu.experiments.paired`` does).
+
+def _probe_admission(name: str, admission: Callable) -> None:
+    """Call a student's admission function on small stores; ValueError if it misbehaves."""
+    rng = np.random.default_rng(0)
+    for n in (1, 5, 12):
+        spec = rng.integers(0, 5, n) / 4
+        has_hash = spec < 1
+        for matched in (np.ones(n, dtype=bool), np.zeros(n, dtype=bool),
+                        rng.random(n) < 0.5):
+            strength = rng.uniform(0, 60, n)
+            args = (spec.copy(), has_hash.copy(), matched.copy(), strength.copy())
+            try:
+                got = admission(*args)
+            except Exception as err:  # a student's function: report it in one line
+                text = str(err).strip().splitlines()
+                raise ValueError(f"approach {name!r}: admission(specificity, has_hash, "
+                                 f"matched, strength) raised {type(err).__name__}"
+                                 + (f": {text[0]}" if text else "")) from None
+            _checked_mask(name, got, n)
+            if not all(np.array_equal(a, b) for a, b in zip(args, (spec, has_hash, matched,
+                                                                  strength), strict=True)):
+                raise ValueError(f"approach {name!r}: admission(...) changed its arguments; "
+                                 "it must only read them")
+
+
+def register(name: str, threshold: Callable[[np.ndarray, np.ndarray, float], float]
+             | None = None, inclusive: bool = False, printed: str = "", summary: str = "",
+             *, admission: Callable | None = None) -> Approach:
+    """Add your own approach to :data:`APPROACHES` under ``name``, so that
+    ``Params(approach=name)`` and every experiment can use it. Give one of:
+
+    - ``threshold(specificity, has_hash, x) -> float``, step 2: it receives the σ of
+      every rule in the store (a float array), which rules hold a '#' (a bool array)
+      and X, and returns the threshold; step 4 admits a matching rule when
+      ``σ < threshold`` (``σ ≤`` with ``inclusive``);
+    - ``admission(specificity, has_hash, matched, strength) -> bool array``: any rule
+      for the matching pool over the store's arrays (σ, has-'#', matched, strength),
+      called in every cycle; True admits a rule (only matching rules can enter). For
+      example, keep the specific exceptions: ``lambda s, h, m, S: m & (s >= 0.75)``.
+
+    The function is tried on small stores first and refused with a one-line
+    ValueError if it raises, returns anything but one bool per rule, or changes its
+    arguments. Registering a name again replaces your earlier version; if the new
+    one is refused, the earlier one is **removed** too, so no old numbers can be
+    reported under the name. The built-in names (:data:`BUILT_IN`) are refused. The
+    registry lives in this process only: run experiments with your approach in the
+    same process (``dhlcs_edu.experiments.paired`` does); batched multiplexer runs
+    refuse a dynamic approach, and robot lockstep runs it one robot at a time.
     """
     if not isinstance(name, str) or not name.strip():
         raise ValueError(f"approach name = {name!r}: give a non-empty string")
     if name in BUILT_IN:
         raise ValueError(f"approach name = {name!r} is built in; choose another name "
                          f"(built in: {', '.join(BUILT_IN)})")
+    try:
+        approach = _new_approach(name, threshold, inclusive, printed, summary, admission)
+    except ValueError as err:
+        if name in APPROACHES:
+            del APPROACHES[name]
+            raise ValueError(f"{err} (the earlier {name!r} was removed, so that no old "
+                             "results are reported under its name)") from None
+        raise
+    APPROACHES[name] = approach
+    return approach
+
+
+def _new_approach(name: str, threshold, inclusive: bool, printed: str, summary: str,
+                  admission) -> Approach:
+    if (threshold is None) == (admission is None):
+        raise ValueError(f"approach {name!r}: give either threshold(specificity, has_hash, "
+                         "x) or admission=(specificity, has_hash, matched, strength), "
+                         "not both and not neither")
+    if admission is not None:
+        if not callable(admission):
+            raise ValueError(f"admission = {admission!r}: give a function admission("
+                             "specificity, has_hash, matched, strength) -> bool array")
+        _probe_admission(name, admission)
+        return Approach(name, printed or f"your approach {name!r}", _nan, True,
+                        summary or "registered in this session (an admission function)",
+                        admission)
     if not callable(threshold):
         raise ValueError(f"threshold = {threshold!r}: give a function "
                          "threshold(specificity, has_hash, x) -> float")
@@ -274,10 +366,13 @@ def register(name: str, threshold: Callable[[np.ndarray, np.ndarray, float], flo
                          f"{type(err).__name__}: {err}") from None
     if math.isinf(value) and value < 0:
         raise ValueError("threshold returned -inf: no rule could ever be admitted")
-    approach = Approach(name, printed or f"your approach {name!r}", threshold,
-                        bool(inclusive), summary or "registered in this session")
-    APPROACHES[name] = approach
-    return approach
+    return Approach(name, printed or f"your approach {name!r}", threshold,
+                    bool(inclusive), summary or "registered in this session")
+
+
+def _nan(spec, has_hash, x):
+    """The threshold of a dynamic approach: none (its admission function decides)."""
+    return math.nan
 
 
 def unregister(name: str) -> None:

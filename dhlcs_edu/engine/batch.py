@@ -142,6 +142,10 @@ def _check(systems: Sequence[ClassifierSystem]) -> Params:
         if cs.cycle != 0:
             raise ParameterError("systems", cs.seed, "a batch starts from fresh systems "
                                  f"(cycle 0), not cycle {cs.cycle}")
+    if systems[0].approach.admission is not None:
+        raise ParameterError("approach", p.approach, "an approach with an admission "
+                             "function decides the pool from the strengths in every cycle, "
+                             "which batched mode tabulates in advance: run it single")
     if systems[0].message_length > MAX_MESSAGE_BITS:
         raise ParameterError("message length", systems[0].message_length,
                              f"batched mode allows at most {MAX_MESSAGE_BITS} bits")

@@ -113,13 +113,18 @@ class ClassifierSystem:
         hit = self._memo.get(message)
         if hit is None:
             matching = cycle.match(self.store, message)
+            dynamic = None
+            if self.approach.admission is not None:  # a student's: it reads the strengths
+                store = self.store
+                dynamic = self.approach.admit(store.specificity, store.has_hash,
+                                              matching.matched, store.strength.copy())
             admission = cycle.admit(matching.matched, self.compute_statistics(),
-                                    self.params.empty_pool)
+                                    self.params.empty_pool, dynamic)
             rates = cycle.tax_rates(matching.matched, admission.admitted, self.params)
             for array in (matching.matched, admission.admitted, rates):
                 array.flags.writeable = False  # shared by the memo and the traces
             hit = matching, admission, rates
-            if len(self._memo) < _CACHE_LIMIT:
+            if len(self._memo) < _CACHE_LIMIT and dynamic is None:
                 self._memo[message] = hit
         return hit
 

@@ -27,6 +27,7 @@ stream.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -70,8 +71,13 @@ def _condition_codes(message: int, length: int, p_cover_hash: float,
 
 
 def admits(approach: Approach, specificity: np.ndarray, has_hash: np.ndarray, x: float,
-           i: int) -> tuple[bool, float]:
-    """Does ``approach`` admit rule ``i`` of a store with these σ? (and the threshold)"""
+           i: int, strength: np.ndarray | None = None) -> tuple[bool, float]:
+    """Does ``approach`` admit rule ``i`` of a store with these σ? (and the threshold).
+    A dynamic approach is asked with rule i the only matching rule, at ``strength``."""
+    if approach.admission is not None:
+        matched = np.zeros(len(specificity), dtype=bool)
+        matched[i] = True
+        return bool(approach.admit(specificity, has_hash, matched, strength)[i]), math.nan
     t = approach.threshold(specificity, has_hash, x)
     s = specificity[i]
     return bool(s <= t if approach.inclusive else s < t), float(t)
@@ -87,13 +93,17 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     strength = float(np.add.reduce(store.strength)) / store.n  # the mean, as ndarray.mean()
     victim = int(np.argmin(store.strength))
     spec, has_hash = store.specificity.copy(), store.has_hash.copy()
+    strengths = None
+    if approach.admission is not None:
+        strengths = store.strength.copy()
+        strengths[victim] = strength
     order = rng.permutation(length).tolist()  # plain lists: the loop reads single positions
     generalised = 0
     while True:
         specified = [k for k in order if codes[k] != HASH]
         spec[victim] = float(len(specified)) / length
         has_hash[victim] = len(specified) < length
-        ok, threshold = admits(approach, spec, has_hash, x, victim)
+        ok, threshold = admits(approach, spec, has_hash, x, victim, strengths)
         if ok or not specified:
             break
         codes[specified[0]] = HASH

@@ -168,12 +168,15 @@ def match(store: ClassifierStore, message: int) -> Match:
     return Match(message, match_store(store.care, store.value, message))
 
 
-def admit(matched: np.ndarray, statistics: Statistics, empty_pool: str) -> Admission:
+def admit(matched: np.ndarray, statistics: Statistics, empty_pool: str,
+          dynamic: np.ndarray | None = None) -> Admission:
     """Step 3: the matching rules whose σ passes the approach enter the matching pool.
 
     ``empty_pool`` says what happens when none does ("no_winner" or "all_matched").
+    ``dynamic``: the pool a student's admission function chose this cycle
+    (:meth:`Approach.admit`), used instead of the σ threshold.
     """
-    admitted = matched & statistics.eligible
+    admitted = matched & statistics.eligible if dynamic is None else dynamic.copy()
     fallback = False
     if empty_pool == "all_matched":
         if matched.ndim == 1:

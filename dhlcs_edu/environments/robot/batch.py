@@ -63,7 +63,8 @@ def run_controllers(controllers: Sequence[Controller], steps: int
     check_int("steps", steps, 0)
     _check(controllers)
     if not controllers or steps == 0 or any(
-            cs.store.condition_length > MAX_MESSAGE_BITS for cs in controllers[0].systems.values()):
+            cs.store.condition_length > MAX_MESSAGE_BITS or cs.approach.admission is not None
+            for cs in controllers[0].systems.values()):  # dynamic approach: one at a time
         return [c.run(steps) for c in controllers]
     batch = _Batch(controllers, steps)
     try:
