@@ -446,3 +446,14 @@ def test_rule_shares_split_a_tie_and_the_explorer_says_tie():
     assert "winner: rule 0" in render_rule_set("\n".join(FIG2_QUASI), "00", "00", True)
     with pytest.raises(ValueError, match="bid_noise"):
         rule_shares(FIG2_QUASI, ["00", "00"], Params(ga_period=0, bid_noise=0.1))
+
+
+# -- messages that describe the error rightly ---------------------------------------------
+def test_messages_name_the_real_mistake():
+    ex = exercise("01.2")
+    assert "matches the wrong messages" in ex.check("0##1").message  # not "too much"
+    assert ex.check("1##0 ").status == "correct"                       # a stray space
+    assert ":0" not in ex.check("1x#0").message
+    assert "without ':'" in ex.check("1##0:1").message
+    assert "has only 2 hints" in exercise("01.6").hint_text(3)
+    assert "next cell" not in exercise("02.2").check("coin flip").message

@@ -207,7 +207,9 @@ class Exercise:
     def hint_text(self, level: int = 1) -> str:
         if not isinstance(level, int) or isinstance(level, bool) or level < 1:
             return f"hint level = {level!r}: use 1..{len(self.hints)}"
-        level = min(level, len(self.hints))
+        if level > len(self.hints):
+            return (f"{self.id} has only {len(self.hints)} hints (hint(1)..hint("
+                    f"{len(self.hints)})); solution() shows the answer and why")
         more = (f" (more: hint({level + 1}))" if level < len(self.hints) else
                 " (that was the last hint; solution() shows the answer)")
         return f"Hint {level}/{len(self.hints)} for {self.id}: {self.hints[level - 1]}{more}"
@@ -448,7 +450,7 @@ class ChoiceExercise(Exercise):
             raise Wrong(f"{value!r} is not one of the options "
                         f"{', '.join(repr(o) for o in self.options)}")
         if key == self._norm(self.answer):
-            return "right: now run the next cell and watch it happen"
+            return "right; solution() says why"
         raise Wrong(self.feedback.get(options[key], "not this one; try hint()"))
 
 
@@ -481,12 +483,22 @@ class RuleExercise(Exercise):
         texts = [value] if isinstance(value, str) else value
         if not isinstance(texts, list | tuple) or not all(isinstance(t, str) for t in texts):
             raise Wrong(f"expected a rule as a str (or a list of str), got {describe(value)}")
+        texts = [t.strip() for t in texts]  # a stray space is not the mistake to report
         if self.max_rules is not None and len(texts) > self.max_rules:
             raise Wrong(f"too many rules: {len(texts)}; use at most {self.max_rules}")
         if len(texts) < self.min_rules:
             raise Wrong(f"too few rules: {len(texts)}; this needs at least {self.min_rules}")
         if self.condition_only:
-            texts = [t if ":" in t else t + ":0" for t in texts]
+            if any(":" in t for t in texts):
+                raise Wrong("give the condition only (such as '1#0'), without ':' and an "
+                            "action")
+            for t in texts:  # each alone, so that a message shows what the student wrote
+                try:
+                    parse_rules([t + ":0"])
+                except RuleSyntaxError as err:
+                    raise Wrong(f"not a valid condition: {err.reason}".replace(
+                        f"{t}:0", t)) from None
+            texts = [t + ":0" for t in texts]
         try:
             rules = parse_rules(list(texts))
         except RuleSyntaxError as err:
@@ -538,6 +550,11 @@ class RuleExercise(Exercise):
             elif got and got != {want}:
                 wrong_action.append(bits)
         n = len(self.messages())
+        if too_much and too_little:
+            raise Wrong(f"matches the wrong messages: it misses {len(too_little)} of the "
+                        f"{n} messages it should match (e.g. {self._split(too_little[0])}) "
+                        f"and matches {len(too_much)} it should not (e.g. "
+                        f"{self._split(too_much[0])})")
         if too_much:
             raise Wrong(f"matches too much: it also matches {len(too_much)} of the {n} "
                         f"messages it should not (e.g. {self._split(too_much[0])})")
