@@ -62,7 +62,8 @@ EXERCISES = [
         explanation="The default '####;####:0000' passes the lower-priority behaviour "
                     "(chasing); the exception '####;###1:0001' passes avoiding whenever it "
                     "is active. With σ-weighted bids the exception (σ = 1/8) outbids the "
-                    "default (σ = 0) on the 8 inputs where both match. A homomorphic pair "
+                    "default (σ = 0) on the 128 of the 256 inputs where both match (avoid active). "
+                    "A homomorphic pair "
                     "('####;###0:0000', '####;###1:0001') is also right, without overlap."),
     ChoiceExercise(
         id="09.2", title="predict: which architecture learns slowest?", var="prediction",
