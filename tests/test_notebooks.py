@@ -117,3 +117,13 @@ def test_the_paper_is_cited_in_full_where_the_kit_introduces_it():
     assert title in " ".join(bibliography.split()) and "Universiti Sains Malaysia" in bibliography
     symbols = (ROOT / "course_notes/01_classifier_system.md").read_text()
     assert "**C_bid = 0.45**" in symbols and "The symbols" in symbols
+
+
+@pytest.mark.parametrize(("number", "widget", "after"), [
+    ("03", "tax_explorer(", "03.5"), ("04", "bucket_brigade_explorer(", "04.4")])
+def test_an_explorer_that_shows_an_answer_comes_after_its_exercise(number, widget, after):
+    nb = read(next(p for p in NOTEBOOKS if p.name.startswith(number)))
+    cells = exercise_cells(nb)
+    answer = next(i for i, e in cells.items() if e == after)
+    shown = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and widget in c.source]
+    assert shown and min(shown) > answer
