@@ -110,7 +110,7 @@ def auction_explorer(rules: tuple[str, ...] = ("00;00:00", "##;##:11"),
                                   **slider),
         "b2": widgets.FloatSlider(value=b2, min=0.0, max=1.0, step=0.05, description="b2",
                                   **slider),
-        "noise": widgets.FloatSlider(value=noise, min=0.0, max=10.0, step=0.25,
+        "noise": widgets.FloatSlider(value=noise, min=0.0, max=40.0, step=0.5,
                                      description="bid noise σ_noise", **slider),
     }
     return demo(controls, render_auction)
