@@ -70,7 +70,8 @@ def _threshold_cases() -> list[tuple]:
     rng = np.random.default_rng(10)
     cases = [(np.array([0.0, 0.25, 0.5, 1.0]), np.array([True, True, True, False]), 1.25),
              (np.array([0.5, 0.5, 0.75]), np.array([True, True, True]), 1.25),
-             (np.array([0.0, 1.0, 1.0, 0.5]), np.array([True, False, False, True]), 2.0)]
+             (np.array([0.0, 1.0, 1.0, 0.5]), np.array([True, False, False, True]), 2.0),
+             (np.array([1.0, 1.0]), np.array([False, False]), 1.25)]  # no '#' rule: NaN
     for _ in range(4):
         spec = np.round(rng.random(12) * 8) / 8
         has_hash = spec < 1
@@ -81,10 +82,14 @@ def _threshold_cases() -> list[tuple]:
 
 
 def _same_number(got, want) -> bool:
+    """Equal numbers, or both NaN (a store without '#' rules has no Mean_#), as in 07.2."""
     try:
-        return math.isclose(float(got), float(want), rel_tol=1e-9, abs_tol=1e-12)
+        got, want = float(got), float(want)
     except (TypeError, ValueError):
         return False
+    if math.isnan(want) or math.isnan(got):
+        return math.isnan(want) and math.isnan(got)
+    return math.isclose(got, want, rel_tol=1e-9, abs_tol=1e-12)
 
 
 EXERCISES = [
@@ -114,10 +119,13 @@ EXERCISES = [
         cases=_threshold_cases, equal=_same_number,
         hints=["Approach C: 'If mclassifier & (σ < (Mean(σ) * X))' with A's mean: over the "
                "rules with '#'.",
-               "specificity[has_hash] keeps the σ of the rules with a '#'.",
-               "return specificity[has_hash].mean() * x"],
+               "specificity[has_hash] keeps the σ of the rules with a '#'; if no rule has "
+               "one, there is no mean: return float('nan'), as the library (and 07.2) do.",
+               "chosen = specificity[has_hash]; return float(chosen.mean()) * x if "
+               "len(chosen) else float('nan')"],
         solution_code=("def c_threshold(specificity, has_hash, x):\n"
-                       "    return float(specificity[has_hash].mean() * x)"),
+                       "    chosen = specificity[has_hash]\n"
+                       "    return float(chosen.mean()) * x if len(chosen) else float('nan')"),
         wrong_answers=["def c_threshold(specificity, has_hash, x):\n"
                        "    return float(specificity.mean() * x)",
                        "def c_threshold(specificity, has_hash, x):\n"
