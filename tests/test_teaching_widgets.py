@@ -384,3 +384,31 @@ def test_controller_stepper_bad_approach_is_one_line():
     box = controller_stepper(approach="Z")
     box.step_button.click()
     assert "approach" in box.html.value and "Traceback" not in box.html.value
+
+
+def test_world_explorer_never_gets_stuck_against_an_obstacle():
+    """Drive one tick toward an obstacle again and again: the explorer keeps a valid
+    position (no "would overlap" for ever) and a move away still works."""
+    for name, toward in (("chasing", 2), ("chasing", 1), ("escaping", 2)):  # found stuck
+        box = world_explorer(name)
+        box.controls["drive"].value = toward
+        for _ in range(10):
+            box.move.click()
+            assert "would overlap" not in box.html.value, (name, toward, box.html.value)
+        before = (box.controls["robot_x"].value, box.controls["robot_y"].value)
+        box.controls["drive"].value = (toward + 4) % 8
+        box.move.click()
+        assert (box.controls["robot_x"].value, box.controls["robot_y"].value) != before
+
+
+def test_an_object_inside_an_obstacle_is_refused_with_a_message():
+    from dhlcs_edu.environments.robot.world.layout import load_layout
+    from dhlcs_edu.environments.robot.world.situations import situation
+
+    xs, ys = zip(*load_layout().obstacles[0], strict=True)
+    inside = (sum(xs) / len(xs), sum(ys) / len(ys))
+    with pytest.raises(ValueError, match="inside an obstacle"):
+        situation((10.0, 10.0), inside)
+    box = world_explorer("chasing")
+    box.controls["object_x"].value, box.controls["object_y"].value = inside
+    assert "inside an obstacle" in box.html.value

@@ -96,6 +96,23 @@ def render_world(robot_x: float, robot_y: float, object_x: float, object_y: floa
     return message_html(message) + distances + trainer_html(world, drive), fig
 
 
+def on_grid(xy: tuple[float, float], valid) -> tuple[float, float]:
+    """``xy`` on the sliders' 0.5 grid: the nearest grid point for which ``valid(point)``
+    does not raise ValueError (a robot driven against an obstacle stops touching it, and
+    plain rounding could put it inside: the explorer would then refuse every move)."""
+    x, y = xy
+    candidates = sorted(((math.floor(x * 2) + i) / 2, (math.floor(y * 2) + j) / 2)
+                        for i in (-1, 0, 1, 2) for j in (-1, 0, 1, 2))
+    candidates.sort(key=lambda p: (p[0] - x) ** 2 + (p[1] - y) ** 2)
+    for point in candidates:
+        try:
+            valid(point)
+        except ValueError:
+            continue
+        return point
+    return round(x * 2) / 2, round(y * 2) / 2
+
+
 def world_explorer(name: str = "chasing") -> widgets.VBox:
     """Sliders for the robot's and the object's positions and the heading you would
     drive; buttons that drive one tick (your heading, or the trainer's). Shows the
@@ -126,12 +143,13 @@ def world_explorer(name: str = "chasing") -> widgets.VBox:
     follow = widgets.Button(description="follow the trainer", icon="forward", layout=wide)
 
     def set_positions(world: World) -> None:
-        rx, ry = world.robot_position
-        ox, oy = world.object_position
+        rx, ry = on_grid(world.robot_position, lambda xy: situation(xy))
+        ox, oy = on_grid(world.object_position,
+                         lambda xy: situation((rx, ry), xy))
         values = {"robot_x": rx, "robot_y": ry, "object_x": ox, "object_y": oy}
         for key, value in values.items():
             controls[key].unobserve(box.refresh, names="value")
-            controls[key].value = round(value * 2) / 2
+            controls[key].value = value
             controls[key].observe(box.refresh, names="value")
         box.refresh()
 

@@ -190,6 +190,9 @@ class World:
         """Put the moving object at ``(x, y)``; it carries on toward the goal from there."""
         if not (0 <= x <= self.layout.arena_width and 0 <= y <= self.layout.arena_height):
             raise ValueError(f"object position ({x!r}, {y!r}) is outside the arena")
+        hit = self._bodies.space.point_query_nearest((float(x), float(y)), 0, BLOCKERS)
+        if hit is not None and hit.distance < 0:
+            raise ValueError(f"object position ({x!r}, {y!r}) is inside an obstacle")
         self._set_object((float(x), float(y)))
 
     # ----- sensing -----------------------------------------------------------
