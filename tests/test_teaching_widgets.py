@@ -412,3 +412,12 @@ def test_an_object_inside_an_obstacle_is_refused_with_a_message():
     box = world_explorer("chasing")
     box.controls["object_x"].value, box.controls["object_y"].value = inside
     assert "inside an obstacle" in box.html.value
+
+
+def test_cycle_stepper_shows_bids_only_for_the_matching_pool():
+    from dhlcs_edu.teaching.widgets.cycle import WORKED_RULES, cycle_records, render_phase
+
+    phases = cycle_records()
+    auction = [p.step for p in phases].index("auction")
+    view = render_phase(phases, auction, WORKED_RULES)
+    assert "[22.5 18 ·]" in view and "not in the matching pool" in view

@@ -88,12 +88,29 @@ def _short(value, name: str = "", bits: int = 0) -> str:
     return repr(value)
 
 
-def record_html(record: tuple, message_bits: int = 0) -> str:
+def record_html(record: tuple, message_bits: int = 0, pool: np.ndarray | None = None) -> str:
     """A step record as a small field/value table (``message`` fields as bit strings
-    of ``message_bits`` bits)."""
-    rows = [[name, _short(getattr(record, name), name, message_bits)]
-            for name in record._fields]
+    of ``message_bits`` bits). ``pool``: the matching pool's mask; the auction's bids of
+    rules outside it are shown as "·" (the engine computes every rule's bid, but only the
+    pool bids)."""
+    rows = []
+    for name in record._fields:
+        value = getattr(record, name)
+        if pool is not None and name in ("bids", "effective_bids"):
+            shown = "[" + " ".join(f"{v:g}" if inside else "·" for v, inside in
+                                   zip(np.round(value, 4), pool, strict=True)) + "]"
+            rows.append([name, shown + " (· = not in the matching pool: no bid)"])
+        else:
+            rows.append([name, _short(value, name, message_bits)])
     return f"<p><code>{type(record).__name__}</code></p>" + table_html(["field", "value"], rows)
+
+
+def _pool(phases: list[Phase]) -> np.ndarray | None:
+    """The matching pool's mask of the cycle (from its ``admit`` phase)."""
+    for p in phases:
+        if p.step == "admit":
+            return np.asarray(p.record.admitted, dtype=bool)
+    return None
 
 
 def render_phase(phases: list[Phase], phase: int, rules) -> str:
@@ -106,7 +123,8 @@ def render_phase(phases: list[Phase], phase: int, rules) -> str:
         rows.append([i, rule, f"{current.strength[i]:g}", change if change != "+0" else ""])
     return (f"<h4>step {phase + 1} of {len(phases)}: {current.step}()</h4>"
             f"<p>{html.escape(EXPLAIN[current.step])}</p>"
-            + record_html(current.record, len(rules[0].split(":")[0].replace(";", "")))
+            + record_html(current.record, len(rules[0].split(":")[0].replace(";", "")),
+                          _pool(phases) if current.step == "auction" else None)
             + "<p>strengths after this step:</p>"
             + table_html(["rule", "text", "strength", "change"], rows))
 
