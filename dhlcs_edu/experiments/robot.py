@@ -93,7 +93,7 @@ three choices of ours, none given by the paper:
 
 ROBOT_PARAMS = PRINTED_PARAMS.replace(covering=True, cover_below=0.2, p_hash=0.33)
 """Defaults for the robot's five LCSs: :data:`PRINTED_PARAMS` plus three choices the
-measurements of issue 8 justify (the paper gives none of them):
+measurements made when the robot was revised justify (the paper gives none of them):
 
 * ``covering = True``: an input no admitted rule matches gets a rule made from it
   (:mod:`dhlcs_edu.engine.covering`). Without it an LCS with an empty pool proposes
