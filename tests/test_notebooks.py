@@ -77,6 +77,8 @@ def test_structure(path):
             f"{exercise_id}: the answer cell drifted from the exercise's starter"
     if number != "00":
         assert len(cells) >= 2, "every notebook from 01 on has at least two exercises"
+    order = [int(e.split(".")[1]) for e in cells.values()]
+    assert order == sorted(order), f"the exercises appear out of order: {list(cells.values())}"
     for index, exercise_id in cells.items():
         ex = exercise(exercise_id)
         if ex.kind == "explain":

@@ -7,7 +7,7 @@ the environments never import it.
     teaching/
       exercises/        the exercise kinds (core.py) and one module per notebook
         core.py         ValueExercise, RuleExercise, ChoiceExercise, FunctionExercise,
-                        ExplainExercise; Result (correct / incorrect / not attempted)
+                        ExplainExercise; Result (correct / incorrect / not attempted / for review)
         __init__.py     the registry: exercise("03.2"), bind(globals())
         nb01.py ...     EXERCISES = [...] of notebooks/01_*.ipynb
       widgets/          widget builders, one module per mechanism (matching, auction, ...)
@@ -33,8 +33,10 @@ Authoring guide: adding notebook NN
    - the checking data of its kind: ``expected`` (a function computing the
      value *with the library*), ``target`` (what a rule set must answer),
      ``reference`` and ``cases`` (a library function and test inputs),
-     ``options``/``answer``/``feedback``, or ``points`` (what a good
-     explanation mentions) and ``explanation`` (the model answer);
+     ``options``/``answer``/``feedback``, or ``statements`` (claims to mark
+     true, with plausible wrong ones, judged exactly), ``rubric`` (points to
+     tick), ``points`` (keywords that only give hints) and ``explanation``
+     (the model answer);
    - ``hints``: two or three, gentlest first, the last close to the answer;
    - ``solution_code``: source that sets ``var`` correctly;
    - ``wrong_answers``: at least two typical wrong answers (source). The
@@ -47,7 +49,10 @@ Authoring guide: adding notebook NN
    ``RuleExercise`` (write a rule or a rule set, judged by behaviour on
    every message), ``ChoiceExercise`` (predict before running, or choose),
    ``FunctionExercise`` (implement a function; compared with the library on
-   cases), ``ExplainExercise`` (in words, with a model answer).
+   cases), ``ExplainExercise`` (in words: statements judged exactly, and the
+   text "for review" with a model answer and rubric, never "correct").
+   A ``ValueExercise`` states its precision (``digits``, ``decimals`` or
+   ``integer``) and is judged at exactly that precision.
 
 2. **Widgets and plots.** Put builders in ``dhlcs_edu/teaching/widgets/<mechanism>.py``
    (e.g. ``ga.py``) and build them with :func:`dhlcs_edu.teaching.widgets.demo`:
