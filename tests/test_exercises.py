@@ -457,3 +457,19 @@ def test_messages_name_the_real_mistake():
     assert "without ':'" in ex.check("1##0:1").message
     assert "has only 2 hints" in exercise("01.6").hint_text(3)
     assert "next cell" not in exercise("02.2").check("coin flip").message
+
+
+@pytest.mark.parametrize("ex", RULES, ids=[e.id for e in RULES])
+def test_flipping_any_bit_of_a_reference_rule_set_is_not_correct(ex):
+    """Every 0/1 of every reference rule matters: flipped, the set is judged wrong."""
+    ns: dict = {}
+    exec(ex.solution_code, ns)
+    value = ns[ex.var]
+    rules = [value] if isinstance(value, str) else list(value)
+    for i, rule in enumerate(rules):
+        for k, symbol in enumerate(rule):
+            if symbol not in "01":
+                continue
+            flipped = rule[:k] + ("1" if symbol == "0" else "0") + rule[k + 1:]
+            answer = flipped if isinstance(value, str) else rules[:i] + [flipped] + rules[i + 1:]
+            assert ex.check(answer).status == "incorrect", answer
