@@ -750,7 +750,7 @@ class ExplainExercise(Exercise):
 def explain_starter(var: str, length: str = "two or three sentences") -> str:
     """The answer cell of an :class:`ExplainExercise` with statements."""
     return (f'{var} = {{\n'
-            f'    "true": ...,       # the letters of the true statements, e.g. ["A", "C"]\n'
+            f'    "true": ...,       # a list of the letters of the true statements\n'
             f'    "why": """...""",  # your explanation in your own words: {length}\n'
             f'}}\n')
 

@@ -113,18 +113,18 @@ EXERCISES = [
         id="01.6", title="why two rules can do the work of four", var="answer",
         starter=explain_starter("answer"),
         statements=[
-            ("The general rule ##;##→11 matches all sixteen pairs and gives the right "
-             "answer on fifteen of them.", True,
-             "With σ = 0 it matches everything; only on 00;00 is 11 wrong."),
             ("On 00;00 the general rule wins because it has the larger bid there.", False,
              "On 00;00 the default's 11 is wrong, so the exception must win there, and it "
              "does because its bid grows with its specificity (σ = 1 against 0)."),
+            ("The general rule ##;##→11 matches all sixteen pairs and gives the right "
+             "answer on fifteen of them.", True,
+             "With σ = 0 it matches everything; only on 00;00 is 11 wrong."),
+            ("The two rules never match the same pair, so they never compete.", False,
+             "Both match 00;00: look at which messages each condition matches."),
             ("On 00;00 both rules match, and the set answers correctly only if the exception "
              "00;00→00 wins the auction there.", True,
              "This overlap, settled in the exception's favour, is what makes a default "
              "hierarchy."),
-            ("The two rules never match the same pair, so they never compete.", False,
-             "Both match 00;00: look at which messages each condition matches."),
             ("It works because the bid ignores specificity, so both rules have the same "
              "chance on 00;00.", False,
              "Equal chances would make 00;00 a coin toss; the exception must outbid the "
@@ -141,7 +141,7 @@ EXERCISES = [
                "does each match?",
                "Think about what happens on 00;00, where both rules match: which answer is "
                "right there, and which rule bids more?"],
-        solution_code=explain_source("answer", ["A", "C"], (
+        solution_code=explain_source("answer", ["B", "D"], (
             "The general rule ##;##:11 uses don't-care symbols, so it matches all sixteen "
             "pairs and answers 11, which is right on fifteen of them. The specific exception "
             "00;00:00 must win the auction on the one pair where the default is wrong, and "
@@ -149,7 +149,7 @@ EXERCISES = [
         wrong_answers=[
             explain_source("answer", ["A", "B"], "The general rule always wins on 00;00 "
                            "because it has the larger bid there."),
-            explain_source("answer", ["A", "D"], "The rules do not overlap."),
+            explain_source("answer", ["B", "C"], "The rules do not overlap."),
             'answer = "because it is smaller"'],
         explanation="The default ##;##→11 is fully general (σ = 0) and covers all 16 pairs; "
                     "it is right on 15 of them. The exception 00;00→00 (σ = 1) covers the "

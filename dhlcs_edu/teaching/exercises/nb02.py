@@ -97,9 +97,6 @@ EXERCISES = [
         id="02.6", title="what C_bid does and does not do", var="c_bid_role",
         starter=explain_starter("c_bid_role"),
         statements=[
-            ("C_bid multiplies every bid by the same factor, so with no noise it never "
-             "changes which rule bids highest.", True,
-             "A common factor cancels in every comparison of two bids."),
             ("A larger C_bid gives the most specific rule a larger advantage in the "
              "auction.", False,
              "C_bid scales every bid alike; the advantage of specificity comes from "
@@ -110,6 +107,9 @@ EXERCISES = [
              "cycle.", False,
              "That is a tax (notebook 03); C_bid enters only the bids, and only the winner "
              "pays its bid."),
+            ("C_bid multiplies every bid by the same factor, so with no noise it never "
+             "changes which rule bids highest.", True,
+             "A common factor cancels in every comparison of two bids."),
         ],
         rubric=["C_bid is a common factor of all bids: it cancels, so with no noise the "
                 "order and the winner stay",
@@ -122,13 +122,13 @@ EXERCISES = [
                  "what happens to the winner's bid after the auction?")],
         hints=["Move the C_bid slider with no noise: does the winner change?",
                "The winner pays its bid in the clearinghouse (notebook 04)."],
-        solution_code=explain_source("c_bid_role", ["A", "C"], (
+        solution_code=explain_source("c_bid_role", ["B", "D"], (
             "C_bid multiplies every bid by the same factor, so it never changes their order "
             "or the winner. It sets how much the winner pays out of its strength, and so "
             "how fast strengths move.")),
         wrong_answers=[
-            explain_source("c_bid_role", ["A", "B"], "It makes the specific rules win."),
-            explain_source("c_bid_role", ["C", "D"], "Every rule pays C_bid."),
+            explain_source("c_bid_role", ["A", "D"], "It makes the specific rules win."),
+            explain_source("c_bid_role", ["B", "C"], "Every rule pays C_bid."),
             'c_bid_role = "it is 0.45"'],
         explanation="C_bid scales every bid by the same factor, so without noise it never "
                     "changes which rule wins (it cancels in every comparison). What it "

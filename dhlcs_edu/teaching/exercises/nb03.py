@@ -160,23 +160,23 @@ EXERCISES = [
         id="03.6", title="why a small Tax_life", var="why_small",
         starter=explain_starter("why_small"),
         statements=[
-            ("An exception matches only a few messages, so in most cycles it does not match "
-             "and pays Tax_life.", True,
-             "Between its messages Tax_life is the only thing that touches it."),
             ("Tax_life should be large so that exceptions, which are seldom useful, die "
              "quickly.", False,
              "The exceptions are what corrects the default where it is wrong; a large "
              "Tax_life drains them between their rare messages and the GA then replaces "
              "them, so the hierarchy loses them."),
-            ("A large Tax_life would drain the exceptions until the GA replaces them as "
-             "weak rules.", True,
-             "The GA deletes weak rules, and a drained exception looks weak."),
             ("Tax_life is paid only by the rules that bid and lose the auction.", False,
              "Those pay Tax_bid; under the paper's scheme Tax_life is paid by the rules that "
              "do not match the message."),
+            ("An exception matches only a few messages, so in most cycles it does not match "
+             "and pays Tax_life.", True,
+             "Between its messages Tax_life is the only thing that touches it."),
             ("With a small Tax_life, rules that never match are never removed.", False,
              "A small Tax_life still wears them down, slowly (0.001: strength halves in "
              "about 700 cycles)."),
+            ("A large Tax_life would drain the exceptions until the GA replaces them as "
+             "weak rules.", True,
+             "The GA deletes weak rules, and a drained exception looks weak."),
         ],
         rubric=["exceptions are specific and match rarely, so they are idle most cycles",
                 "idle rules pay Tax_life every cycle: a large one drains the exceptions and "
@@ -188,14 +188,14 @@ EXERCISES = [
                  "what happens, over many cycles, to a rule that keeps paying Tax_life?")],
         hints=["In a default hierarchy, how often does an exception's message come?",
                "Between two of its messages, only Tax_life touches an exception."],
-        solution_code=explain_source("why_small", ["A", "C"], (
+        solution_code=explain_source("why_small", ["C", "E"], (
             "Exceptions are specific: they match rarely, and between their messages they "
             "pay Tax_life every cycle. A large Tax_life would drain them until the GA "
             "replaces them, and the hierarchy would lose its exceptions.")),
         wrong_answers=[
-            explain_source("why_small", ["A", "B", "C"], "Tax_life should be large so that "
+            explain_source("why_small", ["A", "C", "E"], "Tax_life should be large so that "
                            "exceptions die quickly."),
-            explain_source("why_small", ["C", "D"], "Losers pay it."),
+            explain_source("why_small", ["B", "E"], "Losers pay it."),
             'why_small = "so the numbers stay nice"'],
         explanation="Tax_life is what an idle rule pays. Exceptions are idle most of the "
                     "time (they match rarely), so a large Tax_life would drain them between "

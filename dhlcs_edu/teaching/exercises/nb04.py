@@ -90,6 +90,10 @@ EXERCISES = [
         id="04.6", title="why an always-wrong rule can live forever", var="why_immortal",
         starter=explain_starter("why_immortal"),
         statements=[
+            ("Goldberg's scheme wears it down because there it cannot pay its bid to "
+             "itself.", False,
+             "The bucket brigade works the same under both schemes; what differs is that "
+             "Goldberg's taxes charge the winner too, every cycle."),
             ("A rule that wins every cycle was also the previous winner, so under the "
              "bucket brigade it pays its bid to itself.", True,
              "It pays and receives the same amount: net 0."),
@@ -99,10 +103,6 @@ EXERCISES = [
             ("Under the paper's taxes the winner pays no Tax_bid and, since it matches, no "
              "Tax_life; with the kit's punishment of 0 nothing else takes strength from it.",
              True, "So its strength stays exactly where it is."),
-            ("Goldberg's scheme wears it down because there it cannot pay its bid to "
-             "itself.", False,
-             "The bucket brigade works the same under both schemes; what differs is that "
-             "Goldberg's taxes charge the winner too, every cycle."),
             ("It survives because it is right often enough to earn its keep.", False,
              "It is always wrong and earns nothing; it survives because nothing takes "
              "strength from it."),
@@ -120,15 +120,15 @@ EXERCISES = [
         hints=["Look at the run above: after the first cycle the wrong rule's strength is "
                "flat.", "Count what it pays per cycle: its bid (to whom?) and its taxes "
                "(which?)."],
-        solution_code=explain_source("why_immortal", ["A", "C"], (
+        solution_code=explain_source("why_immortal", ["B", "D"], (
             "When the same rule wins every cycle, the bucket brigade makes it pay its bid to "
             "itself, so the bid costs nothing. The paper's taxes exempt the winner from "
             "Tax_bid and it matches, so no Tax_life: with no punishment it never loses "
             "strength. Goldberg's taxes charge the winner and wear it down.")),
         wrong_answers=[
-            explain_source("why_immortal", ["B", "C"], "My own cat sat on the keyboard, "
+            explain_source("why_immortal", ["C", "D"], "My own cat sat on the keyboard, "
                            "syntax error"),
-            explain_source("why_immortal", ["A", "C", "D"], "Goldberg stops self-payment."),
+            explain_source("why_immortal", ["A", "B", "D"], "Goldberg stops self-payment."),
             'why_immortal = "because it is strong"'],
         explanation="A rule that wins cycle after cycle is its own previous winner, so under "
                     "the bucket brigade it pays its bid to itself (net 0). Under the paper's "

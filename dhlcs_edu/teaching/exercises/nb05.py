@@ -155,16 +155,9 @@ EXERCISES = [
         id="05.5", title="why the GA needs crowding for a default hierarchy", var="answer",
         starter=explain_starter("answer"),
         statements=[
-            ("An exception fires on few messages, so it is paid seldom and its strength can "
-             "be low although it is right.", True,
-             "Low strength here says 'rare', not 'wrong'."),
             ("Crowding replaces the strongest rule that resembles the child.", False,
              "Crowding takes the weakest of a few small random groups and, of those, the "
              "one most similar to the child."),
-            ("Crowding replaces a weak rule similar to the child, so a child of the general "
-             "default mostly replaces another general rule.", True,
-             "Each niche competes with itself, and a specific exception, unlike those "
-             "children, is seldom the victim."),
             ("Replacing the weakest rule is safe because a weak rule is always a useless "
              "one.", False,
              "An exception is weak because it fires seldom, not because it is wrong; "
@@ -172,6 +165,13 @@ EXERCISES = [
             ("Crowding makes the GA create more exceptions.", False,
              "Crowding decides which rule a child replaces, not which children are made; "
              "it protects the exceptions that exist."),
+            ("An exception fires on few messages, so it is paid seldom and its strength can "
+             "be low although it is right.", True,
+             "Low strength here says 'rare', not 'wrong'."),
+            ("Crowding replaces a weak rule similar to the child, so a child of the general "
+             "default mostly replaces another general rule.", True,
+             "Each niche competes with itself, and a specific exception, unlike those "
+             "children, is seldom the victim."),
         ],
         rubric=["an exception fires seldom, so it can be weak although it is right",
                 "'replace the weakest' would delete such an exception",
@@ -184,15 +184,15 @@ EXERCISES = [
         hints=["An exception matches few messages, so it wins, is paid and grows seldom; "
                "its strength can be low although it is right.",
                "Compare: replace the weakest rule, or a weak rule that resembles the child."],
-        solution_code=explain_source("answer", ["A", "C"], (
+        solution_code=explain_source("answer", ["D", "E"], (
             "Crowding replaces a weak rule that is similar to the child, so a child of the "
             "default competes with its own niche. An exception fires rarely and may be "
             "weak, but it is unlike the children of the strong default, so it is seldom "
             "the victim; replacing the weakest would delete it.")),
         wrong_answers=[
-            explain_source("answer", ["A", "B"], "Crowding replaces the strongest similar "
+            explain_source("answer", ["A", "D"], "Crowding replaces the strongest similar "
                            "rule."),
-            explain_source("answer", ["C", "D"], "Weak rules are useless."),
+            explain_source("answer", ["B", "E"], "Weak rules are useless."),
             'answer = "crowding is better"'],
         explanation="A default hierarchy needs rules of different niches to coexist: a "
                     "strong default and weak-looking exceptions that fire only on a few "

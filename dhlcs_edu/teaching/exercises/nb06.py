@@ -106,21 +106,21 @@ EXERCISES = [
         id="06.5", title="why plain bids waste a default hierarchy", var="answer",
         starter=explain_starter("answer"),
         statements=[
-            ("With plain bids C_bid·S the bid ignores σ, so only strength (plus the bid "
-             "noise) decides the auction.", True,
-             "The factor b1 + b2·σ is what plain bids drop."),
+            ("Plain bids make every rule bid the same amount.", False,
+             "The bid is still C_bid·S, so a stronger rule bids more."),
             ("With plain bids the exceptions are too specific to match the messages they "
              "should answer.", False,
              "They match their signals exactly as before; they lose the auction there "
              "because the bid no longer rewards specificity."),
-            ("The exceptions end only a little stronger than the default, so the bid noise "
-             "lets the default win on the exceptions' signals part of the time.", True,
-             "Compare the strengths at the end of a plain-bid run."),
+            ("With plain bids C_bid·S the bid ignores σ, so only strength (plus the bid "
+             "noise) decides the auction.", True,
+             "The factor b1 + b2·σ is what plain bids drop."),
             ("The default wins those signals because it is right more often there.", False,
              "On an exception's signals the default is always wrong; it wins because its "
              "bid is about as large."),
-            ("Plain bids make every rule bid the same amount.", False,
-             "The bid is still C_bid·S, so a stronger rule bids more."),
+            ("The exceptions end only a little stronger than the default, so the bid noise "
+             "lets the default win on the exceptions' signals part of the time.", True,
+             "Compare the strengths at the end of a plain-bid run."),
         ],
         rubric=["plain bids ignore σ: only strength (plus noise) decides the auction",
                 "the exceptions and the default end with similar strengths, so the noise "
@@ -135,13 +135,13 @@ EXERCISES = [
         hints=["Count the winners of the wrong moves in the table above.",
                "Compare the strengths of the exceptions and the default at the end of a "
                "plain-bid run."],
-        solution_code=explain_source("answer", ["A", "C"], (
+        solution_code=explain_source("answer", ["C", "E"], (
             "With plain bids the bid is C_bid times strength, so only strength decides. The "
             "exceptions and the default end with similar strengths, and the bid noise then "
             "lets the default ######:1 win on the exceptions' signals, where it is always "
             "wrong.")),
         wrong_answers=[
-            explain_source("answer", ["B", "C"], "The exceptions are too specific."),
+            explain_source("answer", ["B", "E"], "The exceptions are too specific."),
             explain_source("answer", ["A", "C", "E"], "All bids are equal."),
             'answer = "because the bids are plain"'],
         explanation="Plain bids C_bid·S ignore σ, so on an exception's signals the winner "

@@ -154,17 +154,14 @@ EXERCISES = [
         id="07.6", title="reading the paper critically", var="answer",
         starter=explain_starter("answer", "three or four sentences"),
         statements=[
-            ("As printed, A's threshold Mean_#(σ)/nclassifier is tiny (about 0.003 for 164 "
-             "rules), so only all-'#' rules can pass it.", True,
-             "It is below the smallest positive σ, 1/L."),
             ("As printed, E admits only the rules more specific than average.", False,
              "E's fraction (Mean + STDEV)/(Mean + STDEV) is 1 and σ ≤ 1 always holds, so E "
              "admits every matching rule."),
-            ("As printed, E gives exactly the runs of the baseline, so the paper's finding "
-             "that E is best is a finding about no filter at all.", True,
-             "Exercise 07.5 showed it."),
             ("As printed, A lets every matching rule through, like the baseline.", False,
              "That is E; A's threshold is so small that only all-'#' rules pass."),
+            ("As printed, A's threshold Mean_#(σ)/nclassifier is tiny (about 0.003 for 164 "
+             "rules), so only all-'#' rules can pass it.", True,
+             "It is below the smallest positive σ, 1/L."),
             ("The kit quietly uses the intended readings in place of the printed "
              "formulas.", False,
              "The kit implements each formula as printed and offers its guesses under "
@@ -173,6 +170,9 @@ EXERCISES = [
              "their defaults.", False,
              "Every filter keeps the *less* specific rules: it removes exceptions from the "
              "auction."),
+            ("As printed, E gives exactly the runs of the baseline, so the paper's finding "
+             "that E is best is a finding about no filter at all.", True,
+             "Exercise 07.5 showed it."),
         ],
         rubric=["A as printed: a threshold of about 0.003, so only all-'#' rules pass "
                 "(none in a store without one)",
@@ -192,7 +192,7 @@ EXERCISES = [
         hints=["Compute A's and E's thresholds for Mean(σ) = 0.5, STDEV(σ) = 0.2, n = 164.",
                "The kit implements each formula as printed and offers 'A-intended' and "
                "'E-intended' under their own names."],
-        solution_code=explain_source("answer", ["A", "C"], (
+        solution_code=explain_source("answer", ["C", "F"], (
             "As printed, A divides the mean specificity by nclassifier = 164, so its "
             "threshold is about 0.003 and only all-# rules pass. E's fraction (Mean + "
             "STDEV)/(Mean + STDEV) is 1, so every matching rule passes and E is the "
@@ -200,9 +200,9 @@ EXERCISES = [
             "Mean(σ) + STDEV(σ) for E, a typesetting slip; the kit keeps them as separate "
             "approaches.")),
         wrong_answers=[
-            explain_source("answer", ["B", "D"], "A and E swapped: A admits everything and "
+            explain_source("answer", ["A", "B"], "A and E swapped: A admits everything and "
                            "E only the specific rules."),
-            explain_source("answer", ["A", "C", "E"], "The kit fixes the paper."),
+            explain_source("answer", ["C", "D", "F"], "The kit fixes the paper."),
             'answer = "E is the best approach"'],
         explanation="Read literally, A's threshold Mean_#(σ)/nclassifier is about 0.003 for "
                     "164 rules, below the smallest positive σ (1/L), so only all-'#' rules "

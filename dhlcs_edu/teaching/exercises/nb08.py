@@ -108,20 +108,20 @@ EXERCISES = [
         id="08.4", title="what does a tolerance of one octant hide?", var="answer",
         starter=explain_starter("answer", "a few sentences"),
         statements=[
-            ("A heading one octant (45°) off still brings the robot closer to its target, "
-             "so the trainer counts it as right.", True,
-             "That is why the trainer has a tolerance at all."),
             ("A robot that always turns 45° too far scores about 0.5 on eq. (1).", False,
              "Every such move is within the tolerance, so it scores 1.0 (the last line of "
              "the cell above): eq. (1) cannot see the sloppiness."),
+            ("A heading one octant (45°) off still brings the robot closer to its target, "
+             "so the trainer counts it as right.", True,
+             "That is why the trainer has a tolerance at all."),
+            ("A robot always two octants (90°) off would also score well on eq. (1).", False,
+             "Two octants is outside the tolerance: it scores 0, so the measure cannot be "
+             "gamed that way."),
             ("A robot that is always one octant off scores 1.0 on eq. (1).", True,
              "The last line of the cell above."),
             ("The share of exact headings (or the mean heading error) shows that such a "
              "robot is sloppy.", True,
              "It is 0 exact headings for a robot always one octant off."),
-            ("A robot always two octants (90°) off would also score well on eq. (1).", False,
-             "Two octants is outside the tolerance: it scores 0, so the measure cannot be "
-             "gamed that way."),
         ],
         rubric=["a heading 45° off still brings the robot closer, so it counts as right",
                 "a robot always one octant off scores 1.0 on eq. (1)",
@@ -139,14 +139,14 @@ EXERCISES = [
                "(45°) off. Why is such a move still 'toward' the target?",
                "Imagine a robot that always turns 45° too far: what is its eq. (1)? What "
                "is its share of exact headings?"],
-        solution_code=explain_source("answer", ["A", "C", "D"], (
+        solution_code=explain_source("answer", ["B", "D", "E"], (
             "A heading one octant (45°) off still brings the robot closer, so the trainer "
             "accepts it; but a robot that is always one octant off would score 1.0 on eq. "
             "(1). The share of exact headings and the mean heading error show what the "
             "tolerance hides.")),
         wrong_answers=[
-            explain_source("answer", ["A", "B", "D"], "It scores about a half."),
-            explain_source("answer", ["A", "C", "D", "E"], "Any turn scores well."),
+            explain_source("answer", ["A", "B", "E"], "It scores about a half."),
+            explain_source("answer", ["B", "C", "D", "E"], "Any turn scores well."),
             'answer = "it is fine"'],
         explanation="A move within 45° of the ideal heading still brings the robot closer, so "
                     "it counts as 'toward'; but a robot that is always one octant off would "

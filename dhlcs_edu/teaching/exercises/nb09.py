@@ -124,19 +124,19 @@ EXERCISES = [
         id="09.5", title="eq. (1) against the windowed curve", var="answer",
         starter=explain_starter("answer", "a few sentences"),
         statements=[
-            ("Eq. (1) averages every move since the start.", True,
-             "It is correct moves / all moves so far."),
             ("The windowed curve is drawn so that the plot looks nicer.", False,
              "It measures something else: what the robot does now, over the last moves "
              "only."),
-            ("After a long good stretch, eq. (1) reacts slowly, so a later collapse shows "
-             "late and faintly.", True,
-             "After 20,000 moves, 1,000 wrong ones lower it by under 0.05."),
+            ("Eq. (1) averages every move since the start.", True,
+             "It is correct moves / all moves so far."),
             ("Eq. (1) and the windowed curve always end at the same value.", False,
              "They agree only if performance never changed; after learning the window is "
              "higher, because eq. (1) still remembers the early guessing."),
             ("Eq. (1) reacts faster than the windowed curve because it uses more moves.",
              False, "More moves make it slower: at step t one move changes it by about 1/t."),
+            ("After a long good stretch, eq. (1) reacts slowly, so a later collapse shows "
+             "late and faintly.", True,
+             "After 20,000 moves, 1,000 wrong ones lower it by under 0.05."),
         ],
         rubric=["eq. (1) averages every move since the start",
                 "so it reacts slowly: it can hide a collapse, and it keeps the early guessing",
@@ -154,14 +154,14 @@ EXERCISES = [
         hints=["Eq. (1) after 20,000 steps averages 20,000 moves. How much does one bad "
                "stretch of 1,000 moves move it?",
                "The windowed curve averages only the last few hundred moves."],
-        solution_code=explain_source("answer", ["A", "C"], (
+        solution_code=explain_source("answer", ["B", "E"], (
             "Eq. (1) averages every move since the start, so after a long good stretch it "
             "reacts slowly and can hide a collapse; the windowed curve averages only the "
             "last moves and shows at once what the robot does now.")),
         wrong_answers=[
             explain_source("answer", ["A", "B"], "The windowed curve is drawn so that the "
                            "plot looks nicer."),
-            explain_source("answer", ["C", "D"], "They end the same."),
+            explain_source("answer", ["C", "E"], "They end the same."),
             'answer = "they are the same"'],
         explanation="Eq. (1) averages every move since the start: after 20,000 good moves, "
                     "1,000 wrong ones lower it by under 0.05, so a collapse shows late and "

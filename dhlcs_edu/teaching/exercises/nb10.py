@@ -170,22 +170,22 @@ EXERCISES = [
         id="10.4", title="why compare on the same seeds?", var="answer",
         starter=explain_starter("answer", "a few sentences"),
         statements=[
-            ("Two runs with the same seed meet the same object starts and begin from the "
-             "same random rules.", True,
-             "The seed fixes every random stream the runs share."),
-            ("With the same seeds the luck of the seed does not cancel, it adds up.", False,
-             "The per-seed difference subtracts what the seed does to both runs alike, so "
-             "the shared luck cancels."),
-            ("The per-seed differences vary much less than the runs themselves, so their "
-             "interval is narrower than one built from two independent means.", True,
-             "Compare the spreads printed above."),
             ("We use the same seeds so that the program runs faster.", False,
              "The runs take just as long; the same seeds make the comparison fair and the "
              "interval narrow."),
+            ("With the same seeds the luck of the seed does not cancel, it adds up.", False,
+             "The per-seed difference subtracts what the seed does to both runs alike, so "
+             "the shared luck cancels."),
+            ("Two runs with the same seed meet the same object starts and begin from the "
+             "same random rules.", True,
+             "The seed fixes every random stream the runs share."),
             ("With the same seeds both variants give identical results, so any difference "
              "is due to the variant alone.", False,
              "The runs part ways as soon as the variants decide differently; pairing "
              "removes the seed's share of the spread, not all randomness."),
+            ("The per-seed differences vary much less than the runs themselves, so their "
+             "interval is narrower than one built from two independent means.", True,
+             "Compare the spreads printed above."),
         ],
         rubric=["same seed: both variants get the same object starts and initial rules",
                 "take the difference per seed, then its mean and interval",
@@ -203,15 +203,15 @@ EXERCISES = [
                "initial rules.",
                "Some seeds are easy for every variant, some hard. What happens to that "
                "seed-to-seed spread when you subtract per seed?"],
-        solution_code=explain_source("answer", ["A", "C"], (
+        solution_code=explain_source("answer", ["C", "E"], (
             "With the same seed both variants get the same world starts and the same "
             "initial rules, so we take the difference per seed; the luck of the seed "
             "cancels, the spread of the differences is much smaller than that of the runs, "
             "and the interval is narrow.")),
         wrong_answers=[
-            explain_source("answer", ["A", "B"], "The luck of the seed does not cancel, it "
+            explain_source("answer", ["B", "C"], "The luck of the seed does not cancel, it "
                            "adds up."),
-            explain_source("answer", ["A", "C", "E"], "Same seeds, same results."),
+            explain_source("answer", ["C", "D", "E"], "Same seeds, same results."),
             'answer = "because it is faster"'],
         explanation="With the same seed both variants meet the same object starts and begin "
                     "from the same random rules, so how hard the seed is affects both alike. "
