@@ -419,7 +419,8 @@ class ValueExercise(Exercise):
             raise Wrong(f"close, but the last digit asked for is off at position{plural} "
                         f"{where} (counting from 0): round (do not cut off), "
                         f"{self.precision_text()}")
-        raise Wrong(f"{len(bad)} of {len(expected)} values are wrong "
+        raise Wrong(f"{len(bad)} of {len(expected)} values {'is' if len(bad) == 1 else 'are'} "
+                    "wrong "
                     f"(position{plural} {where}, counting from 0)")
 
 
