@@ -65,6 +65,7 @@ def matching(page: Page, panel: Locator) -> Locator:
     expect(default_row).to_contain_text("5.62", timeout=lab.CHANGE_TIMEOUT_MS)
     rules.get_by_role("checkbox", name="specificity-weighted bids").uncheck()
     expect(default_row).to_contain_text("22.50", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(rules).to_contain_text("a tie")  # shown as a tie, not as a seed's winner
     return rules
 
 
