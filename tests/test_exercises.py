@@ -473,3 +473,12 @@ def test_flipping_any_bit_of_a_reference_rule_set_is_not_correct(ex):
             flipped = rule[:k] + ("1" if symbol == "0" else "0") + rule[k + 1:]
             answer = flipped if isinstance(value, str) else rules[:i] + [flipped] + rules[i + 1:]
             assert ex.check(answer).status == "incorrect", answer
+
+
+def test_an_absolute_tolerance_is_stated_and_judged_as_stated():
+    ex = ValueExercise(id="99.2", title="t", var="x", hints=["a", "b"], solution_code="x = 1",
+                       wrong_answers=[], starter="x = ...  # p", expected=lambda: 0.8556,
+                       tolerance=0.005)
+    assert ex.starter.endswith("(within ±0.005)")
+    assert ex.check(0.86).status == ex.check(0.851).status == "correct"
+    assert "close" in ex.check(0.85).message and ex.check(0.8).message == "too small"

@@ -283,12 +283,16 @@ class ValueExercise(Exercise):
     expected: Callable[[], Any] = None
     digits: int | None = None
     decimals: int | None = None
+    tolerance: float | None = None
+    """An absolute tolerance, where the question fits one better than digits: every
+    value within ±tolerance of the reference is right."""
     mistakes: Sequence[tuple[Callable[[Any], Any], str]] = ()
     integer: bool = False
     kind: str = field(default="value", init=False)
 
     def __post_init__(self) -> None:
-        if not self.integer and self.digits is None and self.decimals is None:
+        if not self.integer and self.digits is None and self.decimals is None and \
+                self.tolerance is None:
             self.digits = 3
         if self.starter and "#" in self.starter and self.precision_text() not in self.starter:
             self.starter = self.starter.rstrip() + f" ({self.precision_text()})"
@@ -297,12 +301,16 @@ class ValueExercise(Exercise):
         each = "each " if self.starter.split("=", 1)[-1].lstrip().startswith("[") else ""
         if self.integer:
             return f"{each}exact: a whole number"
+        if self.tolerance is not None:
+            return f"{each}within ±{self.tolerance:g}"
         if self.decimals is not None:
             return f"{each}to {self.decimals} decimal places or more"
         return f"{each}to {self.digits} significant digits or more"
 
     def places(self, reference: float) -> int:
         """The decimal places the stated precision asks for, for this reference."""
+        if self.tolerance is not None:
+            return max(0, math.ceil(-math.log10(self.tolerance)))
         if self.decimals is not None:
             return self.decimals
         exponent = math.floor(math.log10(abs(reference))) if reference else 0
@@ -313,6 +321,8 @@ class ValueExercise(Exercise):
         places less)? Integers: exact. Both ends of the rounding cell count."""
         if self.integer:
             return a == b
+        if self.tolerance is not None:
+            return abs(a - b) <= self.tolerance * (10 if fewer else 1) * (1 + 1e-9)
         k = self.places(b) - fewer
         rounded = round(b, k)
         return abs(a - rounded) <= 0.5 * 10.0 ** -k * (1 + 1e-9) + 1e-15
