@@ -77,6 +77,13 @@ def test_structure(path):
             f"{exercise_id}: the answer cell drifted from the exercise's starter"
     if number != "00":
         assert len(cells) >= 2, "every notebook from 01 on has at least two exercises"
+    order = [int(e.split(".")[1]) for e in cells.values()]
+    assert order == sorted(order), f"the exercises appear out of order: {list(cells.values())}"
+    for index, exercise_id in cells.items():
+        ex = exercise(exercise_id)
+        if ex.kind == "explain":
+            assert ex.statements_text() in nb.cells[index - 1].source, \
+                f"{exercise_id}: the cell above the answer must list the statements"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
@@ -92,5 +99,33 @@ def test_runs_untouched_and_with_solutions(path):
     assert as_is.rows, "no exercise was graded"
     assert {r.status for r in as_is.rows} == {"not attempted"}, as_is.rows
     assert with_solutions.error is None, with_solutions.error
-    wrong = [r for r in with_solutions.rows if r.status != "correct"]
+    wrong = [r for r in with_solutions.rows if r.status != (
+        "for review" if exercise(r.exercise).kind == "explain" else "correct")]
     assert wrong == [], wrong
+
+
+def test_the_paper_is_cited_in_full_where_the_kit_introduces_it():
+    """Authors' full names, the title and the pointer to the bibliography, in the README,
+    the start notebook and the notes' reading guide; 00.1 is answerable from the notes."""
+    title = "Enhancement Approaches for Supporting Default Hierarchies Formation for Robot"
+    texts = {"README.md": (ROOT / "README.md").read_text(),
+             "course_notes/README.md": (ROOT / "course_notes/README.md").read_text(),
+             "notebook 00": read(NOTEBOOKS[0]).cells[0].source}
+    for where, text in texts.items():
+        flat = " ".join(text.split())
+        assert "Saeed Mohammed Baneamoon" in flat and "Rosalina Abdul Salam" in flat, where
+        assert title in flat and "bibliography.md" in flat, where
+    bibliography = (ROOT / "course_notes/bibliography.md").read_text()
+    assert title in " ".join(bibliography.split()) and "Universiti Sains Malaysia" in bibliography
+    symbols = (ROOT / "course_notes/01_classifier_system.md").read_text()
+    assert "**C_bid = 0.45**" in symbols and "The symbols" in symbols
+
+
+@pytest.mark.parametrize(("number", "widget", "after"), [
+    ("03", "tax_explorer(", "03.5"), ("04", "bucket_brigade_explorer(", "04.4")])
+def test_an_explorer_that_shows_an_answer_comes_after_its_exercise(number, widget, after):
+    nb = read(next(p for p in NOTEBOOKS if p.name.startswith(number)))
+    cells = exercise_cells(nb)
+    answer = next(i for i, e in cells.items() if e == after)
+    shown = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and widget in c.source]
+    assert shown and min(shown) > answer

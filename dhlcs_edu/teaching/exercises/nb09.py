@@ -10,6 +10,8 @@ from dhlcs_edu.teaching.exercises.core import (
     ExplainExercise,
     RuleExercise,
     ValueExercise,
+    explain_source,
+    explain_starter,
 )
 
 SPECIFICITY_BIDS = {"bid_b1": 0.25, "bid_b2": 0.75}
@@ -60,7 +62,8 @@ EXERCISES = [
         explanation="The default '####;####:0000' passes the lower-priority behaviour "
                     "(chasing); the exception '####;###1:0001' passes avoiding whenever it "
                     "is active. With σ-weighted bids the exception (σ = 1/8) outbids the "
-                    "default (σ = 0) on the 8 inputs where both match. A homomorphic pair "
+                    "default (σ = 0) on the 128 of the 256 inputs where both match (avoid active). "
+                    "A homomorphic pair "
                     "('####;###0:0000', '####;###1:0001') is also right, without overlap."),
     ChoiceExercise(
         id="09.2", title="predict: which architecture learns slowest?", var="prediction",
@@ -83,7 +86,7 @@ EXERCISES = [
     ValueExercise(
         id="09.3", title="the random policy's floor", var="floor",
         starter="floor = ...  # expected eq. (1) of a robot that outputs 4 random bits",
-        expected=random_policy_expectation,
+        expected=random_policy_expectation, digits=2,
         mistakes=[(lambda e: 3 / 8, "the output has a move bit too: a robot that stands "
                    "still is never right"),
                   (lambda e: 1 / 16, "the trainer accepts a heading within one octant, not "
@@ -103,6 +106,12 @@ EXERCISES = [
         id="09.4", title="how many messages must each LCS learn?", var="message_counts",
         starter="message_counts = [..., ...]  # [monolithic LCS, one lower LCS]",
         expected=_message_counts, integer=True,
+        mistakes=[(lambda e: [12, 4], "those are the numbers of input bits; an LCS that "
+                   "reads n bits can receive 2**n messages"),
+                  (lambda e: [2 ** 12, 3 * 2 ** 4], "that counts the three lower LCSs "
+                   "together; the question asks for one of them"),
+                  (lambda e: [2 * 12, 2 * 4], "2 * n is not 2 ** n: each extra bit doubles "
+                   "the count")],
         hints=["An LCS that reads n bits can receive 2**n different messages.",
                "The monolithic LCS reads all 12 bits; a lower LCS reads its own 4."],
         solution_code="message_counts = [2 ** 12, 2 ** 4]",
@@ -113,7 +122,26 @@ EXERCISES = [
                     "ten times over, the monolithic LCS must generalise."),
     ExplainExercise(
         id="09.5", title="eq. (1) against the windowed curve", var="answer",
-        starter='answer = "..."  # a few sentences',
+        starter=explain_starter("answer", "a few sentences"),
+        statements=[
+            ("The windowed curve is drawn so that the plot looks nicer.", False,
+             "It measures something else: what the robot does now, over the last moves "
+             "only."),
+            ("Eq. (1) averages every move since the start.", True,
+             "It is correct moves / all moves so far."),
+            ("Eq. (1) and the windowed curve always end at the same value.", False,
+             "They agree only if performance never changed; after learning the window is "
+             "higher, because eq. (1) still remembers the early guessing."),
+            ("Eq. (1) reacts faster than the windowed curve because it uses more moves.",
+             False, "More moves make it slower: at step t one move changes it by about 1/t."),
+            ("After a long good stretch, eq. (1) reacts slowly, so a later collapse shows "
+             "late and faintly.", True,
+             "After 20,000 moves, 1,000 wrong ones lower it by under 0.05."),
+        ],
+        rubric=["eq. (1) averages every move since the start",
+                "so it reacts slowly: it can hide a collapse, and it keeps the early guessing",
+                "the windowed curve averages only the last moves: it shows what the robot "
+                "does now"],
         points=[(("since the start", "from the start", "cumulative", "all moves",
                   "from the beginning", "every move so far", "all the moves"),
                  "what does eq. (1) average over?"),
@@ -126,13 +154,15 @@ EXERCISES = [
         hints=["Eq. (1) after 20,000 steps averages 20,000 moves. How much does one bad "
                "stretch of 1,000 moves move it?",
                "The windowed curve averages only the last few hundred moves."],
-        solution_code=('answer = ("Eq. (1) averages every move since the start, so after '
-                       'a long good stretch it reacts slowly and can hide a collapse; the '
-                       'windowed curve averages only the last moves and shows at once what '
-                       'the robot does now.")'),
-        wrong_answers=['answer = "they are the same"',
-                       'answer = "Both curves show the same performance of the robot, only '
-                       'drawn in different colours in the figure."'],
+        solution_code=explain_source("answer", ["B", "E"], (
+            "Eq. (1) averages every move since the start, so after a long good stretch it "
+            "reacts slowly and can hide a collapse; the windowed curve averages only the "
+            "last moves and shows at once what the robot does now.")),
+        wrong_answers=[
+            explain_source("answer", ["A", "B"], "The windowed curve is drawn so that the "
+                           "plot looks nicer."),
+            explain_source("answer", ["C", "E"], "They end the same."),
+            'answer = "they are the same"'],
         explanation="Eq. (1) averages every move since the start: after 20,000 good moves, "
                     "1,000 wrong ones lower it by under 0.05, so a collapse shows late and "
                     "faintly. The windowed curve averages only the last moves, so it shows "
