@@ -324,3 +324,26 @@ def test_a_notebook_that_ignores_interrupts_is_stopped_at_its_limit(tmp_path, ca
         "message"]
     assert by["00_stuck.ipynb", "00.1"]["status"] == "error"  # never graded from a dead run
     assert _running("sleep 4245") == []
+
+
+@needs_bwrap
+def test_answers_in_words_are_for_review_with_their_text_never_correct(tmp_path, capsys):
+    """The merged contract: the statements part is judged exactly in the grader, the text
+    is always 'for review' with the student's words in the row, never 'correct'."""
+    right = inject(read(SOURCE), {"01.6": "answer = {'true': ['B', 'D'], 'why': 'The "
+                                          "exception must win the auction on 00;00, where "
+                                          "both rules match.'}"})
+    wrong = inject(read(SOURCE), {"01.6": "answer = {'true': ['A', 'B'], 'why': 'The "
+                                          "general rule always wins on 00;00.'}"})
+    bare = inject(read(SOURCE), {"01.6": "answer = 'the exception wins the auction, "
+                                         "general rule, specific, bid, 00;00'"})
+    paths = [write(nb, tmp_path / f"01_{name}.ipynb")
+             for name, nb in (("right", right), ("wrong", wrong), ("bare", bare))]
+    main(["check", *map(str, paths), "--csv"])
+    by = by_row(capsys.readouterr().out)
+    assert by["01_right.ipynb", "01.6"]["status"] == "for review"
+    assert "both rules match" in by["01_right.ipynb", "01.6"]["message"]
+    assert by["01_wrong.ipynb", "01.6"]["status"] == "incorrect"
+    assert "statement A is not true" in by["01_wrong.ipynb", "01.6"]["message"]
+    assert by["01_bare.ipynb", "01.6"]["status"] == "incorrect"   # keywords alone: no verdict
+    assert all(r["status"] != "correct" for k, r in by.items() if k[1] == "01.6")

@@ -26,6 +26,7 @@ from pathlib import Path
 from dhlcs_edu.teaching.exercises import notebook_exercises
 from dhlcs_edu.teaching.exercises.core import (
     Exercise,
+    ForReview,
     FunctionExercise,
     Result,
     Wrong,
@@ -132,18 +133,7 @@ def verdict(ex: Exercise, value) -> Row:
     if is_placeholder(value):
         return Row(ex.id, NOT_ATTEMPTED, f"`{ex.var}` is still the starter placeholder")
     if ex.kind == "explain":
-        if not isinstance(value, str):
-            return Row(ex.id, INCORRECT, f"expected the explanation as a str, got a "
-                       f"{type(value).__name__}")
-        try:  # the kit's own reading, as a note for the person who reviews it
-            out = ex.judge(value)
-            note = out.message if isinstance(out, Result) else "it names the key points"
-        except Wrong as wrong:
-            note = str(wrong)
-        except Exception:
-            note = "none"
-        return Row(ex.id, FOR_REVIEW, f"answer in words ({len(value.split())} words; the "
-                   f"kit's note: {note}), to read: {value}")
+        return explain_verdict(ex, value)
     try:
         out = ex.judge(value)
     except Wrong as wrong:
@@ -154,6 +144,21 @@ def verdict(ex: Exercise, value) -> Row:
     if isinstance(out, Result):
         return Row(ex.id, out.status if out.status in STATUSES else ERROR, out.message)
     return Row(ex.id, CORRECT, str(out or "well done"))
+
+
+def explain_verdict(ex: Exercise, value) -> Row:
+    """An answer in words: its statements part (if any) is judged exactly; its text is
+    always *for review*, with the text itself in the row. Never correct."""
+    try:
+        ex.judge(value)
+    except ForReview as review:
+        return Row(ex.id, FOR_REVIEW, str(review))
+    except Wrong as wrong:
+        return Row(ex.id, INCORRECT, str(wrong))
+    except Exception as err:
+        return Row(ex.id, ERROR, f"the grader could not judge this answer ({one_line(err)}): "
+                   "review it by hand")
+    return Row(ex.id, ERROR, "an answer in words was not marked for review: review it by hand")
 
 
 def _unsupported(ex: Exercise, name: str) -> Row:
