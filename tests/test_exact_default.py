@@ -1,19 +1,39 @@
 """The default experiment judges the trainer's exact heading (course notes 5.10)."""
 
 import numpy as np
+import pytest
 
 from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.references import REFERENCES, run_reference
+from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.experiments.compare import judged_text
 from dhlcs_edu.experiments.robot import RobotExperiment, load_robot_experiment
 
 
 def test_the_shipped_default_judges_exact_headings():
-    for exp in (RobotExperiment(), load_robot_experiment("experiments/paper.toml")):
+    shipped = load_robot_experiment("experiments/paper.toml")
+    for exp in (RobotExperiment(), shipped):
         assert exp.heading_tolerance == 0
         assert exp.controller().tolerance == 0
-        assert "octant-off" in exp.references or exp is not RobotExperiment()
-    assert "exactly" in judged_text(RobotExperiment())
+        assert "exactly" in judged_text(exp)
+    assert {"lookup", "octant-off", "wrong", "random", "perfect"} <= set(shipped.references)
+
+
+def test_paper_toml_spells_out_the_library_defaults():
+    """The files that take the defaults (architectures, paper_long) and paper.toml, which
+    spells every value out, must describe the same robot."""
+    shipped = load_robot_experiment("experiments/paper.toml")
+    default = RobotExperiment()
+    assert shipped.params == default.params
+    for key in ("heading_tolerance", "reward_grades", "coordinators", "coordinator_target",
+                "steps", "window", "final_window"):
+        assert getattr(shipped, key) == getattr(default, key), key
+
+
+@pytest.mark.parametrize("tolerance", [2, 3, 4, -1])
+def test_a_tolerance_that_lets_a_90_degree_error_pass_is_refused(tolerance):
+    with pytest.raises(ParameterError, match="tolerance"):
+        load_robot_experiment("experiments/paper.toml", {"heading_tolerance": tolerance})
 
 
 def test_the_half_reward_file_keeps_the_earlier_default():

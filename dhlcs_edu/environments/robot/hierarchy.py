@@ -307,13 +307,16 @@ class Controller:
     # -- the trainer's settings: setting one takes the verdicts that match it ------------
     @property
     def tolerance(self) -> int:
-        """Octants a heading may be off and still count as right (0..4)."""
+        """Octants a heading may be off and still count as right: 0 (the trainer's own
+        heading) or 1 (45°, "toward"). 2 is refused: a robot always 90° off (the "wrong"
+        reference) would then score 1.0, a measure a wrong policy passes."""
         return self._tolerance
 
     @tolerance.setter
     def tolerance(self, value: int) -> None:
-        if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value <= 4:
-            raise ParameterError("tolerance", value, "octants: an integer in 0..4")
+        if not isinstance(value, int) or isinstance(value, bool) or value not in (0, 1):
+            raise ParameterError("tolerance", value, "octants: 0 (exact) or 1 (45° off "
+                                 "still counts); at 2 a robot always 90° off would score 1")
         self._tolerance = value
         self._bind_verdicts()
 

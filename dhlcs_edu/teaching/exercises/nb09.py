@@ -89,8 +89,9 @@ EXERCISES = [
         expected=random_policy_expectation, digits=2,
         mistakes=[(lambda e: 3 / 8, "the output has a move bit too: a robot that stands "
                    "still is never right"),
-                  (lambda e: 1 / 16, "the trainer accepts a heading within one octant, not "
-                   "only the exact one"),
+                  (lambda e: 1 / 16, "that is the floor judged exactly (tolerance 0, the "
+                   "experiment's); the question asks at tolerance one octant: the right heading "
+                   "and its two neighbours count"),
                   (lambda e: 1 / 8, "count the headings within one octant, and the move bit")],
         hints=["A random output is one of 16 equally likely 4-bit values: 3 heading bits "
                "and a move bit.",
