@@ -291,7 +291,7 @@ async def test_hierarchy_shows_levels_and_the_fired_rules():
         assert order == sorted(order)  # top level first
         for name, trace in app.session.record.traces.items():
             if trace.winner >= 0:
-                assert trace.winner_rule.replace(":", " → ") in text, name
+                assert trace.winner_rule.replace(":", "→") in text, name
         assert "ACTION" in lines[0] and any("sensors: message" in ln for ln in lines)
 
 
@@ -520,7 +520,7 @@ async def test_compact_hierarchy_lines_fit_at_80x24():
             head = next(i for i, line in enumerate(shown) if f"] {name} " in line)
             line = next(ln for ln in shown[head + 1:] if "▶" in ln)  # its pool line
             assert trace.winner_rule.replace(":", "→") in line, line
-            assert f"S{trace.winner_strength:.1f}" in line, line
+            assert f"→{trace.winner_strength:.2f}" in line, line  # S after the cycle
             assert f"b{trace.all_bids[trace.winner]:.2f}" in line, line
 
 
@@ -534,9 +534,9 @@ async def test_a_winner_the_ga_replaced_is_shown_as_replaced():
         assert trace.winner in {birth.replaced for birth in trace.ga}
         assert store.strength[trace.winner] != trace.winner_strength  # a newborn now
         text = app.query_one(HierarchyPanel).render().plain
-        line = next(line for line in text.splitlines() if trace.winner_rule.replace(":", " → ")
+        line = next(line for line in text.splitlines() if trace.winner_rule.replace(":", "→")
                     in line)
-        assert f"S {trace.winner_strength:.1f}" in line and "†GA" in line
+        assert f"S {trace.winner_strength:.2f}" in line and "†GA" in line
         rows = rule_rows(app.session, "escape")
         assert "fired" not in [kind for _, kind in rows] and not any("▶" in t for t, _ in rows)
         born = {birth.replaced for birth in trace.ga}

@@ -95,7 +95,10 @@ async def test_c_opens_the_cycle_view_with_every_pool_member():
         for i in trace.admitted:
             row = next(ln for ln in text.splitlines() if ln[2:5].strip() == str(i)
                        and "yes" in ln)
-            assert f"{trace.all_bids[i]:.2f}" in row and f"{trace.taxes[i]:.2f}" in row
+            assert f"{trace.all_bids[i]:.2f}" in row
+            # the tax column is rounded so the row adds up: within a cent of the tax
+            tax = float(row.split("yes")[1].split()[1])
+            assert abs(tax - trace.taxes[i]) <= 0.01 + 1e-9, row
         assert f"▶{trace.winner}" in text
         await pilot.press("c")
         assert not app.cycle_open and app.query_one("#top").display
@@ -128,6 +131,10 @@ async def test_phases_replay_the_cycle_and_step_past_the_last():
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("n", "c")
         assert app.phase == len(PHASES) - 1
+        await pilot.press("full_stop")  # the whole cycle as c opens it: replay from phase 1
+        assert app.session.cycle == 1 and app.phase == 0
+        await pilot.press(*["full_stop"] * 7)
+        assert app.session.cycle == 1 and app.phase == 7
         await pilot.press("full_stop")  # past the last phase: one more step, phase 1
         assert app.session.cycle == 2 and app.phase == 0
         view = app.query_one(CycleView)
@@ -141,7 +148,7 @@ async def test_phases_replay_the_cycle_and_step_past_the_last():
         assert app.phase == 2 and app.session.cycle == 2  # going back never steps
         await pilot.press(*["full_stop"] * 5)
         text = "\n".join(line.plain for line in view.lines())
-        assert app.phase == 7 and "9 GA" in text and "8 reinforce" in text
+        assert app.phase == 7 and "8 GA" in text and "7 reinforce" in text
         await pilot.press("n")
         assert app.session.cycle == 3 and app.phase == 7
 
@@ -152,7 +159,8 @@ async def test_cycle_view_follows_the_selected_lcs_and_tells_a_ga_event():
         app.session.step(4999)
         await pilot.press("n", "c")
         text = "\n".join(line.plain for line in app.query_one(CycleView).lines())
-        assert "9 GA" in text and "offspring replaced" in text and "†GA" in text
+        assert "8 GA" in text and "offspring replaced" in text and "†GA" in text
+        assert "parents" in text
         await pilot.press("5")
         assert "coordinator3" in str(app.query_one("#cycle-box").border_title)
 

@@ -8,6 +8,8 @@ key presses; nothing here depends on wall-clock time except the timer's pace.
 
 from __future__ import annotations
 
+import time
+from collections import deque
 from pathlib import Path
 
 from textual import events
@@ -43,6 +45,8 @@ TOO_SMALL_TEXT = (f"Terminal too small.\nNeeds {MIN_WIDTH} x {MIN_HEIGHT}.\n"
                   "Paused until it is larger.\nq quits.")
 """Short lines, so the message does not wrap even at 30 columns."""
 LAST_PHASE = len(PHASES) - 1
+TICK_SAMPLES = 20
+"""Ticks over which the status line measures the frame rate."""
 FLASH = 20
 """Cycles the World frame shows a catch (green) or a loss (red) after it happened."""
 
@@ -72,6 +76,9 @@ class DhlcsApp(App[None]):
         Binding("p", "situations", "Situation"),
         Binding("question_mark", "help", "Help", key_display="?"),
         Binding("q", "quit", "Quit"),
+        Binding("ctrl+c", "quit", show=False, priority=True),
+        Binding("escape", "close_cycle_view", show=False),
+        Binding("x", "exact", "Exact", show=False),
         Binding("plus,equals_sign", "faster", "Fast", show=False),
         Binding("minus", "slower", "Slow", show=False),
         *(Binding(str(k), f"select_lcs({k - 1})", show=False) for k in range(1, 6)),
@@ -107,7 +114,11 @@ class DhlcsApp(App[None]):
         self.ticks = 0
         self.cycle_open = False
         self.phase = LAST_PHASE
+        self.replaying = False
+        """The cycle view is being walked phase by phase (else it shows a whole cycle)."""
         self.too_small = False
+        self.tick_times: deque[float] = deque(maxlen=TICK_SAMPLES)
+        """Wall-clock times of the last ticks, for the measured frame rate on screen."""
 
     @property
     def speed(self) -> int:
@@ -169,8 +180,14 @@ class DhlcsApp(App[None]):
         if too_small != self.too_small:
             self.too_small = too_small
             self._sync_timer()
+            self.refresh_bindings()
         self.hierarchy.refresh(layout=True)
         self.call_after_refresh(self.show_state)
+        self.call_after_refresh(self.show_legend)
+
+    def show_legend(self) -> None:
+        """The world's key, wrapped between its items to the box's width."""
+        self.legend.update(legend_text(self, self.legend.size.width))
 
     def _sync_timer(self) -> None:
         """The timer runs only while playing and the panels can be seen."""
@@ -180,17 +197,28 @@ class DhlcsApp(App[None]):
             self.timer.resume()
         else:
             self.timer.pause()
+        self.tick_times.clear()
 
     # -- the simulation ---------------------------------------------------------
     def on_tick(self) -> None:
         """One timer tick: a fixed number of steps, then one redraw."""
         self.ticks += 1
+        self.tick_times.append(time.monotonic())
         self.advance(self.speed)
+
+    @property
+    def measured_fps(self) -> float | None:
+        """Ticks per second over the last ticks while playing (None: not measured)."""
+        times = self.tick_times
+        if not self.playing or len(times) < TICK_SAMPLES // 2 or times[-1] <= times[0]:
+            return None
+        return (len(times) - 1) / (times[-1] - times[0])
 
     def advance(self, steps: int) -> None:
         """Step the controller and show the result (every phase of the new cycle)."""
         self.session.step(steps)
         self.phase = LAST_PHASE
+        self.replaying = False
         self.show_state()
 
     def show_state(self) -> None:
@@ -199,7 +227,7 @@ class DhlcsApp(App[None]):
         name = session.node_names[self.selected]
         snap = session.snapshot
         with self.batch_update():
-            self.main.set_class(snap.emergency, "-emergency")
+            self.main.set_class(self.judged_emergency(), "-emergency")
             self.main.set_class(self.cycle_open, "-cycle")
             flash = max(FLASH, self.speed)  # a fast tick must not skip the flash
             recent = {e.kind for e in session.events if session.cycle - e.cycle < flash}
@@ -208,24 +236,37 @@ class DhlcsApp(App[None]):
             self.world_box.border_title = self.world_title(snap)
             self.world_box.border_subtitle = self.counters(snap)
             self.events.show(session, self.speed)
-            self.status.show(session, self.playing, self.speed, self.fps)
+            self.status.show(session, self.playing, self.speed, self.fps, self.measured_fps)
             if self.cycle_open:
                 self.cycle_box.border_title = f"Cycle of [{self.selected + 1}] {name}"
-                self.cycle_view.show(session, self.selected, self.phase)
+                self.cycle_view.show(session, self.selected, self.phase, self.replaying)
                 return
             self.world.show(snap)
             self.hierarchy.show(session, self.selected)
             self.rules_box.border_title = f"Rules of [{self.selected + 1}] {name}"
-            self.rules_title.update(summary(session, name, self.rules), layout=False)
+            self.rules_title.update(summary(session, name, self.rules, self.rules_title.size.width), layout=False)
             self.rules.show(session, name)
             self.plot.show(session.history, session.controller.performance.window,
-                           session.floor)
+                           session.floor, session.previous)
+
+    def judged_emergency(self) -> bool:
+        """The emergency the trainer judged the last move by (the hierarchy's step)."""
+        record = self.session.record
+        return record.percept.emergency if record is not None else \
+            self.session.snapshot.emergency
 
     def world_title(self, snap) -> str:
-        """"World", or the emergency in words short enough for the box."""
-        if not snap.emergency:
+        """"World", or the emergency in words short enough for the box. The banner
+        follows the state the trainer judged the last move by, as the hierarchy does;
+        an emergency first heard after the move is told as such."""
+        width = (self.world_box.size.width or self.size.width // 2) - 4
+        if not self.judged_emergency():
+            if snap.emergency:
+                for text in ("World · emergency heard after this move: next, escape",
+                             "World · emergency heard now", "World · heard"):
+                    if len(text) <= width:
+                        return text
             return "World"
-        width = self.world_box.size.width - 4
         for text in ("World · EMERGENCY: the robot should ESCAPE to the lair L",
                      "World · EMERGENCY: escape to L", "EMERGENCY→L", "EMERG"):
             if len(text) <= width:
@@ -237,11 +278,12 @@ class DhlcsApp(App[None]):
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Space reads "Play" while paused and "Pause" while playing: of its two
-        bindings only the one that applies is active (and shown)."""
+        bindings only the one that applies is active (and shown). While the terminal
+        is too small the run waits, and neither is offered."""
         if action == "play":
-            return not self.playing
+            return not self.playing and not self.too_small
         if action == "pause":
-            return self.playing
+            return self.playing and not self.too_small
         return True
 
     # -- actions (one per key) --------------------------------------------------
@@ -314,27 +356,60 @@ class DhlcsApp(App[None]):
             return
         self.say(f"saved {path}")
 
+    def pause_run(self) -> None:
+        """Stop the animation (if it plays) and say so in the footer."""
+        if self.playing:
+            self.playing = False
+            self._sync_timer()
+            self.refresh_bindings()
+
     def action_help(self) -> None:
-        """?: the help screen."""
+        """?: the help screen; the run waits behind it."""
         if not isinstance(self.screen, HelpScreen):
+            self.pause_run()
+            self.show_state()
             self.push_screen(HelpScreen())
 
     def action_cycle_view(self) -> None:
-        """c: open or close the cycle view of the selected LCS."""
+        """c: open or close the cycle view of the selected LCS (it opens on the whole cycle)."""
         self.cycle_open = not self.cycle_open
         self.phase = LAST_PHASE
+        self.replaying = False
+        self.show_state()
+        self.call_after_refresh(self.show_state)  # titles sized by the new layout
+
+    def action_close_cycle_view(self) -> None:
+        """Escape: close the cycle view."""
+        if self.cycle_open:
+            self.action_cycle_view()
+
+    def action_exact(self) -> None:
+        """x: the cycle view's full-precision column (strength before and after)."""
+        self.cycle_view.exact = not self.cycle_view.exact
+        self.say("cycle view: full-precision strengths " +
+                 ("shown" if self.cycle_view.exact else "hidden"))
         self.show_state()
 
     def action_phase(self, delta: int) -> None:
-        """. and ,: replay the last cycle phase by phase (past the last: one step)."""
-        if not self.cycle_open:
+        """. and ,: replay the last cycle phase by phase. The whole cycle (as ``c``
+        opens it) replays from phase 1; past the last phase of a replay, one step
+        and its phase 1; before any cycle, one step."""
+        if self.session.record is None:
+            self.session.step(1)
+            self.cycle_open, self.phase, self.replaying = True, 0, True
+            self.say("no cycle yet: stepped one cycle, phase 1")
+        elif not self.cycle_open:
             self.cycle_open = True
             self.phase = 0 if delta > 0 else LAST_PHASE
+            self.replaying = delta > 0
+        elif delta > 0 and self.phase == LAST_PHASE and not self.replaying:
+            self.phase, self.replaying = 0, True
         elif delta > 0 and self.phase == LAST_PHASE:
             self.session.step(1)
             self.phase = 0
         else:
             self.phase = max(0, min(LAST_PHASE, self.phase + delta))
+            self.replaying = True
         self.show_state()
 
     def action_toggle_theme(self) -> None:
@@ -347,7 +422,7 @@ class DhlcsApp(App[None]):
             self.apply_theme()
 
     def apply_theme(self) -> None:
-        self.legend.update(legend_text(self))
+        self.show_legend()
         self.world.restyle()
         self.rules.restyle()
         self.show_state()
@@ -366,9 +441,11 @@ class DhlcsApp(App[None]):
         except ValueError as err:
             self.say(str(err))
             return
+        self.pause_run()  # a situation is there to be looked at: space plays on
         self.phase = LAST_PHASE
         self.show_state()
-        self.say(f"situation: {situation.title} ({situation.behaviour}); rules kept")
+        self.say(f"situation: {situation.title} ({situation.behaviour}); paused; "
+                 "rules and caught/lost kept")
 
     def action_move(self, rows: int) -> None:
         """↑ ↓ PgUp PgDn Home End: move in the rule table (or scroll the cycle view)."""
@@ -377,7 +454,7 @@ class DhlcsApp(App[None]):
             return
         self.rules.move_cursor(rows)
         self.rules_title.update(summary(self.session, self.session.node_names[self.selected],
-                                        self.rules), layout=False)
+                                        self.rules, self.rules_title.size.width), layout=False)
 
     def action_jump_fired(self) -> None:
         """f: put the cursor on the rule that fired."""

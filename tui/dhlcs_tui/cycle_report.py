@@ -27,7 +27,9 @@ from .session import Session
 PHASES = ("message", "match", "admit", "auction", "taxes", "clearinghouse", "reinforce", "GA")
 """The phases the cycle view steps through, in the engine's order (steps 1-10)."""
 PHASE_STEPS = ("1", "2", "3", "4", "5", "6", "8", "9")
-"""The engine's step number each phase shows (dhlcs_edu.engine.classifier_system)."""
+"""The engine's step number each phase shows (dhlcs_edu.engine.classifier_system); the
+view numbers its phases 1-8 and names the engine's step beside (its step 7, the
+effectors, is the robot's move, shown in the world panel)."""
 PHASE_RECORDS = ("Detectors", "Match", "Admission", "Auction", "Taxes", "Clearing",
                  "Reinforcement", "Advance")
 """The engine's record of each step (dhlcs_edu.engine.cycle)."""
@@ -85,6 +87,12 @@ class CycleReport:
     """Drawn from the engine's step records (else from the Trace)."""
 
 
+def rule_sigma(text: str) -> float:
+    """σ of a rule written ``c1;c2:action``: non-# positions of the condition / its length."""
+    condition = text.split(":")[0].replace(";", "")
+    return (len(condition) - condition.count("#")) / len(condition)
+
+
 def cycle_report(session: Session, name: str) -> CycleReport | None:
     """The report of LCS ``name``'s last recorded cycle (None before the first step)."""
     record = session.record
@@ -139,11 +147,13 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
         text = before.texts[i] if before.texts is not None else cs.rule_text(i)
         start = float(before.strength[i])
         covered = cover is not None and cover.replaced == i
-        if covered:  # the rule that matched is the new one
+        sigma = float(before.specificity[i])
+        if covered:  # the rule that matched is the new one: its text, strength and σ
             text, start = cover.rule, float(cover.strength)
+            sigma = rule_sigma(text)
         after_cycle = start - tax - paid + received + reward
         rows.append(Row(
-            index=i, rule=text, sigma=float(before.specificity[i]), matched=matched,
+            index=i, rule=text, sigma=sigma, matched=matched,
             admitted=admitted, bid=float(bids[i]) if admitted else None,
             effective_bid=float(ebids[i]) if admitted else None, tax=tax, paid=paid,
             received=received, reward=reward, before=start,

@@ -56,6 +56,12 @@ class History:
                 self.samples = self.samples[1::2]
                 self.stride *= 2
 
+    def at(self, step: int) -> tuple[float, float] | None:
+        """The kept sample nearest to step ``step`` (1-based; None: the run ended before)."""
+        if step < 1 or step > self.steps or not self.samples:
+            return None
+        return self.samples[min(len(self.samples) - 1, max(0, step // self.stride - 1))]
+
     def resample(self, n: int) -> list[tuple[float, float]]:
         """``n`` evenly spaced samples from the start to now (fewer if there are fewer)."""
         m = len(self.samples)
@@ -136,6 +142,8 @@ class Session:
         self.seed = self.experiment.seeds[0] if seed is None else seed
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ParameterError("seed", self.seed, "must be an integer >= 0")
+        self.previous: tuple[str, History] | None = None
+        """The approach before the last switch (``a``) and its curve, kept for the plot."""
         self.reset()
 
     def reset(self) -> None:
@@ -154,13 +162,18 @@ class Session:
     def next_approach(self) -> str:
         """Switch to the next approach in :data:`APPROACHES` and restart (same seed)."""
         names = list(APPROACHES)
+        if self.history.steps:
+            self.previous = (self.approach, self.history)
         self.approach = names[(names.index(self.approach) + 1) % len(names)]
         self.reset()
         return self.approach
 
     def prepare(self, name: str) -> situations.Situation:
-        """Restart the world in a prepared situation; the rule stores stay as they are."""
-        world = situations.prepared_world(name, self.controller.world.layout, seed=self.seed)
+        """Restart the world in a prepared situation; the rule stores and the run's
+        caught/lost counts stay as they are."""
+        old = self.controller.world
+        world = situations.prepared_world(name, old.layout, seed=self.seed)
+        world.catches, world.goals_reached = old.catches, old.goals_reached  # the run's tally
         self.controller.world = world
         self.record = None
         self.situation = name

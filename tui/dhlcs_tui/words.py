@@ -67,11 +67,12 @@ def approach_line(name: str) -> str:
 
 
 def describe_output(bits: str | None) -> str:
-    """A 4-bit output as words: heading octant and the active/move bit."""
+    """A 4-bit output as words: heading octant and the active/move bit ("move" or
+    "stay", the words the ACTION line uses too)."""
     if bits is None:
         return "none (empty pool)"
     heading, active = COMPASS[int(bits[:3], 2)], bits[3] == "1"
-    return f"{heading} {'move' if active else 'idle'}"
+    return f"{heading} {'move' if active else 'stay'}"
 
 
 def describe_features(group: tuple[str, ...], bits: str) -> str:

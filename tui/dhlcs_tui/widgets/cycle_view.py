@@ -15,7 +15,15 @@ from textual.widget import Widget
 
 from dhlcs_edu.environments.robot.sensors import FEATURES
 
-from ..cycle_report import PHASE_RECORDS, PHASE_STEPS, PHASES, CycleReport, Row, cycle_report
+from ..cycle_report import (
+    PHASE_RECORDS,
+    PHASE_STEPS,
+    PHASES,
+    CycleReport,
+    Row,
+    cycle_report,
+    rule_sigma,
+)
 from ..palette import palette
 from ..session import Session
 from ..words import APPROACH_FORMULA, APPROACH_MEANING, describe_features, describe_output
@@ -29,30 +37,68 @@ def _num(value: float | None, width: int = 6, signed: bool = False) -> str:
     return f"{value:+{width}.2f}" if signed else f"{value:{width}.2f}"
 
 
-def header_line(noise: bool, rule_width: int) -> str:
+def _cents(value: float) -> int:
+    return round(value * 100)
+
+
+def shown_numbers(row: Row) -> tuple[float, float, float, float, float]:
+    """Tax, bucket, reward, S before and S after, rounded to cents so that the row
+    adds up as shown: before − tax + bucket + reward = after.
+
+    Each step's running strength is rounded and a column shows the difference of
+    two rounded running values, so a column can differ from its own rounding by
+    one cent (the ``x`` key shows full precision)."""
+    before = _cents(row.before)
+    taxed = _cents(row.before - row.tax)
+    cleared = _cents(row.before - row.tax - row.paid + row.received)
+    after = _cents(row.after)
+    return ((before - taxed) / 100, (cleared - taxed) / 100, (after - cleared) / 100,
+            before / 100, after / 100)
+
+
+def header_line(noise: bool, rule_width: int, exact: bool = False) -> str:
     """Column titles (shown from the first phase; the numbers fill in as phases pass)."""
     ebid = f"{'ebid':>7}" if noise else ""
+    full = f"  {'exact S before → after':<21}" if exact else ""
     return (f"  {'id':>3} {'rule':<{rule_width}}{'σ':>5} {'pool':<4}{'bid':>6}{ebid}"
-            f"{'tax':>6}{'bucket':>7}{'reward':>7} {'S before → after':>15}")
+            f"{'tax':>6}{'bucket':>7}{'reward':>7} {'S before → after':>15}{full}")
 
 
-def row_line(row: Row, phase: int, noise: bool, rule_width: int) -> str:
+def row_line(row: Row, phase: int, noise: bool, rule_width: int, exact: bool = False) -> str:
     """One rule's row with the columns revealed so far."""
     show = {name: phase >= PHASES.index(name) for name in PHASES}
+    tax_v, bucket_v, reward_v, before_v, after_v = shown_numbers(row)
     mark = "▶" if row.winner and show["auction"] else " "
     pool = ("yes" if row.admitted else "no") if show["admit"] else "·"
     if not row.matched:
         pool = "—"
     bid = _num(row.bid if show["auction"] else None, 6)
     ebid = (" " + _num(row.effective_bid if show["auction"] else None)) if noise else ""
-    tax = _num(row.tax if show["taxes"] else None, 6)
-    bucket = _num(row.received - row.paid if show["clearinghouse"] else None, 7, signed=True)
-    reward = _num(row.reward if show["reinforce"] else None, 7, signed=True)
-    after = f"{row.after:6.2f}" if show["reinforce"] else "     ·"
+    tax = _num(tax_v if show["taxes"] else None, 6)
+    bucket = _num(bucket_v if show["clearinghouse"] else None, 7, signed=True)
+    reward = _num(reward_v if show["reinforce"] else None, 7, signed=True)
+    after = f"{after_v:6.2f}" if show["reinforce"] else "     ·"
     gone = "†GA" if row.replaced and show["GA"] else ""
     rule = row.rule.replace(":", "→")
+    full = ""
+    if exact:
+        full = f"  {row.before:.6f} → " + (f"{row.after:.6f}" if show["reinforce"] else "·")
     return (f"{mark} {row.index:>3} {rule:<{rule_width}}{row.sigma:5.2f} {pool:<4}"
-            f"{bid}{ebid}{tax}{bucket}{reward} {row.before:6.2f} → {after}{gone}")
+            f"{bid}{ebid}{tax}{bucket}{reward} {before_v:6.2f} → {after}{gone}{full}")
+
+
+def ordered(rows, phase: int) -> list[Row]:
+    """The table's order at ``phase``: nothing is told before its phase. From the
+    clearinghouse on, the rule being paid (bucket brigade) is pinned at the top,
+    then the winner (from the auction on), the pool (from admission on), by bid."""
+    show = {name: phase >= PHASES.index(name) for name in PHASES}
+    return sorted(rows, key=lambda r: (
+        not (show["clearinghouse"] and r.received > 0),
+        not (show["auction"] and r.winner),
+        not (show["admit"] and r.admitted),
+        not r.matched,
+        -(r.effective_bid or 0.0) if show["auction"] else 0.0,
+        r.index))
 
 
 def threshold_text(report: CycleReport) -> str:
@@ -63,18 +109,28 @@ def threshold_text(report: CycleReport) -> str:
     return f"{formula}; now σ {sign} {report.threshold:.3f}"
 
 
-def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
+def hint_text(phase: int, replaying: bool) -> str:
+    """What the phase keys do from here."""
+    if phase == ALL and not replaying:
+        return "  . replay from phase 1 · n step · x exact · Esc close"
+    if phase == ALL:
+        return "  , back · . next cycle · x exact · Esc close"
+    return "  , back · . next phase · x exact · Esc close"
+
+
+def cycle_lines(session: Session, index: int, phase: int, styles, exact: bool = False,
+                replaying: bool = False) -> list[Text]:
     """The whole view for LCS ``index`` up to ``phase`` (0..7)."""
     name = session.node_names[index]
     head = Text()
     report = cycle_report(session, name)
     if report is None:
-        return [Text("(no cycle yet: press n to step)", style=styles["muted"])]
+        return [Text("(no cycle yet: press n to step, or . to step into phase 1)",
+                     style=styles["muted"])]
     noise = session.controller.params.bid_noise > 0
     head.append(f"cycle {report.cycle} · phase {phase + 1}/{len(PHASES)}: {PHASES[phase]} "
-                f"(step {PHASE_STEPS[phase]}, {PHASE_RECORDS[phase]})", style="bold")
-    head.append("  , . phases · n step · c close", style=styles["muted"])
-    lines = [head]
+                f"(engine step {PHASE_STEPS[phase]}, {PHASE_RECORDS[phase]})", style="bold")
+    lines = [head, Text(hint_text(phase, replaying), style=styles["muted"])]
     node = session.controller.wiring.nodes[index]
     lines.append(Text(f"1 message   {' '.join(report.messages)} = "
                       f"{message_words(session, node, report.messages)}"))
@@ -92,18 +148,22 @@ def cycle_lines(session: Session, index: int, phase: int, styles) -> list[Text]:
         if report.cover is not None:
             cover = report.cover
             lines.append(Text(f"3b cover    empty pool: covering wrote {cover.rule} over rule "
-                              f"{cover.replaced} (S {cover.strength:.2f})"))
+                              f"{cover.replaced} (S {cover.strength:.2f}, "
+                              f"σ {rule_sigma(cover.rule):.2f})"))
     lines.extend(phase_sentences(session, report, phase, styles))
     width = max([9] + [len(r.rule) for r in report.rows]) + 1
-    lines.append(Text(header_line(noise, width), style="bold"))
-    for row in report.rows:
-        kind = ("fired" if row.winner and phase >= 3 else
-                "payee" if row.received and phase >= 5 else
+    lines.append(Text(header_line(noise, width, exact), style="bold"))
+    for row in ordered(report.rows, phase):
+        kind = ("payee" if row.received and phase >= 5 else
+                "fired" if row.winner and phase >= 3 else
                 "admitted" if row.admitted and phase >= 2 else
                 "matched" if row.matched else "other")
-        lines.append(Text(row_line(row, phase, noise, width), style=styles[kind]))
+        lines.append(Text(row_line(row, phase, noise, width, exact), style=styles[kind]))
     if not report.rows:
         lines.append(Text("  (no rule matched)", style=styles["muted"]))
+    elif phase >= 4:
+        lines.append(Text("  each row adds up as shown: before − tax + bucket + reward = after "
+                          "(cents rounded so; x: exact)", style=styles["muted"]))
     return lines
 
 
@@ -142,8 +202,43 @@ def action_words(session: Session, report: CycleReport) -> str:
     return describe_output(report.action)
 
 
+def reward_words(session: Session, report: CycleReport) -> str:
+    """The reward spelled out: R × grade, and why that grade."""
+    params = session.controller.params
+    grades = session.controller.reward_grades
+    if not params.reward or report.reward <= 0:
+        return f"+{report.reward:.2f}"
+    grade = report.reward / params.reward
+    k = next((k for k, g in enumerate(grades) if abs(g - grade) < 1e-9), None)
+    why = ("" if k is None else "exact heading" if k == 0 else
+           f"heading {k} octant{'s' if k > 1 else ''} off the trainer's")
+    if len(grades) == 1:
+        return f"R = +{report.reward:.2f}"
+    return (f"R × grade = {params.reward:g} × {grade:g} = +{report.reward:.2f}"
+            + (f" ({why}; grades {', '.join(f'{g:g}' for g in grades)} for 0, 1, ... "
+               "octants off)" if why else ""))
+
+
+def ga_lines(report: CycleReport, styles) -> list[Text]:
+    """The GA's parents and offspring, one line per offspring (the first few)."""
+    replaced = len({b.replaced for b in report.births})
+    out = [Text(f"8 GA        {len(report.births)} offspring replaced {replaced} rules "
+                "(marked †GA); parents chosen by strength (roulette)", style=styles["ga"])]
+    shown = report.births[:6]
+    for birth in shown:
+        p1, p2 = birth.parents
+        how = f"crossover at {birth.site}" if birth.site else "no crossover"
+        out.append(Text(f"            parents {p1} × {p2} ({how}, then mutation) → "
+                        f"offspring over rule {birth.replaced}, S {birth.strength:.2f}",
+                        style=styles["ga"]))
+    if len(report.births) > len(shown):
+        out.append(Text(f"            ... and {len(report.births) - len(shown)} more",
+                        style=styles["muted"]))
+    return out
+
+
 def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -> list[Text]:
-    """One sentence per phase reached, under the table."""
+    """One sentence per phase reached, under the table; numbered as the phases are."""
     out = []
     winner = report.winner
     params = session.controller.params
@@ -157,6 +252,8 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             out.append(Text(f"4 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins"))
             out.append(Text(f"            winner ▶{winner}{tie}"))
+            out.append(Text("            (S: the strength before the cycle)",
+                            style=styles["muted"]))
             out.append(Text(f"            its action {report.action}: "
                             f"{action_words(session, report)}"))
             if not params.bid_noise:
@@ -164,18 +261,22 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                                 style=styles["muted"]))
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
+        left_out = sum(r.matched and not r.admitted for r in report.rows)
         if report.tax_scheme == "paper":
             out.append(Text(f"5 taxes     Tax_bid {params.tax_bid}·S on the pool but the "
                             f"winner: {pool_tax:.2f} in all"))
             out.append(Text(f"            Tax_life {params.tax_life}·S on the "
                             f"{report.life_taxed} unmatched rules: "
                             f"{report.life_tax_total:.2f} in all"))
+            if left_out:
+                out.append(Text(f"            the {left_out} matched but not admitted pay no "
+                                "tax", style=styles["muted"]))
         else:
             out.append(Text(f"5 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
                             f"Tax_bid {params.tax_bid}·S on the matched"))
     if phase >= 5 and winner >= 0:
         if report.payee >= 0:
-            to = f" to ▶{report.payee}, the last winner (bucket brigade)"
+            to = f" to ▶{report.payee}, the last winner (bucket brigade; pinned on top)"
         elif params.bucket_brigade:
             to = "; no previous winner: it leaves the system"
         else:
@@ -185,21 +286,19 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
         if report.correct is None:
             pass
         elif report.correct:
-            out.append(Text.assemble("8 reinforce ", ("✓ right", styles["good"]),
-                                     f": reward +{report.reward:.2f} to ▶{winner}"
+            out.append(Text.assemble("7 reinforce ", ("✓ right", styles["good"]),
+                                     f": reward {reward_words(session, report)} to ▶{winner}"
                                      if winner >= 0 else ": no winner to reward"))
         else:
-            out.append(Text.assemble("8 reinforce ", ("✗ wrong", styles["bad"]),
+            out.append(Text.assemble("7 reinforce ", ("✗ wrong", styles["bad"]),
                                      f": {report.reward:+.2f} (punishment "
                                      f"{params.punishment})"))
     if phase >= 7:
         if report.births:
-            replaced = len({b.replaced for b in report.births})
-            out.append(Text(f"9 GA        {len(report.births)} offspring replaced {replaced} "
-                            "rules (marked †GA)", style=styles["ga"]))
+            out.extend(ga_lines(report, styles))
         else:
             ga_in = session.ga_in
-            out.append(Text("9 GA        no GA event this cycle" +
+            out.append(Text("8 GA        no GA event this cycle" +
                             (f" (next in {ga_in} cycles)" if ga_in else " (GA off)")))
     return out
 
@@ -212,19 +311,24 @@ class CycleView(Widget):
         self.session = session
         self.index = 0
         self.phase = ALL
+        self.exact = False
+        """Show the strengths before and after at full precision (key ``x``)."""
+        self.replaying = False
         self._lines: list[Text] | None = None
         self._count = -1
 
-    def show(self, session: Session, index: int, phase: int) -> None:
+    def show(self, session: Session, index: int, phase: int, replaying: bool = False) -> None:
         """Redraw; a new layout only when the number of lines changes."""
         self.session, self.index, self.phase = session, index, phase
-        self._lines = cycle_lines(session, index, phase, palette(self))
+        self.replaying = replaying
+        self._lines = cycle_lines(session, index, phase, palette(self), self.exact, replaying)
         self.refresh(layout=len(self._lines) != self._count)
         self._count = len(self._lines)
 
     def lines(self) -> list[Text]:
         if self._lines is None:
-            self._lines = cycle_lines(self.session, self.index, self.phase, palette(self))
+            self._lines = cycle_lines(self.session, self.index, self.phase, palette(self),
+                                      self.exact, self.replaying)
         return self._lines
 
     def render(self) -> Text:

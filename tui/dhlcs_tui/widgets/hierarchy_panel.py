@@ -72,7 +72,7 @@ def node_lines(session: Session, index: int, selected: bool, narrow: bool,
         passed = Text("     passed up: " if not narrow else "    up: ")
         passed.append(chosen or "nothing", style="bold")
         if wanted is not None:
-            passed.append(f" (trainer: {wanted})" if not narrow else f" (want {wanted})",
+            passed.append(trainer_choice_words(session, node.name, wanted, narrow),
                           style=styles["muted"])
         lines.append((PASSED, passed))
     elif selected and node.inputs[0].startswith("env:"):
@@ -80,28 +80,63 @@ def node_lines(session: Session, index: int, selected: bool, narrow: bool,
         if group:
             words = describe_features(group, record.inputs[node.name][0])
             lines.append((WORDS, Text(f"     = {words}", style="italic")))
-    lines.append((SELECTED_POOL if selected else POOL, pool_line(record, node.name, narrow)))
+    lines.append((SELECTED_POOL if selected else POOL,
+                  pool_line(record, node.name, narrow, strength_before(session, node.name))))
     return lines
 
 
-def pool_line(record: StepRecord, name: str, narrow: bool = False) -> Text:
-    """Matching pool size (admitted/matched) and the winning rule with its strength and bid.
+def strength_before(session: Session, name: str) -> float | None:
+    """The winner's strength at the start of the cycle, the S its bid was computed
+    from (a rule written by covering in this cycle starts at the cover's strength)."""
+    record, before = session.record, session.before.get(name)
+    if record is None or before is None:
+        return None
+    winner = record.traces[name].winner
+    if winner < 0:
+        return None
+    cover = session.step_records.get(name, {}).get("covered")
+    if cover is not None and cover.replaced == winner:
+        return float(cover.strength)
+    return float(before.strength[winner])
 
-    Narrow: ``  2/18 ▶ ####;####→1001 S7.3 b7.30``; wide: the same with the
-    words ``pool`` and ``bid`` and spaces around the arrow.
+
+def trainer_choice_words(session: Session, name: str, wanted: str, narrow: bool) -> str:
+    """What the trainer wanted this selector to pass up, and why when its choice does
+    not drive the robot (a higher coordinator passes another input up)."""
+    control = session.record.behaviour  # the trainer's behaviour in control
+    nodes = {n.name: n for n in session.controller.wiring.nodes}
+    below = [spec for spec in nodes[name].inputs if not spec.startswith("env:")]
+    drives = not control or wanted == control or control in below or any(
+        control in nodes[spec].inputs for spec in below if spec in nodes)
+    if narrow:
+        return f" (want {wanted})" if drives else f" (want {wanted}; {control} on)"
+    if drives:
+        return f" (trainer: {wanted})"
+    return f" (trainer: {wanted}; {control} outranks)"
+
+
+def pool_line(record: StepRecord, name: str, narrow: bool = False,
+              before: float | None = None) -> Text:
+    """Matching pool size (admitted/matched) and the winning rule with its bid and
+    strength: S before the cycle, the bid C_bid·S computed from it, S after the cycle.
+
+    Narrow: ``  2/18 ▶ ####;####→1001 S50.00 b22.50→27.49``; wide:
+    ``  2/18  ▶ ####;####→1001 S 50.00 bid 22.50 → S 27.49``.
     """
     trace = record.traces[name]
     pool = f"{len(trace.admitted):>3}/{len(trace.matched):<3}"
-    line = Text(f"  {pool} " if narrow else f"   pool {pool} ")
+    line = Text(f"  {pool} ")
     if trace.winner < 0:
         line.append("no winner", style="dim")
         return line
     bid = trace.all_bids[trace.winner]
     replaced = trace.winner in {birth.replaced for birth in trace.ga}
-    rule = trace.winner_rule.replace(":", "→" if narrow else " → ")
+    rule = trace.winner_rule.replace(":", "→")
     line.append(f"▶ {rule}", style=FIRED + (" strike" if replaced else ""))
-    line.append(f" S{trace.winner_strength:.1f} b{bid:.2f}" if narrow else
-                f" S {trace.winner_strength:.1f} bid {bid:.2f}")
+    start = "" if before is None else f"{before:.2f}"
+    after = trace.winner_strength
+    line.append(f" S{start} b{bid:.2f}→{after:.2f}" if narrow else
+                f" S {start} bid {bid:.2f} → S {after:.2f}")
     if replaced:  # the GA replaced the rule at the end of the cycle
         line.append("†GA" if narrow else " †GA", style="bold")
     return line
@@ -136,8 +171,7 @@ REASONS = {
     "escaping": ("the emergency is heard (priority 1: escaping)", "emergency heard: escape"),
     "avoiding": ("an obstacle is too close (priority 2: avoiding)", "obstacle too close: avoid"),
     "chasing": ("object in sight, no danger (priority 3: chasing)", "object in sight: chase"),
-    "approaching": ("object out of sight, no danger (3: approaching)",
-                    "object unseen: approach goal"),
+    "approaching": ("object out of sight, no danger (3)", "unseen: approach goal"),
 }
 """Why the trainer put each behaviour in control (wide, narrow): its priority order."""
 
@@ -161,6 +195,9 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
         heading, move = record.action
         line.append(f"{COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
     line.append_text(verdict(record.correct, styles))
+    off = octants_off(record)
+    if off:
+        line.append(f" {off}", style="bold")
     wanted = COMPASS[record.correct_move >> 1]
     tolerance = session.controller.tolerance
     ok = f"±{tolerance}" if tolerance else " exact"
@@ -169,14 +206,41 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
     else:
         line.append(f"  trainer: {activity_of(record).upper()} → {wanted} move ({ok.strip()})")
     why = Text("  why: ", style=styles["muted"])
-    why.append(reason_of(record, narrow), style=styles["muted"])
+    sight = sight_words(session, record, narrow) if activity_of(record) == "approaching" else ""
+    why.append(sight or reason_of(record, narrow), style=styles["muted"])
     control = getattr(record, "in_control", None)
     lines = [(MUST, line), (WHY, why)]
     if control is not None or getattr(record, "chosen", None):
-        drove = Text("   drove the robot: " if not narrow else "  drove: ")
+        drove = Text("   drove the robot: " if not narrow else "  drove the robot: ")
         drove.append(control or "nothing", style="bold")
-        lines.append((DRIVE, drove))
+        lines.append((WHY, drove))
     return lines
+
+
+def sight_words(session: Session, record: StepRecord, narrow: bool) -> str:
+    """Why the object is out of sight: too far (its distance against the sight range)
+    or an obstacle on the line of sight. Empty when it is in sight."""
+    percept = record.percept
+    if percept.object_visible:
+        return ""
+    sight = session.controller.world.layout.sight_range
+    if percept.object_distance > sight:
+        far = percept.object_distance
+        return (f"unseen ({far:.0f} > sight {sight:.0f}): approach" if narrow else
+                f"out of sight: object {far:.0f} away, sight range {sight:.0f} (3)")
+    return "unseen (view blocked): approach" if narrow else \
+        "out of sight: an obstacle blocks the view (3)"
+
+
+def octants_off(record: StepRecord) -> str:
+    """The move's heading against the trainer's: "exact", "1 octant off", "n octants off"
+    (the controller's ``heading_error``; empty when the robot did not move)."""
+    error = getattr(record, "heading_error", -1)
+    if record.action is None or error < 0:
+        return ""
+    if error == 0:
+        return "exact"
+    return "1 octant off" if error == 1 else f"{error} octants off"
 
 
 def hierarchy_lines(session: Session, selected: int, compact: bool = False,
@@ -204,10 +268,9 @@ def hierarchy_lines(session: Session, selected: int, compact: bool = False,
     if not compact:
         lines.append((EXTRA, Text.assemble(("   ▲ ", styles["flow"]),
                                            f"sensors: message {chunks}")))
-        if not narrow:
-            formula = APPROACH_FORMULA.get(session.approach, "")
-            lines.append((EXTRA, Text(f"pool approach {session.approach}: {formula}",
-                                      style=styles["muted"])))
+    formula = APPROACH_FORMULA.get(session.approach, "")
+    lines.append((FLOW, Text(f"pool approach {session.approach}: {formula}",
+                             style=styles["muted"])))
     return lines
 
 

@@ -29,6 +29,8 @@ SERIES_STYLES = ("eq1", "window")
 LABEL_WIDTH = 9
 """Six characters of label, a space, the axis mark (1 or 0) and the axis line."""
 FLOOR_MARK = "┈"
+PREVIOUS_MARK = "•"
+"""The previous approach's curve (after ``a``), on the same cycle axis."""
 BOLD = Style(bold=True)
 
 
@@ -66,18 +68,36 @@ class PerformancePlot(Widget):
         self.window = 50
         self.floor = 0.0
         self._heights: dict[tuple[int, int], list[int]] = {}
+        self.previous: tuple[str, History] | None = None
+        self.before: list[tuple[float, float] | None] = []
+        """The previous approach's values under each column (None: it had not got there)."""
 
-    def show(self, history: History, window: int, floor: float = 0.0) -> None:
-        """Plot the run so far, resampled to the width."""
+    def show(self, history: History, window: int, floor: float = 0.0,
+             previous: tuple[str, History] | None = None) -> None:
+        """Plot the run so far, resampled to the width; ``previous``: the approach
+        before the last switch and its curve, drawn as dots on the same cycle axis."""
         self.history, self.window, self.floor = history, window, floor
-        wide = self.size.width >= 40
-        self.border_title = (f"Performance · {FLOOR_MARK} random floor {floor:.2f}" if wide
-                             else f"Perf · {FLOOR_MARK}floor {floor:.2f}")
-        self.border_subtitle = f"cycles 0..{history.steps}"
+        self.previous = previous
+        self._titles()
         self._resample()
 
+    def _titles(self) -> None:
+        """The longest title that fits the box (a hidden box: the app's half width)."""
+        width = (self.size.width or self.app.size.width // 2) - 4
+        floor = f"{FLOOR_MARK} random floor {self.floor:.2f}"
+        prev = f" · {PREVIOUS_MARK} {self.previous[0]}" if self.previous else ""
+        for title in (f"Performance · {floor}{prev}" + (" before" if prev else ""),
+                      f"Performance · {floor}{prev}",
+                      f"Perf · {floor}{prev}", f"{floor}{prev}"):
+            if len(title) <= width:
+                break
+        self.border_title = title
+        if self.history is not None:
+            self.border_subtitle = f"cycles 0..{self.history.steps}"
+
     def on_resize(self) -> None:
-        """A new width needs a new resampling (e.g. back from "too small")."""
+        """A new width needs a new resampling (e.g. back from "too small") and titles."""
+        self._titles()
         self._resample()
 
     def _resample(self) -> None:
@@ -86,7 +106,15 @@ class PerformancePlot(Widget):
         self.samples = self.history.resample(max(1, self.size.width - LABEL_WIDTH))
         self.cycles = self.history.steps
         self._heights.clear()
+        self.before = self._previous_samples()
         self.refresh()
+
+    def _previous_samples(self) -> list[tuple[float, float] | None]:
+        """The previous approach's samples at the cycles of this run's columns."""
+        if not self.previous or not self.samples or self.history is None:
+            return []
+        steps, n = self.history.steps, len(self.samples)
+        return [self.previous[1].at(round(steps * (j + 1) / n)) for j in range(n)]
 
     def heights(self, series: int, rows: int) -> list[int]:
         """Bar heights of one series (computed once per resampling, not once per row)."""
@@ -117,15 +145,20 @@ class PerformancePlot(Widget):
             return Strip.blank(width, base)
         styles = palette(self)
         bars = bar_row(self.heights(series, rows), row, rows)
+        style = styles[SERIES_STYLES[series]]
+        on_bar = Style(color=style.color, reverse=True)  # the bar's colour behind a mark
+        prev_rows = [None if v is None else floor_row(v[series], rows) for v in self.before]
         segments = [Segment(self.label(series, row, rows), BOLD)]
-        if row == floor_row(self.floor, rows):
-            floor_style = styles["floor"]
-            style = styles[SERIES_STYLES[series]]
-            for blank, run in _runs(bars):
-                segments.append(Segment(FLOOR_MARK * len(run), floor_style) if blank
-                                else Segment(run, style))
-        else:
-            segments.append(Segment(bars, styles[SERIES_STYLES[series]]))
+        floor_here = row == floor_row(self.floor, rows)
+        for j, char in enumerate(bars):
+            if j < len(prev_rows) and prev_rows[j] == row:  # the previous approach's dot
+                segments.append(Segment(PREVIOUS_MARK, styles["floor"] + Style(bold=False)
+                                        if char == " " else on_bar))
+            elif floor_here:  # the floor is drawn over the bars too
+                segments.append(Segment(FLOOR_MARK, styles["floor"] if char == " " else
+                                        on_bar + Style(bold=True)))
+            else:
+                segments.append(Segment(char, style))
         return Strip(segments).apply_style(base).extend_cell_length(width, base).crop(0, width)
 
 

@@ -115,7 +115,8 @@ def rule_rows(session: Session, name: str, sort: str = "strength",
     return [rows[rank] for rank in range(len(rows))]
 
 
-def summary(session: Session, name: str, table: RuleTable | None = None) -> Text:
+def summary(session: Session, name: str, table: RuleTable | None = None,
+            width: int | None = None) -> Text:
     """The title line: rules and defaults, matched and pool, and the table's state.
 
     The box's title names the LCS already, so the line is short enough for the
@@ -126,17 +127,27 @@ def summary(session: Session, name: str, table: RuleTable | None = None) -> Text
     matched = 0 if trace is None else len(trace.matched)
     admitted = 0 if trace is None else len(trace.admitted)
     replaced = ga_replaced_winner(session, name)
-    text = Text(f"{cs.store.n} rules", style="bold")
-    if replaced < 0:  # the words of the flags d, m, p: at 80 x 24 the box shows no key
-        text.append(f" · default {int(cs.store.has_hash.sum())}")
-    text.append(f" · matched {matched} · pool {admitted}")
-    if replaced >= 0:
-        text.append(f" · GA replaced ▶{replaced}", style="bold")
+    table_state = ""
     if table is not None:
         if table.sort != SORTS[0]:
-            text.append(f" · by {table.sort}", style="bold")
+            table_state += f" · by {table.sort}"
         if table.only != "all":
-            text.append(f" · {table.only} only", style="bold")
+            table_state += f" · {table.only} only"
+    default = f" · default {int(cs.store.has_hash.sum())}"
+    counts = f" · matched {matched} · pool {admitted}"
+    if not width:
+        width = table.size.width if table is not None and table.size.width else 999
+    if len(f"{cs.store.n} rules{default}{counts}{table_state}") > width:
+        default = ""  # the flag d says it per rule; the table's state must show whole
+    if len(f"{cs.store.n} rules{counts}{table_state}") > width:
+        counts = f" · m {matched} · p {admitted}"  # the flags' letters, as in the table
+    text = Text(f"{cs.store.n} rules", style="bold")
+    if replaced < 0:  # the words of the flags d, m, p: at 80 x 24 the box shows no key
+        text.append(default)
+    text.append(counts)
+    if replaced >= 0:
+        text.append(f" · GA replaced ▶{replaced}", style="bold")
+    text.append(table_state, style="bold")
     return text
 
 

@@ -15,16 +15,37 @@ from rich.text import Text
 from textual.widget import Widget
 
 from ..session import Session
+from ..words import APPROACH_FORMULA
 
 
-def status_text(session: Session, playing: bool, speed: int, fps: int) -> Text:
-    """The status line, readable without colour."""
+def fps_words(fps: int, measured: float | None) -> str:
+    """The frame rate: measured while playing, else the setting, and said which."""
+    if measured is None:
+        return f"{fps} fps set"
+    return f"{measured:.0f} fps measured (set {fps})"
+
+
+def status_text(session: Session, playing: bool, speed: int, fps: int,
+                measured: float | None = None, width: int = 999) -> Text:
+    """The status line, readable without colour. When ``width`` is too small the
+    least important parts are left out whole, never cut: the frame rate, then the
+    speed, then the approach's formula."""
     snap = session.snapshot
-    text = Text()
-    text.append("▶ PLAYING" if playing else "⏸ PAUSED", style="bold reverse")
-    text.append(f"  cycle {session.cycle}  episode {snap.episode}  ")
-    text.append(f"pool approach {session.approach}", style="bold")
-    text.append(f"  seed {session.seed}  speed {speed}  {fps} fps")
+    formula = f": {APPROACH_FORMULA[session.approach]}" \
+        if session.approach in APPROACH_FORMULA else ""
+    extras = [f"  speed {speed}", f"  {fps_words(fps, measured)}"]
+    for keep_formula, keep in ((True, 2), (True, 1), (True, 0), (False, 0)):
+        text = Text()
+        text.append("▶ PLAYING" if playing else "⏸ PAUSED", style="bold reverse")
+        text.append(f"  cycle {session.cycle}  episode {snap.episode}  ")
+        text.append(f"pool approach {session.approach}", style="bold")
+        if keep_formula:
+            text.append(formula)
+        text.append(f"  seed {session.seed}")
+        for part in extras[:keep]:
+            text.append(part)
+        if text.cell_len <= width:
+            break
     return text
 
 
@@ -35,8 +56,10 @@ class StatusBar(Widget):
         super().__init__(id=id)
         self.text = Text("")
 
-    def show(self, session: Session, playing: bool, speed: int, fps: int) -> None:
-        self.text = status_text(session, playing, speed, fps)
+    def show(self, session: Session, playing: bool, speed: int, fps: int,
+             measured: float | None = None) -> None:
+        self.text = status_text(session, playing, speed, fps, measured,
+                                self.size.width or self.app.size.width)
         self.refresh()
 
     def render(self) -> Text:

@@ -31,15 +31,23 @@ hearing circle, is in the help)."""
 LEGEND_TEXT = "  ".join(f"{glyph} {words}" for glyph, words in LEGEND_ITEMS)
 
 
-def legend_text(widget=None) -> Text:
-    """The key, each glyph in the colour it has in the world."""
+def legend_text(widget=None, width: int = 0) -> Text:
+    """The key, each glyph in the colour it has in the world; with ``width``, the items
+    are packed into lines of that width, so a glyph never parts from its word."""
     styles = palette(widget) if widget is not None else DARK
     text = Text()
+    used = 0
     for n, (glyph, words) in enumerate(LEGEND_ITEMS):
-        if n:
+        size = len(glyph) + 1 + len(words)
+        if n and width and used + 2 + size > width:
+            text.append("\n")
+            used = 0
+        elif n:
             text.append("  ")
+            used += 2
         text.append(glyph, style=styles.get(glyph[0]))
         text.append(f" {words}")
+        used += size
     return text
 
 

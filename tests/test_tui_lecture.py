@@ -1,0 +1,336 @@
+"""dhlcs-tui, lecture-ready (issue 19): each glitch an instructor met, as a test.
+
+Every app test starts paused and is driven by key presses; nothing waits on the
+clock. The arithmetic of the cycle view is checked against the engine's
+records over many cycles, covering and GA events included.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from dhlcs_tui.app import DhlcsApp
+from dhlcs_tui.cycle_report import PHASES, cycle_report
+from dhlcs_tui.help_screen import HelpScreen
+from dhlcs_tui.session import Session
+from dhlcs_tui.widgets import CycleView, HierarchyPanel, PerformancePlot
+from dhlcs_tui.widgets.cycle_view import cycle_lines
+from dhlcs_tui.widgets.performance_plot import FLOOR_MARK, LABEL_WIDTH, floor_row, split_rows
+from textual.geometry import Region
+from textual.widgets import Input, TextArea
+
+from dhlcs_edu.experiments.robot import RobotExperiment, load_robot_experiment
+
+ROOT = Path(__file__).resolve().parents[1]
+LECTURE = ROOT / "experiments" / "lecture_bucket_brigade.toml"
+SIZES = [(120, 40), (100, 30), (80, 24)]
+
+
+@pytest.fixture(autouse=True)
+def no_cursor_blink(monkeypatch):
+    monkeypatch.setattr(Input, "cursor_blink", False)
+    monkeypatch.setattr(TextArea, "cursor_blink", False)
+
+
+def paused_app(approach: str = "baseline", seed: int = 0, experiment=None, **kw) -> DhlcsApp:
+    return DhlcsApp(Session(experiment, approach=approach, seed=seed), paused=True, **kw)
+
+
+def screen_text(widget) -> list[str]:
+    return [strip.text for strip in widget.render_lines(Region(0, 0, *widget.size))]
+
+
+def svg_lines(svg: str) -> list[str]:
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(svg)
+    ns = "{http://www.w3.org/2000/svg}"
+    rows: dict[float, list[tuple[float, str]]] = {}
+    for text in root.iter(f"{ns}text"):
+        y, x = float(text.get("y", 0)), float(text.get("x", 0))
+        rows.setdefault(y, []).append((x, "".join(text.itertext()).replace("\xa0", " ")))
+    return ["".join(part for _, part in sorted(parts)) for _, parts in sorted(rows.items())]
+
+
+def view_text(app) -> str:
+    return "\n".join(line.plain for line in app.query_one(CycleView).lines())
+
+
+def table_rows(text: str) -> list[str]:
+    """The rows of the cycle view's table (they carry "→" between two strengths)."""
+    return [ln for ln in text.splitlines() if re.match(r"^[▶ ] +\d+ ", ln) and " → " in ln]
+
+
+# -- glitch 1: σ after covering ---------------------------------------------------------
+async def test_sigma_after_covering_is_the_new_rules():
+    app = paused_app("A", RobotExperiment().seeds[0])
+    async with app.run_test(size=(120, 40)) as pilot:
+        seen = 0
+        for _ in range(40):
+            await pilot.press("n")
+            for name in app.session.node_names:
+                report = cycle_report(app.session, name)
+                for row in report.rows:
+                    if row.covered:
+                        seen += 1
+                        condition = row.rule.split(":")[0].replace(";", "")
+                        assert row.sigma == pytest.approx(
+                            (len(condition) - condition.count("#")) / len(condition))
+            if seen >= 3:
+                break
+        assert seen, "no covering happened: pick another seed"
+
+
+# -- glitch 2: world and trainer describe the same step --------------------------------
+async def test_world_banner_and_trainer_line_describe_the_same_step():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("p", "2")  # the emergency situation
+        both = 0
+        for _ in range(12):
+            await pilot.press("n")
+            title = str(app.query_one("#world-box").border_title)
+            action = screen_text(app.query_one(HierarchyPanel))[0]
+            judged = app.session.record.percept.emergency
+            assert ("EMERGENCY" in title) == judged, (title, action)
+            assert ("ESCAPING" in action) == judged, (title, action)
+            both += judged
+        assert both
+
+
+# -- glitch 3: S and bid together -------------------------------------------------------
+async def test_hierarchy_bid_is_c_bid_times_the_strength_shown_before():
+    app = paused_app("C", 1)
+    c_bid = app.session.controller.params.c_bid
+    async with app.run_test(size=(120, 40)) as pilot:
+        for _ in range(8):
+            await pilot.press("n")
+            lines = screen_text(app.query_one(HierarchyPanel))
+            pools = [ln for ln in lines if "▶" in ln and "bid" in ln]
+            assert pools
+            for ln in pools:
+                m = re.search(r"S ([\d.]+) bid ([\d.]+) → S ([\d.]+)", ln)
+                assert m, ln
+                before, bid = float(m[1]), float(m[2])
+                assert abs(bid - c_bid * before) <= 0.006 + c_bid * 0.005, ln
+
+
+# -- glitch 4: the random floor over the bars -------------------------------------------
+async def test_random_floor_is_visible_over_full_bars():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n")
+        plot = app.query_one(PerformancePlot)
+        plot.samples = [(1.0, 1.0)] * (plot.size.width - LABEL_WIDTH)
+        plot._heights.clear()
+        plot.refresh()
+        await pilot.pause()
+        lines = [plot.render_line(y).text for y in range(plot.size.height)]
+        top, bottom = split_rows(plot.size.height)
+        row = floor_row(plot.floor, top)
+        assert lines[row][LABEL_WIDTH:].count(FLOOR_MARK) >= plot.size.width - LABEL_WIDTH - 1
+
+
+# -- glitch 5: a prepared situation pauses and keeps the counters -----------------------
+async def test_prepared_situation_pauses_and_keeps_caught_and_lost():
+    app = DhlcsApp(Session(approach="C", seed=1), paused=False)
+    async with app.run_test(size=(120, 40)) as pilot:
+        world = app.session.controller.world
+        world.catches, world.goals_reached = 3, 2
+        await pilot.press("p", "2")
+        await pilot.pause()
+        assert not app.playing
+        snap = app.session.snapshot
+        assert (snap.catches, snap.goals_reached) == (3, 2)
+        assert "caught 3" in str(app.query_one("#world-box").border_subtitle)
+        assert "paused" in app.events.text.plain
+
+
+# -- glitch 6: the paid rule on top; rounding that adds up ------------------------------
+def lecture_experiment():
+    return load_robot_experiment(LECTURE)
+
+
+async def test_bucket_brigade_payee_is_pinned_at_the_top():
+    app = paused_app("C", 1, experiment=lecture_experiment())
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n", "n", "n", "c")
+        found = False
+        for _ in range(20):
+            report = cycle_report(app.session, app.session.node_names[0])
+            if report.payee >= 0:
+                rows = table_rows(view_text(app))
+                assert re.match(rf"^[▶ ] +{report.payee} ", rows[0]), rows[:3]
+                found = True
+                break
+            await pilot.press("n")
+        assert found
+
+
+def cents(text: str) -> int:
+    return round(float(text.replace("+", "")) * 100)
+
+
+async def test_displayed_numbers_add_up():
+    app = paused_app("C", 1, experiment=lecture_experiment())
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("c")
+        for _ in range(30):
+            await pilot.press("n")
+            for number in (1, 2):
+                await pilot.press(str(number))
+                for row in table_rows(view_text(app)):
+                    nums = re.findall(r"[+-]?\d+\.\d\d", row.split("→", 1)[1])
+                    tax, bucket, reward, before, after = nums[-5:]
+                    assert cents(before) - cents(tax) + cents(bucket) + cents(reward) \
+                        == cents(after), row
+
+
+# -- glitch 7: Escape, ? and the footer -------------------------------------------------
+async def test_escape_closes_the_cycle_view():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n", "c")
+        assert app.cycle_open
+        await pilot.press("escape")
+        assert not app.cycle_open
+
+
+async def test_help_pauses_and_the_footer_tells_the_truth():
+    app = DhlcsApp(Session(), paused=False)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("question_mark")
+        await pilot.pause()
+        assert isinstance(app.screen, HelpScreen) and not app.playing
+        footer = svg_lines(app.export_screenshot())[-1]
+        assert "Pause" not in footer
+
+
+async def test_too_small_footer_does_not_offer_pause():
+    app = DhlcsApp(Session(), paused=False)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.resize_terminal(50, 15)
+        await pilot.pause()
+        await pilot.pause()
+        footer = svg_lines(app.export_screenshot())[-1]
+        assert "Pause" not in footer, footer
+
+
+# -- glitch 8: phases ---------------------------------------------------------------------
+async def test_phases_are_numbered_one_to_eight_and_c_then_dot_replays():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("full_stop")  # at cycle 0: one step, then phase 1 of it
+        assert app.session.cycle == 1 and app.phase == 0
+        await pilot.press("c", "n", "c")  # close, step, open: the whole cycle
+        assert app.session.cycle == 2 and app.phase == len(PHASES) - 1
+        text = view_text(app)
+        numbers = [int(m) for m in re.findall(r"^(\d) [A-Za-z]", text, re.M)]
+        assert numbers == sorted(numbers) and set(numbers) == set(range(1, 9)), numbers
+        await pilot.press("full_stop")  # replays the same cycle from phase 1
+        assert app.session.cycle == 2 and app.phase == 0
+
+
+async def test_phase_one_does_not_put_the_winner_first():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n", "n", "n", "n", "c", "full_stop")
+        assert app.phase == 0
+        report = cycle_report(app.session, app.session.node_names[0])
+        rows = table_rows(view_text(app))
+        ids = [int(r[1:6]) for r in rows]
+        assert ids == sorted(ids)
+        assert report.winner in ids
+
+
+# -- glitch 9: nothing cut; words ---------------------------------------------------------
+@pytest.mark.parametrize("size", SIZES)
+async def test_no_cut_labels(size):
+    app = paused_app("C", 1)
+    async with app.run_test(size=size) as pilot:
+        await pilot.press(*["n"] * 12, "m", "m", "o", "c", "c")
+        await pilot.pause()
+        text = "\n".join(svg_lines(app.export_screenshot()))
+        assert "…" not in text, text
+        assert "random floor" in text
+        assert "drove" in text
+        assert "o object" in text
+        assert "fps" not in text or "fps set" in text or "measured" in text
+        formula = "σ < Mean#(σ) · X"
+        assert formula in text
+
+
+def test_one_word_per_move():
+    from dhlcs_tui.words import describe_output
+
+    assert describe_output("1010") == "SW stay"
+    assert describe_output("1011") == "SW move"
+
+
+def test_world_arrows_are_one_glyph_per_heading():
+    from dhlcs_edu.environments.robot.world import render
+
+    arrows = getattr(render, "ARROWS", None)
+    if arrows is None:
+        pytest.skip("no arrow table")
+    assert len(set(arrows)) == 8, arrows
+
+
+# -- glitch 10: out of sight, and the coordinator's trainer choice ----------------------
+async def test_out_of_sight_says_how_far_and_emergency_choice_is_explained():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("p", "4", "n")
+        text = "\n".join(screen_text(app.query_one(HierarchyPanel)))
+        if not app.session.record.percept.object_visible:
+            assert "sight range" in text or "blocks the view" in text, text
+        await pilot.press("p", "2", "n")
+        text = "\n".join(screen_text(app.query_one(HierarchyPanel)))
+        assert "(trainer: chase)" not in text
+
+
+# -- 2. the arithmetic against the engine over many cycles ------------------------------
+@pytest.mark.parametrize("approach, seed, steps, events", [
+    ("A", 0, 60, {"cover", "ga", "bucket"}), ("C", 1, 60, {"ga", "bucket"})])
+async def test_cycle_view_arithmetic_matches_the_engine(approach, seed, steps, events):
+    """Every displayed row: before − tax + bucket + reward = after in cents, and each
+    number within rounding of the engine's record; covering and GA events included."""
+    experiment = lecture_experiment()
+    app = paused_app(approach, seed, experiment=experiment)
+    kinds = set()
+    async with app.run_test(size=(120, 40)) as pilot:
+        session = app.session
+        session.controller.params  # noqa: B018
+        for step in range(steps):
+            if step == steps // 2:  # jump to just before a GA event
+                session.step(session.ga_in - 1)
+            await pilot.press("n")
+            for index, name in enumerate(session.node_names):
+                report = cycle_report(session, name)
+                cs = session.controller.systems[name]
+                lines = cycle_lines(session, index, len(PHASES) - 1, {k: "" for k in (
+                    "muted", "good", "bad", "ga", "fired", "payee", "admitted", "matched",
+                    "other")}, exact=True)
+                rows = {int(r[1:6]): r for r in table_rows("\n".join(t.plain for t in lines))}
+                for row in report.rows:
+                    line = rows[row.index]
+                    shown = re.findall(r"[+-]?\d+\.\d+", line.split("→", 1)[1])
+                    if row.covered:
+                        kinds.add("cover")
+                    if row.replaced:
+                        kinds.add("ga")
+                    if row.received:
+                        kinds.add("bucket")
+                    exact_before, exact_after = float(shown[-2]), float(shown[-1])
+                    assert exact_before == pytest.approx(row.before, abs=1e-6)
+                    if not row.replaced:
+                        assert exact_after == pytest.approx(float(cs.store.strength[row.index]),
+                                                            abs=1e-6)
+                    tax, bucket, reward, before, after = map(cents, shown[-7:-2])
+                    assert before - tax + bucket + reward == after, line
+                    assert abs(before / 100 - row.before) <= 0.005 + 1e-9
+                    if row.bid is not None:
+                        assert row.bid == pytest.approx(cs.params.c_bid * row.before)
+    assert events <= kinds, kinds
