@@ -334,3 +334,17 @@ async def test_cycle_view_arithmetic_matches_the_engine(approach, seed, steps, e
                     if row.bid is not None:
                         assert row.bid == pytest.approx(cs.params.c_bid * row.before)
     assert events <= kinds, kinds
+
+
+async def test_x_shows_the_exact_column_without_cutting_at_80x24():
+    app = paused_app("C", 1, experiment=lecture_experiment())
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "n", "c", "x")
+        await pilot.pause()
+        view = app.query_one(CycleView)
+        text = view_text(app)
+        rows = table_rows(text)
+        assert rows and all(re.search(r"\d+\.\d{6} → \d+\.\d{6}$", r) for r in rows), rows
+        assert not any("…" in line for line in screen_text(view))
+        await pilot.press("x")
+        assert not re.search(r"\.\d{6}", view_text(app))

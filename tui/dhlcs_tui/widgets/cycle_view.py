@@ -162,8 +162,9 @@ def cycle_lines(session: Session, index: int, phase: int, styles, exact: bool = 
     if not report.rows:
         lines.append(Text("  (no rule matched)", style=styles["muted"]))
     elif phase >= 4:
-        lines.append(Text("  each row adds up as shown: before − tax + bucket + reward = after "
-                          "(cents rounded so; x: exact)", style=styles["muted"]))
+        lines.append(Text("  rounded so that before − tax + bucket + reward = after as shown",
+                          style=styles["muted"]))
+        lines.append(Text("  (x: the exact strengths)", style=styles["muted"]))
     return lines
 
 
@@ -211,12 +212,18 @@ def reward_words(session: Session, report: CycleReport) -> str:
     grade = report.reward / params.reward
     k = next((k for k, g in enumerate(grades) if abs(g - grade) < 1e-9), None)
     why = ("" if k is None else "exact heading" if k == 0 else
-           f"heading {k} octant{'s' if k > 1 else ''} off the trainer's")
+           f"heading {k} octant{'s' if k > 1 else ''} off")
     if len(grades) == 1:
         return f"R = +{report.reward:.2f}"
-    return (f"R × grade = {params.reward:g} × {grade:g} = +{report.reward:.2f}"
-            + (f" ({why}; grades {', '.join(f'{g:g}' for g in grades)} for 0, 1, ... "
-               "octants off)" if why else ""))
+    return f"R × grade = {params.reward:g} × {grade:g} = +{report.reward:.2f}" + (
+        f" ({why})" if why else "")
+
+
+def grade_line(session: Session) -> str:
+    """The reward grades in words (shown under the reinforcement sentence)."""
+    grades = session.controller.reward_grades
+    words = ", ".join(f"{g:g} {'exact' if k == 0 else f'{k} off'}" for k, g in enumerate(grades))
+    return f"            grades by octants off the trainer's heading: {words}"
 
 
 def ga_lines(report: CycleReport, styles) -> list[Text]:
@@ -269,8 +276,8 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                             f"{report.life_taxed} unmatched rules: "
                             f"{report.life_tax_total:.2f} in all"))
             if left_out:
-                out.append(Text(f"            the {left_out} matched but not admitted pay no "
-                                "tax", style=styles["muted"]))
+                out.append(Text(f"            {left_out} matched but not admitted: no tax "
+                                "(only the pool and the unmatched pay)", style=styles["muted"]))
         else:
             out.append(Text(f"5 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
                             f"Tax_bid {params.tax_bid}·S on the matched"))
@@ -289,6 +296,8 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             out.append(Text.assemble("7 reinforce ", ("✓ right", styles["good"]),
                                      f": reward {reward_words(session, report)} to ▶{winner}"
                                      if winner >= 0 else ": no winner to reward"))
+            if winner >= 0 and len(session.controller.reward_grades) > 1:
+                out.append(Text(grade_line(session), style=styles["muted"]))
         else:
             out.append(Text.assemble("7 reinforce ", ("✗ wrong", styles["bad"]),
                                      f": {report.reward:+.2f} (punishment "
@@ -316,12 +325,18 @@ class CycleView(Widget):
         self.replaying = False
         self._lines: list[Text] | None = None
         self._count = -1
+        self._width: int | None = None
 
     def show(self, session: Session, index: int, phase: int, replaying: bool = False) -> None:
         """Redraw; a new layout only when the number of lines changes."""
         self.session, self.index, self.phase = session, index, phase
         self.replaying = replaying
         self._lines = cycle_lines(session, index, phase, palette(self), self.exact, replaying)
+        # the exact column makes rows wider than 80 columns: the box scrolls sideways
+        width = max(line.cell_len for line in self._lines) + 1 if self.exact else None
+        if width != self._width:
+            self._width = width
+            self.styles.width = width if width is not None else "100%"
         self.refresh(layout=len(self._lines) != self._count)
         self._count = len(self._lines)
 
