@@ -269,13 +269,25 @@ def test_one_word_per_move():
     assert describe_output("1011") == "SW move"
 
 
-def test_world_arrows_are_one_glyph_per_heading():
-    from dhlcs_edu.environments.robot.world import render
+def test_world_shows_one_arrow_per_heading():
+    """Glitch: ``\\`` meant both north-west and south-east."""
+    import dataclasses
+    import math
 
-    arrows = getattr(render, "ARROWS", None)
-    if arrows is None:
-        pytest.skip("no arrow table")
-    assert len(set(arrows)) == 8, arrows
+    from dhlcs_tui.widgets.world_view import HEADING_ARROWS, with_heading_arrow
+
+    from dhlcs_edu.environments.robot.world import render_ascii
+
+    snap = Session().snapshot
+    glyphs = set()
+    for octant in range(8):
+        x, y, _, r = snap.robot
+        turned = dataclasses.replace(snap, robot=(x, y, math.radians(45 * octant), r))
+        text = "".join(with_heading_arrow(render_ascii(turned, 60, 20), turned))
+        shown = [a for a in HEADING_ARROWS if a in text]
+        assert shown == [HEADING_ARROWS[octant]]
+        glyphs.add(shown[0])
+    assert len(glyphs) == 8
 
 
 # -- glitch 10: out of sight, and the coordinator's trainer choice ----------------------
@@ -348,3 +360,119 @@ async def test_x_shows_the_exact_column_without_cutting_at_80x24():
         assert not any("…" in line for line in screen_text(view))
         await pilot.press("x")
         assert not re.search(r"\.\d{6}", view_text(app))
+
+
+# -- Ctrl-C ---------------------------------------------------------------------------
+async def test_ctrl_c_quits_cleanly():
+    app = paused_app()
+    async with app.run_test() as pilot:
+        await pilot.press("ctrl+c")
+        await pilot.pause()
+    assert app.return_code in (0, None)
+
+
+def test_ctrl_c_outside_the_app_is_one_line_and_130(monkeypatch, capsys):
+    from dhlcs_tui import cli
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "make_session", interrupted)
+    assert cli.run(["--frames", "1"], DhlcsApp) == 130
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+# -- the instructor's asks ------------------------------------------------------------
+def test_lecture_configuration_turns_the_bucket_brigade_on_and_loads_in_the_cli():
+    from dhlcs_tui import cli
+
+    experiment = lecture_experiment()
+    controller = experiment.controller(experiment.variants[0], experiment.seeds[0])
+    assert controller.params.bucket_brigade and controller.params.covering
+    args = cli.parser().parse_args(["--config", str(LECTURE)])
+    session = cli.make_session(args)
+    assert session.controller.params.bucket_brigade
+
+
+async def test_reward_is_spelled_out_and_ga_parents_shown():
+    app = paused_app("C", 1, experiment=lecture_experiment())
+    async with app.run_test(size=(120, 40)) as pilot:
+        session = app.session
+        spelled = False
+        for _ in range(40):
+            await pilot.press("n")
+            report = cycle_report(session, session.node_names[0])
+            if report.correct and report.reward > 0:
+                await pilot.press("c")
+                text = view_text(app)
+                assert f"22.5 × {report.reward / 22.5:g} = +{report.reward:.2f}" in text
+                spelled = True
+                await pilot.press("c")
+                break
+        assert spelled
+        session.step(session.ga_in - 1)
+        await pilot.press("n", "c")
+        text = view_text(app)
+        report = cycle_report(session, session.node_names[0])
+        birth = report.births[0]
+        assert (f"parents {birth.parents[0]} × {birth.parents[1]}" in text
+                and f"over rule {birth.replaced}" in text)
+
+
+async def test_matched_but_not_admitted_pay_no_tax_and_it_is_said():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(120, 40)) as pilot:
+        for _ in range(30):
+            await pilot.press("n")
+            report = cycle_report(app.session, app.session.node_names[0])
+            left_out = [r for r in report.rows if r.matched and not r.admitted]
+            if left_out:
+                assert all(r.tax == 0 for r in left_out)
+                await pilot.press("c")
+                assert "matched but not admitted: no tax" in view_text(app)
+                return
+        pytest.fail("no matched rule was left out of the pool")
+
+
+async def test_switching_approach_keeps_the_previous_curve():
+    app = paused_app("C", 1)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press(*["n"] * 30)
+        old = [s for s in app.session.history.samples]
+        await pilot.press("a", *["n"] * 10)
+        await pilot.pause()
+        plot = app.query_one(PerformancePlot)
+        assert app.session.previous[0] == "C" and app.session.previous[1].samples == old
+        assert "• C" in str(plot.border_title)
+        lines = [plot.render_line(y).text for y in range(plot.size.height)]
+        assert any("•" in line for line in lines)
+
+
+async def test_a_loss_is_explained():
+    app = paused_app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        gx, gy, _ = app.session.snapshot.goal
+        app.session.controller.world.place_object(gx - 0.5, gy)
+        await pilot.press("n")
+        assert "reached the goal before the robot caught it" in app.events.text.plain
+
+
+async def test_move_marked_exact_or_octants_off_from_the_records():
+    app = paused_app("C", 1)
+    seen = set()
+    async with app.run_test(size=(120, 40)) as pilot:
+        for _ in range(40):
+            await pilot.press("n")
+            record = app.session.record
+            action = screen_text(app.query_one(HierarchyPanel))[0]
+            error = record.heading_error
+            if record.action is None or error < 0:
+                assert "exact" not in action.split("trainer")[0]
+                assert "off" not in action.split("trainer")[0]
+                continue
+            words = "exact" if error == 0 else (
+                "1 octant off" if error == 1 else f"{error} octants off")
+            assert words in action, action
+            seen.add(words)
+    assert len(seen) >= 2, seen

@@ -329,7 +329,7 @@ async def test_80x24_keeps_legend_counters_and_explains_flags():
         await pilot.press("n")
         lines = _svg_lines(app.export_screenshot())
         text = "\n".join(lines)
-        assert "# wall" in text and "@> robot" in text and "caught 0 lost 0" in text
+        assert "# wall" in text and "@→ robot" in text and "caught 0 lost 0" in text
         assert "dmp" in text
     app = paused_app()
     async with app.run_test(size=(120, 40)) as pilot:

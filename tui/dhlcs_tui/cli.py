@@ -98,7 +98,17 @@ def has_terminal() -> bool:
 
 
 def run(argv: list[str] | None, app_class) -> int:
-    """Parse, validate, then print frames or run the app; returns the exit status."""
+    """Parse, validate, then print frames or run the app; returns the exit status.
+    Ctrl-C ends it cleanly: inside the app it is the quit key (status 0); before or
+    after the app (or during ``--frames``) one line and status 130, no traceback."""
+    try:
+        return _run(argv, app_class)
+    except KeyboardInterrupt:
+        print("dhlcs-tui: interrupted", file=sys.stderr)
+        return 130
+
+
+def _run(argv: list[str] | None, app_class) -> int:
     try:
         args = parser().parse_args(argv)
     except SystemExit as done:  # --help, or a usage error already printed

@@ -19,19 +19,21 @@ HELP_TEXT = f"""\
 (Baneamoon & Abdul Salam).
 
 [b]World[/b]: the arena seen from above: # wall, % obstacle, the robot @ with its heading \
-arrow (> ^ < v / \\; on small screens only the arrow shows), o the moving object to chase, \
+arrow (→ ↗ ↑ ↖ ← ↙ ↓ ↘, one per heading; on small screens only the arrow shows), o the moving object to chase, \
 G the goal, L the lair; while the emergency is heard the World title and the top wall say \
-EMERGENCY and dots ring the hearing circle around the goal. Below: episodes, catches and \
+EMERGENCY and dots ring the hearing circle around the goal (the banner follows the \
+state the trainer judged the last move by, as the Hierarchy does). Below: episodes, catches and \
 losses (lost: the object reached the goal first, a failure for the robot).
 
 [b]Hierarchy[/b]: the LCSs by level, top first. The top line is the robot's move, ✓ when \
 it is the trainer's correct move (heading within the tolerance, ±1 octant = 45° by \
-default, so "SE move ✓ (trainer: E)" is right); then the behaviour the trainer puts in \
+default, so "SE move ✓ (trainer: E)" is right), marked exact or n octants off; then the behaviour the trainer puts in \
 control and why: escaping (emergency heard) beats avoiding (obstacle too close) beats \
 chasing (object in sight) or approaching (head for the goal). Each LCS shows its input \
 bits (in words for the selected one), its output, what a coordinator passed up, its \
-matching pool (admitted/matched) and the rule that fired (condition → action, strength S \
-before any GA event, bid b; †GA when the genetic algorithm then replaced it).
+matching pool (admitted/matched) and the rule that fired (condition → action, its \
+strength S before the cycle, its bid C_bid × S, and → S after the cycle, before any GA \
+event; †GA when the genetic algorithm then replaced it).
 
 [b]Rules[/b]: every rule of the selected LCS with σ (specificity) and flags dmp: \
 d a default rule (has a # don't-care), m matched, p admitted to the matching pool by the \
@@ -41,27 +43,31 @@ pool rules.
 
 [b]Cycle view[/b] (c): the selected LCS's last cycle: message in words, matched rules, the \
 approach's threshold and who it admitted, every pool member's bid, the winner, each \
-rule's tax, the bucket-brigade payment, the reward, strength before → after, the GA. \
-The cycle has run; . replays it phase by phase (past the last phase: one more step), \
-, goes back.
+rule's tax, the bucket-brigade payment (the rule being paid is pinned on top), the \
+reward (R × grade), strength before → after, the GA's parents and offspring. The cycle \
+has run; . replays it from phase 1, phase by phase (past the last phase: one more \
+step), , goes back, x adds the exact strengths (numbers are rounded so each row adds \
+up), escape or c closes.
 
 [b]Performance[/b]: top, eq. (1): correct moves / all moves since the start; bottom: the \
 share correct among the last 50 moves (what happens now); both on a 0..1 axis over the \
 whole run, with ┈ the random-policy floor (computed: a random 4-bit output is right with \
-probability ½ · 3/8 at tolerance ±1).
+probability ½ · 3/8 at tolerance ±1); after a, dots • trace the previous approach's \
+curve on the same cycle axis.
 
 [b]Events[/b]: the countdown to the next GA event, and each GA event (rules replaced), \
 catch and loss as it happens, also between pictures at high speed.
 
-[b]Status[/b]: playing or paused, cycle, episode, pool approach, seed, speed (steps per tick), frame rate.
+[b]Status[/b]: playing or paused, cycle, episode, pool approach, seed, speed (steps per \
+tick), frame rate ("set": the --fps setting; "measured": ticks per second while playing).
 
 [b]Matching-pool approaches[/b] (a cycles them; Mean#: over rules with #, n rules, X 1.25):
 {APPROACH_TEXT}
 
 [b]Keys[/b]: space play/pause · n or → one step · + / - speed · 1-5 select an LCS · \
-c cycle view · . , phases · p prepared situations (restart the world, keep the rules) · \
-a next approach (restarts, same seed) · r reset · t light theme for projectors · \
-s save an SVG screenshot (in out/screenshots/) · ? this help · q quit.
+c cycle view · . , phases · x exact numbers · p prepared situations (restart the world \
+and pause, keep the rules and caught/lost) · a next approach (restarts, same seed) · r reset · t light theme for projectors · \
+s save an SVG screenshot (in out/screenshots/) · ? this help (pauses) · q or ctrl+c quit.
 
 Press escape or ? to close, q to quit."""
 

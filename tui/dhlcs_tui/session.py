@@ -217,6 +217,7 @@ class Session:
             self.events.append(Event(cycle, "caught", f"CAUGHT the object (catch {world.catches})"))
         if world.goals_reached > goals:
             self.events.append(Event(cycle, "goal", "LOST: the object reached the goal "
+                                     "before the robot caught it "
                                      f"(loss {world.goals_reached})"))
         ga = {name: bs for name, cs in self.controller.systems.items() if (bs := births(cs))}
         if ga:

@@ -9,6 +9,7 @@ body is smaller than a cell and only its heading arrow shows; the legend says so
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from itertools import groupby
 
@@ -20,11 +21,15 @@ from textual.strip import Strip
 from textual.widget import Widget
 
 from dhlcs_edu.environments.robot.world import Snapshot, render_ascii
+from dhlcs_edu.environments.robot.world.geometry import octant_from_degrees
 from dhlcs_edu.environments.robot.world.render import MIN_HEIGHT, MIN_WIDTH, ROBOT_ARROWS
 
 from ..palette import DARK, LIGHT, palette
 
-LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@>", "robot"),
+HEADING_ARROWS = ("→", "↗", "↑", "↖", "←", "↙", "↓", "↘")
+"""The robot's centre per heading octant 0..7 on screen: one arrow per heading (the
+library's ASCII picture uses ``/`` and ``\\`` for two headings each)."""
+LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@→", "robot"),
                 ("o", "object"), ("G", "goal"), ("L", "lair"))
 """Glyph -> meaning for the key under the world (the full one, with the dots of the
 hearing circle, is in the help)."""
@@ -51,11 +56,23 @@ def legend_text(widget=None, width: int = 0) -> Text:
     return text
 
 
+def with_heading_arrow(lines: list[str], snapshot: Snapshot) -> list[str]:
+    """The library's picture with the robot's ASCII heading glyph replaced by the
+    arrow of its octant (the only such glyph in the picture)."""
+    octant = octant_from_degrees(math.degrees(snapshot.robot[2]))
+    ascii_glyph = ROBOT_ARROWS[octant]
+    for y, line in enumerate(lines):
+        x = line.find(ascii_glyph, 1, len(line) - 1)
+        if x > 0:
+            return [*lines[:y], line[:x] + HEADING_ARROWS[octant] + line[x + 1:], *lines[y + 1:]]
+    return lines
+
+
 def glyph_style(glyph: str, top_row: bool, styles: dict[str, Style]) -> Style:
     """The style of one character; in the top wall letters belong to the banner."""
     if top_row and glyph != "#":
         return styles["banner"]
-    if glyph in ROBOT_ARROWS:
+    if glyph in ROBOT_ARROWS or glyph in HEADING_ARROWS:
         return styles["@"]
     return styles.get(glyph, Style()) if glyph != " " else Style()
 
@@ -107,7 +124,7 @@ class WorldView(Widget):
         width, height = self.size
         if self.snapshot is None or width < MIN_WIDTH or height < MIN_HEIGHT:
             return []
-        return render_ascii(self.snapshot, width, height)
+        return with_heading_arrow(render_ascii(self.snapshot, width, height), self.snapshot)
 
     def on_resize(self) -> None:
         """Re-render everything at the new size."""
