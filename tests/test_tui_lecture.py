@@ -476,3 +476,18 @@ async def test_move_marked_exact_or_octants_off_from_the_records():
             assert words in action, action
             seen.add(words)
     assert len(seen) >= 2, seen
+
+
+# -- README's pictures ------------------------------------------------------------------
+@pytest.mark.parametrize("path", ["docs/dhlcs-tui.svg", "docs/dhlcs-tui-cycle.svg"])
+def test_readme_pictures_are_what_the_shipped_command_makes_now(path, tmp_path):
+    """Fails when a README picture is stale: regenerate them with
+    ``uv run python -m dhlcs_tui.screenshot --readme``."""
+    from dhlcs_tui.screenshot import README_PICTURES, make
+
+    assert path in README_PICTURES and f"({path})" in (ROOT / "README.md").read_text()
+    fresh = tmp_path / "fresh.svg"
+    make(fresh, **README_PICTURES[path])
+    committed = svg_lines((ROOT / path).read_text())
+    assert svg_lines(fresh.read_text()) == committed, (
+        f"{path} is stale: run `uv run python -m dhlcs_tui.screenshot --readme`")

@@ -1,7 +1,9 @@
 """Frame-rate benchmark: run the app headless while playing and count what it did.
 
     uv run python -m dhlcs_tui.bench [--size 120x40] [--fps 20] [--speed 1] [--seconds 3]
-                                     [--cycle-view]
+                                     [--no-cycle-view]
+
+By default it measures at 120 x 40 with the cycle view open (the heaviest panel).
 
 The timer drops late ticks, so "ticks/s" is the rate the machine sustains (it
 cannot exceed --fps). "frames/s" counts the ticks whose new picture reached
@@ -63,14 +65,17 @@ def main() -> None:
     p.add_argument("--fps", type=int, default=20)
     p.add_argument("--speed", type=int, default=1)
     p.add_argument("--seconds", type=float, default=3.0)
-    p.add_argument("--cycle-view", action="store_true", help="measure with the cycle view open")
+    p.add_argument("--no-cycle-view", dest="cycle_view", action="store_false",
+                   help="measure the main panels (default: the cycle view open)")
     args = p.parse_args()
     width, height = map(int, args.size.split("x"))
     result = asyncio.run(measure((width, height), args.fps, args.speed, args.seconds,
                                  args.cycle_view))
     view = " cycle-view" if args.cycle_view else ""
     print(f"{width}x{height} fps={args.fps} speed={args.speed}{view}: "
-          + "  ".join(f"{k} {v:.1f}" for k, v in result.items()))
+          + "  ".join(f"{k} {v:.1f}" for k, v in result.items())
+          + f"  (measured over {args.seconds:g} s on this machine, which may be shared and "
+          "loaded: a lower bound, not a promise)")
 
 
 if __name__ == "__main__":
