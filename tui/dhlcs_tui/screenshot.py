@@ -20,7 +20,6 @@ from pathlib import Path
 from .app import DhlcsApp
 from .session import Session
 
-
 README_PICTURES = {
     "docs/dhlcs-tui.svg": {},
     "docs/dhlcs-tui-cycle.svg": {"keys": "n*12,c,full_stop*5"},
