@@ -455,7 +455,7 @@ async def test_a_loss_is_explained():
         gx, gy, _ = app.session.snapshot.goal
         app.session.controller.world.place_object(gx - 0.5, gy)
         await pilot.press("n")
-        assert "reached the goal before the robot caught it" in app.events.text.plain
+        assert "reached the goal first" in app.events.text.plain
 
 
 async def test_move_marked_exact_or_octants_off_from_the_records():
@@ -491,3 +491,15 @@ def test_readme_pictures_are_what_the_shipped_command_makes_now(path, tmp_path):
     committed = svg_lines((ROOT / path).read_text())
     assert svg_lines(fresh.read_text()) == committed, (
         f"{path} is stale: run `uv run python -m dhlcs_tui.screenshot --readme`")
+
+
+async def test_fps_label_says_setting_unless_measured():
+    app = paused_app(fps=20)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await pilot.press("n")
+        assert "20 fps set" in app.status.text.plain
+        app.playing = True
+        app.timer.pause()  # no real ticks: feed the measured clock by hand
+        app.tick_times.extend(0.1 * i for i in range(20))  # 10 ticks per second
+        app.show_state()
+        assert "10 fps measured (set 20)" in app.status.text.plain

@@ -444,8 +444,7 @@ class DhlcsApp(App[None]):
         self.pause_run()  # a situation is there to be looked at: space plays on
         self.phase = LAST_PHASE
         self.show_state()
-        self.say(f"situation: {situation.title} ({situation.behaviour}); paused; "
-                 "rules and caught/lost kept")
+        self.say(f"paused in: {situation.title}")
 
     def action_move(self, rows: int) -> None:
         """↑ ↓ PgUp PgDn Home End: move in the rule table (or scroll the cycle view)."""

@@ -216,8 +216,7 @@ class Session:
         if world.catches > catches:
             self.events.append(Event(cycle, "caught", f"CAUGHT the object (catch {world.catches})"))
         if world.goals_reached > goals:
-            self.events.append(Event(cycle, "goal", "LOST: the object reached the goal "
-                                     "before the robot caught it "
+            self.events.append(Event(cycle, "goal", "LOST: the object reached the goal first "
                                      f"(loss {world.goals_reached})"))
         ga = {name: bs for name, cs in self.controller.systems.items() if (bs := births(cs))}
         if ga:
