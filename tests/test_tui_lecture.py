@@ -407,6 +407,7 @@ async def test_reward_is_spelled_out_and_ga_parents_shown():
                 await pilot.press("c")
                 text = view_text(app)
                 assert f"22.5 × {report.reward / 22.5:g} = +{report.reward:.2f}" in text
+                assert "grades: 1 exact, 0.5 1 off" in text
                 spelled = True
                 await pilot.press("c")
                 break
@@ -503,3 +504,17 @@ async def test_fps_label_says_setting_unless_measured():
         app.tick_times.extend(0.1 * i for i in range(20))  # 10 ticks per second
         app.show_state()
         assert "10 fps measured (set 20)" in app.status.text.plain
+
+
+@pytest.mark.parametrize("size", SIZES)
+async def test_cycle_view_lines_are_not_cut(size):
+    app = paused_app("C", 1, experiment=lecture_experiment())
+    async with app.run_test(size=size) as pilot:
+        await pilot.press("c")
+        for _ in range(12):
+            await pilot.press("n")
+            for number in "12345":
+                await pilot.press(number)
+                await pilot.pause()
+                shown = screen_text(app.query_one(CycleView))
+                assert not any("…" in line for line in shown), [ln for ln in shown if "…" in ln]

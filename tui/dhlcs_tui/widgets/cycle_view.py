@@ -204,26 +204,23 @@ def action_words(session: Session, report: CycleReport) -> str:
 
 
 def reward_words(session: Session, report: CycleReport) -> str:
-    """The reward spelled out: R × grade, and why that grade."""
+    """The reward spelled out: R × grade (the grade says how close the heading was)."""
     params = session.controller.params
-    grades = session.controller.reward_grades
-    if not params.reward or report.reward <= 0:
-        return f"+{report.reward:.2f}"
+    if not params.reward or report.reward <= 0 or len(session.controller.reward_grades) == 1:
+        return f"R = +{report.reward:.2f}"
     grade = report.reward / params.reward
+    return f"R·grade = {params.reward:g} × {grade:g} = +{report.reward:.2f}"
+
+
+def grade_line(session: Session, report: CycleReport) -> str:
+    """Why that grade: the heading's octants off, and the grades for each."""
+    grades = session.controller.reward_grades
+    grade = report.reward / session.controller.params.reward
     k = next((k for k, g in enumerate(grades) if abs(g - grade) < 1e-9), None)
     why = ("" if k is None else "exact heading" if k == 0 else
            f"heading {k} octant{'s' if k > 1 else ''} off")
-    if len(grades) == 1:
-        return f"R = +{report.reward:.2f}"
-    return f"R × grade = {params.reward:g} × {grade:g} = +{report.reward:.2f}" + (
-        f" ({why})" if why else "")
-
-
-def grade_line(session: Session) -> str:
-    """The reward grades in words (shown under the reinforcement sentence)."""
-    grades = session.controller.reward_grades
-    words = ", ".join(f"{g:g} {'exact' if k == 0 else f'{k} off'}" for k, g in enumerate(grades))
-    return f"            grades by octants off the trainer's heading: {words}"
+    table = ", ".join(f"{g:g} {'exact' if n == 0 else f'{n} off'}" for n, g in enumerate(grades))
+    return f"            {why} (grades: {table})" if why else f"            grades: {table}"
 
 
 def ga_lines(report: CycleReport, styles) -> list[Text]:
@@ -276,28 +273,32 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                             f"{report.life_taxed} unmatched rules: "
                             f"{report.life_tax_total:.2f} in all"))
             if left_out:
-                out.append(Text(f"            {left_out} matched but not admitted: no tax "
-                                "(only the pool and the unmatched pay)", style=styles["muted"]))
+                out.append(Text(f"            {left_out} matched but not admitted: no tax",
+                                style=styles["muted"]))
         else:
             out.append(Text(f"5 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
                             f"Tax_bid {params.tax_bid}·S on the matched"))
     if phase >= 5 and winner >= 0:
         if report.payee >= 0:
-            to = f" to ▶{report.payee}, the last winner (bucket brigade; pinned on top)"
+            to = f" to ▶{report.payee}, the last winner"
         elif params.bucket_brigade:
             to = "; no previous winner: it leaves the system"
         else:
             to = "; bucket brigade off: it leaves the system"
         out.append(Text(f"6 clearing  ▶{winner} pays its bid {report.payment:.2f}{to}"))
+        if report.payee >= 0:
+            out.append(Text(f"            (bucket brigade: ▶{report.payee} is pinned at the "
+                            "top of the table)", style=styles["muted"]))
     if phase >= 6:
         if report.correct is None:
             pass
         elif report.correct:
             out.append(Text.assemble("7 reinforce ", ("✓ right", styles["good"]),
-                                     f": reward {reward_words(session, report)} to ▶{winner}"
+                                     f": ▶{winner} gets {reward_words(session, report)}"
                                      if winner >= 0 else ": no winner to reward"))
-            if winner >= 0 and len(session.controller.reward_grades) > 1:
-                out.append(Text(grade_line(session), style=styles["muted"]))
+            if winner >= 0 and len(session.controller.reward_grades) > 1 and \
+                    session.controller.params.reward:
+                out.append(Text(grade_line(session, report), style=styles["muted"]))
         else:
             out.append(Text.assemble("7 reinforce ", ("✗ wrong", styles["bad"]),
                                      f": {report.reward:+.2f} (punishment "
