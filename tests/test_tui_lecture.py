@@ -18,6 +18,8 @@ from dhlcs_tui.session import Session
 from dhlcs_tui.widgets import CycleView, HierarchyPanel, PerformancePlot
 from dhlcs_tui.widgets.cycle_view import cycle_lines
 from dhlcs_tui.widgets.performance_plot import FLOOR_MARK, LABEL_WIDTH, floor_row, split_rows
+from hypothesis import given
+from hypothesis import strategies as st
 from textual.geometry import Region
 from textual.widgets import Input, TextArea
 
@@ -518,3 +520,25 @@ async def test_cycle_view_lines_are_not_cut(size):
                 await pilot.pause()
                 shown = screen_text(app.query_one(CycleView))
                 assert not any("…" in line for line in shown), [ln for ln in shown if "…" in ln]
+
+
+# -- rounding, against a simple reference ----------------------------------------------
+money = st.floats(min_value=0, max_value=500, allow_nan=False, allow_infinity=False)
+
+
+@given(before=money, tax=money, paid=money, received=money,
+       reward=st.floats(min_value=-50, max_value=50, allow_nan=False))
+def test_shown_numbers_add_up_and_stay_within_a_cent(before, tax, paid, received, reward):
+    from dhlcs_tui.cycle_report import Row
+    from dhlcs_tui.widgets.cycle_view import shown_numbers
+
+    after = before - tax - paid + received + reward
+    row = Row(index=0, rule="####:0000", sigma=0.0, matched=True, admitted=True, bid=None,
+              effective_bid=None, tax=tax, paid=paid, received=received, reward=reward,
+              before=before, after=after, winner=False, replaced=False)
+    t, bucket, r, b, a = (round(v * 100) for v in shown_numbers(row))
+    assert b - t + bucket + r == a
+    assert abs(t / 100 - tax) <= 0.01 + 1e-9
+    assert abs(bucket / 100 - (received - paid)) <= 0.01 + 1e-9
+    assert abs(r / 100 - reward) <= 0.01 + 1e-9
+    assert abs(b / 100 - before) <= 0.005 + 1e-9 and abs(a / 100 - after) <= 0.005 + 1e-9
