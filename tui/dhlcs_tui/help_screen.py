@@ -21,8 +21,10 @@ HELP_TEXT = f"""\
 [b]World[/b]: the arena seen from above: # wall, % obstacle, the robot @ with its heading \
 arrow (→ ↗ ↑ ↖ ← ↙ ↓ ↘, one per heading; on small screens only the arrow shows), o the moving object to chase, \
 G the goal, L the lair; while the emergency is heard the World title and the top wall say \
-EMERGENCY and dots ring the hearing circle around the goal (the banner follows the \
-state the trainer judged the last move by, as the Hierarchy does). Below: episodes, catches and \
+EMERGENCY and dots ring the hearing circle around the goal (the title follows the \
+state the trainer judged the last move by, as the Hierarchy does; the top wall shows the \
+state after the move). The robot sees the object only within its sight range and with \
+no obstacle between (when it does not, the Hierarchy says why). Below: episodes, catches and \
 losses (lost: the object reached the goal first, a failure for the robot).
 
 [b]Hierarchy[/b]: the LCSs by level, top first. The top line is the robot's move, ✓ when \
