@@ -20,7 +20,7 @@ from dhlcs_tui.session import SPEEDS, Session
 from dhlcs_tui.widgets import HierarchyPanel, PerformancePlot, RuleTable, StatusBar, WorldView
 from dhlcs_tui.widgets.performance_plot import LABEL_WIDTH
 from dhlcs_tui.widgets.rule_table import rule_rows
-from dhlcs_tui.widgets.world_view import with_heading_arrow
+from dhlcs_tui.widgets.world_view import unseen_object, with_heading_arrow
 from rich.text import Text
 from textual.geometry import Region
 from textual.widgets import Input, Static, TextArea
@@ -221,12 +221,12 @@ async def test_world_widget_lines_are_the_library_picture_and_only_changes_repai
         await pilot.pause()  # let the start-up resize redraw settle
         world = app.query_one(WorldView)
         width, height = world.size
-        before = with_heading_arrow(render_ascii(app.session.snapshot, width, height),
-                                    app.session.snapshot)
+        snap = app.session.snapshot
+        before = unseen_object(with_heading_arrow(render_ascii(snap, width, height), snap), snap)
         assert [world.render_line(y).text for y in range(height)] == before
         await pilot.press("n")
-        after = with_heading_arrow(render_ascii(app.session.snapshot, width, height),
-                                   app.session.snapshot)
+        snap = app.session.snapshot
+        after = unseen_object(with_heading_arrow(render_ascii(snap, width, height), snap), snap)
         assert [world.render_line(y).text for y in range(height)] == after
         changed = [y for y in range(height) if before[y] != after[y]]
         assert world.dirty_rows == changed and 0 < len(changed) < height

@@ -258,7 +258,7 @@ async def test_no_cut_labels(size):
         assert "…" not in text, text
         assert "random floor" in text
         assert "drove" in text
-        assert "o object" in text
+        assert "o object" in text or "○ unseen" in text
         assert "fps" not in text or "fps set" in text or "measured" in text
         formula = "σ < Mean#(σ) · X"
         assert formula in text
@@ -297,6 +297,9 @@ async def test_out_of_sight_says_how_far_and_emergency_choice_is_explained():
     app = paused_app("C", 1)
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("p", "4", "n")
+        world = "".join(screen_text(app.query_one("#world")))
+        visible = app.session.snapshot.object_visible
+        assert ("○" in world) == (not visible) and ("o" in world) == visible
         text = "\n".join(screen_text(app.query_one(HierarchyPanel)))
         if not app.session.record.percept.object_visible:
             assert "sight range" in text or "blocks the view" in text, text

@@ -187,7 +187,8 @@ class DhlcsApp(App[None]):
 
     def show_legend(self) -> None:
         """The world's key, wrapped between its items to the box's width."""
-        self.legend.update(legend_text(self, self.legend.size.width))
+        self.legend_unseen = not self.session.snapshot.object_visible
+        self.legend.update(legend_text(self, self.legend.size.width, self.legend_unseen))
 
     def _sync_timer(self) -> None:
         """The timer runs only while playing and the panels can be seen."""
@@ -242,6 +243,8 @@ class DhlcsApp(App[None]):
                 self.cycle_view.show(session, self.selected, self.phase, self.replaying)
                 return
             self.world.show(snap)
+            if getattr(self, "legend_unseen", None) != (not snap.object_visible):
+                self.show_legend()
             self.hierarchy.show(session, self.selected)
             self.rules_box.border_title = f"Rules of [{self.selected + 1}] {name}"
             self.rules_title.update(summary(session, name, self.rules, self.rules_title.size.width), layout=False)

@@ -19,7 +19,7 @@ HELP_TEXT = f"""\
 (Baneamoon & Abdul Salam).
 
 [b]World[/b]: the arena seen from above: # wall, % obstacle, the robot @ with its heading \
-arrow (→ ↗ ↑ ↖ ← ↙ ↓ ↘, one per heading; on small screens only the arrow shows), o the moving object to chase, \
+arrow (→ ↗ ↑ ↖ ← ↙ ↓ ↘, one per heading; on small screens only the arrow shows), o the moving object to chase (drawn ○ while the robot cannot see it), \
 G the goal, L the lair; while the emergency is heard the World title and the top wall say \
 EMERGENCY and dots ring the hearing circle around the goal (the title follows the \
 state the trainer judged the last move by, as the Hierarchy does; the top wall shows the \

@@ -33,16 +33,21 @@ LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@→", "robot"),
                 ("o", "object"), ("G", "goal"), ("L", "lair"))
 """Glyph -> meaning for the key under the world (the full one, with the dots of the
 hearing circle, is in the help)."""
+UNSEEN_OBJECT = "○"
+"""The object while the robot cannot see it (beyond the sight range, or behind an obstacle)."""
 LEGEND_TEXT = "  ".join(f"{glyph} {words}" for glyph, words in LEGEND_ITEMS)
 
 
-def legend_text(widget=None, width: int = 0) -> Text:
+def legend_text(widget=None, width: int = 0, unseen: bool = False) -> Text:
     """The key, each glyph in the colour it has in the world; with ``width``, the items
-    are packed into lines of that width, so a glyph never parts from its word."""
+    are packed into lines of that width, so a glyph never parts from its word.
+    ``unseen``: the object is out of sight, drawn and explained as ○."""
     styles = palette(widget) if widget is not None else DARK
     text = Text()
     used = 0
-    for n, (glyph, words) in enumerate(LEGEND_ITEMS):
+    items = [(UNSEEN_OBJECT, "unseen") if unseen and glyph == "o" else (glyph, words)
+             for glyph, words in LEGEND_ITEMS]
+    for n, (glyph, words) in enumerate(items):
         size = len(glyph) + 1 + len(words)
         if n and width and used + 2 + size > width:
             text.append("\n")
@@ -50,7 +55,7 @@ def legend_text(widget=None, width: int = 0) -> Text:
         elif n:
             text.append("  ")
             used += 2
-        text.append(glyph, style=styles.get(glyph[0]))
+        text.append(glyph, style=styles.get("o" if glyph == UNSEEN_OBJECT else glyph[0]))
         text.append(f" {words}")
         used += size
     return text
@@ -68,12 +73,21 @@ def with_heading_arrow(lines: list[str], snapshot: Snapshot) -> list[str]:
     return lines
 
 
+def unseen_object(lines: list[str], snapshot: Snapshot) -> list[str]:
+    """The object drawn hollow while it is out of the robot's sight."""
+    if snapshot.object_visible:
+        return lines
+    return [lines[0], *(line.replace("o", UNSEEN_OBJECT) for line in lines[1:])]
+
+
 def glyph_style(glyph: str, top_row: bool, styles: dict[str, Style]) -> Style:
     """The style of one character; in the top wall letters belong to the banner."""
     if top_row and glyph != "#":
         return styles["banner"]
     if glyph in ROBOT_ARROWS or glyph in HEADING_ARROWS:
         return styles["@"]
+    if glyph == UNSEEN_OBJECT:
+        return styles["o"]
     return styles.get(glyph, Style()) if glyph != " " else Style()
 
 
@@ -124,7 +138,8 @@ class WorldView(Widget):
         width, height = self.size
         if self.snapshot is None or width < MIN_WIDTH or height < MIN_HEIGHT:
             return []
-        return with_heading_arrow(render_ascii(self.snapshot, width, height), self.snapshot)
+        return unseen_object(with_heading_arrow(render_ascii(self.snapshot, width, height),
+                                                self.snapshot), self.snapshot)
 
     def on_resize(self) -> None:
         """Re-render everything at the new size."""
