@@ -116,7 +116,10 @@ async def test_hierarchy_bid_is_c_bid_times_the_strength_shown_before():
                 m = re.search(r"S ([\d.]+) bid ([\d.]+) → S ([\d.]+)", ln)
                 assert m, ln
                 before, bid = float(m[1]), float(m[2])
-                assert abs(bid - c_bid * before) <= 0.006 + c_bid * 0.005, ln
+                shown = 0.5 * 10.0 ** -len(m[1].split(".")[1])  # S as rounded on screen
+                assert abs(bid - c_bid * before) <= 0.051 + c_bid * shown, ln
+                if before < 100 and bid < 100:
+                    assert abs(bid - c_bid * before) <= 0.006 + c_bid * shown, ln
 
 
 # -- glitch 4: the random floor over the bars -------------------------------------------
@@ -471,11 +474,11 @@ async def test_move_marked_exact_or_octants_off_from_the_records():
         for _ in range(40):
             await pilot.press("n")
             record = app.session.record
-            action = screen_text(app.query_one(HierarchyPanel))[0]
+            panel = "\n".join(screen_text(app.query_one(HierarchyPanel)))
+            action = next((ln for ln in panel.splitlines() if "heading:" in ln), "")
             error = record.heading_error
             if record.action is None or error < 0:
-                assert "exact" not in action.split("trainer")[0]
-                assert "off" not in action.split("trainer")[0]
+                assert not action, panel
                 continue
             words = "exact" if error == 0 else (
                 "1 octant off" if error == 1 else f"{error} octants off")
@@ -545,3 +548,20 @@ def test_shown_numbers_add_up_and_stay_within_a_cent(before, tax, paid, received
     assert abs(bucket / 100 - (received - paid)) <= 0.01 + 1e-9
     assert abs(r / 100 - reward) <= 0.01 + 1e-9
     assert abs(b / 100 - before) <= 0.005 + 1e-9 and abs(a / 100 - after) <= 0.005 + 1e-9
+
+
+@pytest.mark.parametrize("size", SIZES)
+async def test_nothing_cut_over_a_lecture_run(size):
+    """Long approach names, strengths in the hundreds (bucket brigade), every LCS,
+    the cycle view opened now and then: no "…" anywhere on screen."""
+    app = paused_app("E-intended", 2, experiment=lecture_experiment())
+    async with app.run_test(size=size) as pilot:
+        for step in range(25):
+            await pilot.press("n", str(step % 5 + 1))
+            if step % 6 == 5:
+                await pilot.press("c")
+            await pilot.pause()
+            cut = [ln for ln in svg_lines(app.export_screenshot()) if "…" in ln]
+            assert not cut, cut
+            if app.cycle_open:
+                await pilot.press("c")

@@ -115,6 +115,11 @@ def trainer_choice_words(session: Session, name: str, wanted: str, narrow: bool)
     return f" (trainer: {wanted}; {control} outranks)"
 
 
+def strength_text(value: float) -> str:
+    """A strength or bid in at most six characters: two decimals below 100, one above."""
+    return f"{value:.2f}" if abs(value) < 100 else f"{value:.1f}"
+
+
 def pool_line(record: StepRecord, name: str, narrow: bool = False,
               before: float | None = None) -> Text:
     """Matching pool size (admitted/matched) and the winning rule with its bid and
@@ -125,7 +130,7 @@ def pool_line(record: StepRecord, name: str, narrow: bool = False,
     """
     trace = record.traces[name]
     pool = f"{len(trace.admitted):>3}/{len(trace.matched):<3}"
-    line = Text(f"  {pool} ")
+    line = Text(f" {pool} ")
     if trace.winner < 0:
         line.append("no winner", style="dim")
         return line
@@ -133,10 +138,10 @@ def pool_line(record: StepRecord, name: str, narrow: bool = False,
     replaced = trace.winner in {birth.replaced for birth in trace.ga}
     rule = trace.winner_rule.replace(":", "→")
     line.append(f"▶ {rule}", style=FIRED + (" strike" if replaced else ""))
-    start = "" if before is None else f"{before:.2f}"
-    after = trace.winner_strength
-    line.append(f" S{start} b{bid:.2f}→{after:.2f}" if narrow else
-                f" S {start} bid {bid:.2f} → S {after:.2f}")
+    start = "" if before is None else strength_text(before)
+    after = strength_text(trace.winner_strength)
+    line.append(f" S{start} b{strength_text(bid)}→{after}" if narrow else
+                f" S {start} bid {strength_text(bid)} → S {after}")
     if replaced:  # the GA replaced the rule at the end of the cycle
         line.append("†GA" if narrow else " †GA", style="bold")
     return line
@@ -196,8 +201,6 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
         line.append(f"{COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
     line.append_text(verdict(record.correct, styles))
     off = octants_off(record)
-    if off:
-        line.append(f" {off}", style="bold")
     wanted = COMPASS[record.correct_move >> 1]
     tolerance = session.controller.tolerance
     ok = f"±{tolerance}" if tolerance else " exact"
@@ -210,6 +213,12 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
     why.append(sight or reason_of(record, narrow), style=styles["muted"])
     control = getattr(record, "in_control", None)
     lines = [(MUST, line), (WHY, why)]
+    if off:
+        heading = Text("  heading: " if narrow else "  its heading: ", style=styles["muted"])
+        heading.append(off, style="bold")
+        if not narrow:
+            heading.append(f" (the trainer's: {wanted})", style=styles["muted"])
+        lines.insert(1, (WHY, heading))
     if control is not None or getattr(record, "chosen", None):
         drove = Text("   drove the robot: " if not narrow else "  drove the robot: ")
         drove.append(control or "nothing", style="bold")
@@ -269,7 +278,8 @@ def hierarchy_lines(session: Session, selected: int, compact: bool = False,
         lines.append((EXTRA, Text.assemble(("   ▲ ", styles["flow"]),
                                            f"sensors: message {chunks}")))
     formula = APPROACH_FORMULA.get(session.approach, "")
-    lines.append((FLOW, Text(f"pool approach {session.approach}: {formula}",
+    label = "pool" if narrow and len(session.approach) > 2 else "pool approach"
+    lines.append((FLOW, Text(f"{label} {session.approach}: {formula}",
                              style=styles["muted"])))
     return lines
 
