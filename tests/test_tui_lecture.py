@@ -113,11 +113,12 @@ async def test_hierarchy_bid_is_c_bid_times_the_strength_shown_before():
             pools = [ln for ln in lines if "▶" in ln and "bid" in ln]
             assert pools
             for ln in pools:
-                m = re.search(r"S ([\d.]+) bid ([\d.]+) → S ([\d.]+)", ln)
+                m = re.search(r"S (\d+(?:\.\d+)?) bid (\d+(?:\.\d+)?) → S ([\d.]+)", ln)
                 assert m, ln
                 before, bid = float(m[1]), float(m[2])
-                shown = 0.5 * 10.0 ** -len(m[1].split(".")[1])  # S as rounded on screen
-                assert abs(bid - c_bid * before) <= 0.051 + c_bid * shown, ln
+                decimals = len(m[1].split(".")[1]) if "." in m[1] else 0
+                shown = 0.5 * 10.0 ** -decimals  # S as rounded on screen
+                assert abs(bid - c_bid * before) <= 0.51 + c_bid * shown, ln
                 if before < 100 and bid < 100:
                     assert abs(bid - c_bid * before) <= 0.006 + c_bid * shown, ln
 
@@ -425,8 +426,8 @@ async def test_reward_is_spelled_out_and_ga_parents_shown():
         text = view_text(app)
         report = cycle_report(session, session.node_names[0])
         birth = report.births[0]
-        assert (f"parents {birth.parents[0]} × {birth.parents[1]}" in text
-                and f"over rule {birth.replaced}" in text)
+        assert (f"parents {birth.parents[0]}×{birth.parents[1]}" in text
+                and f"over {birth.replaced}," in text)
 
 
 async def test_matched_but_not_admitted_pay_no_tax_and_it_is_said():
@@ -556,6 +557,7 @@ async def test_nothing_cut_over_a_lecture_run(size):
     the cycle view opened now and then: no "…" anywhere on screen."""
     app = paused_app("E-intended", 2, experiment=lecture_experiment())
     async with app.run_test(size=size) as pilot:
+        app.session.step(app.session.ga_in - 13)  # a GA event on step 13
         for step in range(25):
             await pilot.press("n", str(step % 5 + 1))
             if step % 6 == 5:

@@ -78,6 +78,8 @@ class Event:
     cycle: int
     kind: str
     text: str
+    short: str = ""
+    """The same in fewer words, for a narrow event line (empty: ``text``)."""
 
 
 @dataclass(frozen=True)
@@ -214,10 +216,12 @@ class Session:
         """Note the events of the step just taken."""
         cycle = self.controller.cycle
         if world.catches > catches:
-            self.events.append(Event(cycle, "caught", f"CAUGHT the object (catch {world.catches})"))
+            self.events.append(Event(cycle, "caught", f"CAUGHT the object (catch {world.catches})",
+                                     f"CAUGHT ({world.catches})"))
         if world.goals_reached > goals:
             self.events.append(Event(cycle, "goal", "LOST: the object reached the goal first "
-                                     f"(loss {world.goals_reached})"))
+                                     f"(loss {world.goals_reached})",
+                                     f"LOST: goal first ({world.goals_reached})"))
         ga = {name: bs for name, cs in self.controller.systems.items() if (bs := births(cs))}
         if ga:
             replaced = sum(len({b.replaced for b in bs}) for bs in ga.values())

@@ -223,18 +223,23 @@ def grade_line(session: Session, report: CycleReport) -> str:
     return f"            {why} (grades: {table})" if why else f"            grades: {table}"
 
 
-def ga_lines(report: CycleReport, styles) -> list[Text]:
+def ga_lines(report: CycleReport, styles, session: Session | None = None) -> list[Text]:
     """The GA's parents and offspring, one line per offspring (the first few)."""
     replaced = len({b.replaced for b in report.births})
-    out = [Text(f"8 GA        {len(report.births)} offspring replaced {replaced} rules "
-                "(marked †GA); parents chosen by strength (roulette)", style=styles["ga"])]
+    out = [Text(f"8 GA        {len(report.births)} offspring replaced {replaced} rules (†GA)",
+                style=styles["ga"]),
+           Text("            parents drawn by strength; cut: the crossover site",
+                style=styles["muted"])]
     shown = report.births[:6]
     for birth in shown:
         p1, p2 = birth.parents
-        how = f"crossover at {birth.site}" if birth.site else "no crossover"
-        out.append(Text(f"            parents {p1} × {p2} ({how}, then mutation) → "
-                        f"offspring over rule {birth.replaced}, S {birth.strength:.2f}",
-                        style=styles["ga"]))
+        child = ""
+        if session is not None:  # the store holds the offspring now
+            child = " " + session.controller.systems[report.name].rule_text(
+                birth.replaced).replace(":", "→")
+        how = f" (cut {birth.site})" if birth.site else " (no cut)"
+        out.append(Text(f"            parents {p1}×{p2} →{child} over {birth.replaced}, "
+                        f"S {birth.strength:.1f}{how}", style=styles["ga"]))
     if len(report.births) > len(shown):
         out.append(Text(f"            ... and {len(report.births) - len(shown)} more",
                         style=styles["muted"]))
@@ -305,7 +310,7 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                                      f"{params.punishment})"))
     if phase >= 7:
         if report.births:
-            out.extend(ga_lines(report, styles))
+            out.extend(ga_lines(report, styles, session))
         else:
             ga_in = session.ga_in
             out.append(Text("8 GA        no GA event this cycle" +

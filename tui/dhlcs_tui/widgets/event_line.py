@@ -54,6 +54,8 @@ def event_text(session: Session, notice: str, styles, speed: int = 1,
     for n, event in enumerate(by_importance(session.events, cycle, speed)):
         fresh = cycle - event.cycle < max(FRESH, 2 * speed)
         part = f"c{event.cycle} {event.text}"
+        if text.cell_len + 2 + len(part) > width and event.short:
+            part = f"c{event.cycle} {event.short}"
         if text.cell_len + 2 + len(part) > width and (n or notice):  # the newest always
             break
         text.append("  ")

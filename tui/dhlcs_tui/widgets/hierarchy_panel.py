@@ -116,8 +116,11 @@ def trainer_choice_words(session: Session, name: str, wanted: str, narrow: bool)
 
 
 def strength_text(value: float) -> str:
-    """A strength or bid in at most six characters: two decimals below 100, one above."""
-    return f"{value:.2f}" if abs(value) < 100 else f"{value:.1f}"
+    """A strength or bid in at most six characters: two decimals below 100, one below
+    1000, none above."""
+    if abs(value) < 100:
+        return f"{value:.2f}"
+    return f"{value:.1f}" if abs(value) < 1000 else f"{value:.0f}"
 
 
 def pool_line(record: StepRecord, name: str, narrow: bool = False,
