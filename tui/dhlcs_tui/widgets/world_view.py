@@ -9,6 +9,7 @@ body is smaller than a cell and only its heading arrow shows; the legend says so
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from itertools import groupby
 
@@ -20,35 +21,73 @@ from textual.strip import Strip
 from textual.widget import Widget
 
 from dhlcs_edu.environments.robot.world import Snapshot, render_ascii
+from dhlcs_edu.environments.robot.world.geometry import octant_from_degrees
 from dhlcs_edu.environments.robot.world.render import MIN_HEIGHT, MIN_WIDTH, ROBOT_ARROWS
 
 from ..palette import DARK, LIGHT, palette
 
-LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@>", "robot"),
+HEADING_ARROWS = ("→", "↗", "↑", "↖", "←", "↙", "↓", "↘")
+"""The robot's centre per heading octant 0..7 on screen: one arrow per heading (the
+library's ASCII picture uses ``/`` and ``\\`` for two headings each)."""
+LEGEND_ITEMS = (("#", "wall"), ("%", "obstacle"), ("@→", "robot"),
                 ("o", "object"), ("G", "goal"), ("L", "lair"))
 """Glyph -> meaning for the key under the world (the full one, with the dots of the
 hearing circle, is in the help)."""
+UNSEEN_OBJECT = "○"
+"""The object while the robot cannot see it (beyond the sight range, or behind an obstacle)."""
 LEGEND_TEXT = "  ".join(f"{glyph} {words}" for glyph, words in LEGEND_ITEMS)
 
 
-def legend_text(widget=None) -> Text:
-    """The key, each glyph in the colour it has in the world."""
+def legend_text(widget=None, width: int = 0, unseen: bool = False) -> Text:
+    """The key, each glyph in the colour it has in the world; with ``width``, the items
+    are packed into lines of that width, so a glyph never parts from its word.
+    ``unseen``: the object is out of sight, drawn and explained as ○."""
     styles = palette(widget) if widget is not None else DARK
     text = Text()
-    for n, (glyph, words) in enumerate(LEGEND_ITEMS):
-        if n:
+    used = 0
+    items = [(UNSEEN_OBJECT, "unseen") if unseen and glyph == "o" else (glyph, words)
+             for glyph, words in LEGEND_ITEMS]
+    for n, (glyph, words) in enumerate(items):
+        size = len(glyph) + 1 + len(words)
+        if n and width and used + 2 + size > width:
+            text.append("\n")
+            used = 0
+        elif n:
             text.append("  ")
-        text.append(glyph, style=styles.get(glyph[0]))
+            used += 2
+        text.append(glyph, style=styles.get("o" if glyph == UNSEEN_OBJECT else glyph[0]))
         text.append(f" {words}")
+        used += size
     return text
+
+
+def with_heading_arrow(lines: list[str], snapshot: Snapshot) -> list[str]:
+    """The library's picture with the robot's ASCII heading glyph replaced by the
+    arrow of its octant (the only such glyph in the picture)."""
+    octant = octant_from_degrees(math.degrees(snapshot.robot[2]))
+    ascii_glyph = ROBOT_ARROWS[octant]
+    for y, line in enumerate(lines):
+        x = line.find(ascii_glyph, 1, len(line) - 1)
+        if x > 0:
+            return [*lines[:y], line[:x] + HEADING_ARROWS[octant] + line[x + 1:], *lines[y + 1:]]
+    return lines
+
+
+def unseen_object(lines: list[str], snapshot: Snapshot) -> list[str]:
+    """The object drawn hollow while it is out of the robot's sight."""
+    if snapshot.object_visible:
+        return lines
+    return [lines[0], *(line.replace("o", UNSEEN_OBJECT) for line in lines[1:])]
 
 
 def glyph_style(glyph: str, top_row: bool, styles: dict[str, Style]) -> Style:
     """The style of one character; in the top wall letters belong to the banner."""
     if top_row and glyph != "#":
         return styles["banner"]
-    if glyph in ROBOT_ARROWS:
+    if glyph in ROBOT_ARROWS or glyph in HEADING_ARROWS:
         return styles["@"]
+    if glyph == UNSEEN_OBJECT:
+        return styles["o"]
     return styles.get(glyph, Style()) if glyph != " " else Style()
 
 
@@ -99,7 +138,8 @@ class WorldView(Widget):
         width, height = self.size
         if self.snapshot is None or width < MIN_WIDTH or height < MIN_HEIGHT:
             return []
-        return render_ascii(self.snapshot, width, height)
+        return unseen_object(with_heading_arrow(render_ascii(self.snapshot, width, height),
+                                                self.snapshot), self.snapshot)
 
     def on_resize(self) -> None:
         """Re-render everything at the new size."""
