@@ -182,7 +182,8 @@ async def test_hierarchy_says_who_is_in_control_and_why():
         await pilot.press("n")
         text = app.query_one(HierarchyPanel).render().plain
         assert "ESCAPING" in text and "emergency is heard" in text
-        assert "(±1)" in text  # the heading tolerance
+        assert "(exact)" in text  # the heading tolerance of the default: 0
+        assert "its heading: 1 octant off" in text
         record = app.session.record
         for name, chosen in getattr(record, "chosen", {}).items():
             assert f"passed up: {chosen or 'nothing'}" in text, name
@@ -230,7 +231,7 @@ async def test_plot_has_axes_and_the_floor_and_uses_every_row():
             assert rows[0][7:9] == "1┤" and rows[-1][7:9] == "0┤"
             assert any(FLOOR_MARK in row for row in rows)
             assert len(plot.samples) >= min_bars
-            assert "floor 0.19" in str(plot.border_title)
+            assert "floor 0.06" in str(plot.border_title)  # 1/16: judged exactly
 
 
 async def test_ga_events_and_catches_between_pictures_are_announced():
