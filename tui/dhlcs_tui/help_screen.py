@@ -28,8 +28,8 @@ no obstacle between (when it does not, the Hierarchy says why). Below: episodes,
 losses (lost: the object reached the goal first, a failure for the robot).
 
 [b]Hierarchy[/b]: the LCSs by level, top first. The top line is the robot's move, ✓ when \
-it is the trainer's correct move (heading within the tolerance, ±1 octant = 45° by \
-default, so "SE move ✓ (trainer: E)" is right), marked exact or n octants off; then the behaviour the trainer puts in \
+it is the trainer's correct move (by default its own heading, exactly; with \
+heading_tolerance = 1 a heading 45° off counts too), marked exact or n octants off; then the behaviour the trainer puts in \
 control and why: escaping (emergency heard) beats avoiding (obstacle too close) beats \
 chasing (object in sight) or approaching (head for the goal). Each LCS shows its input \
 bits (in words for the selected one), its output, what a coordinator passed up, its \
@@ -54,7 +54,7 @@ up), escape or c closes.
 [b]Performance[/b]: top, eq. (1): correct moves / all moves since the start; bottom: the \
 share correct among the last 50 moves (what happens now); both on a 0..1 axis over the \
 whole run, with ┈ the random-policy floor (computed: a random 4-bit output is right with \
-probability ½ · 3/8 at tolerance ±1); after a, dots • trace the previous approach's \
+probability ½ · 1/8 judged exactly, ½ · 3/8 at tolerance 1); after a, dots • trace the previous approach's \
 curve on the same cycle axis.
 
 [b]Events[/b]: the countdown to the next GA event, and each GA event (rules replaced), \

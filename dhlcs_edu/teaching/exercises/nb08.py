@@ -135,8 +135,8 @@ EXERCISES = [
                 (("exact", "heading error"),
                  "which other measure would show that such a robot is sloppy?")],
         min_words=20,
-        hints=["The trainer counts a move as right when its heading is at most one octant "
-               "(45°) off. Why is such a move still 'toward' the target?",
+        hints=["At tolerance 1 the trainer counts a move as right when its heading is at most "
+               "one octant (45°) off. Why is such a move still 'toward' the target?",
                "Imagine a robot that always turns 45° too far: what is its eq. (1)? What "
                "is its share of exact headings?"],
         solution_code=explain_source("answer", ["B", "D", "E"], (
@@ -156,5 +156,7 @@ EXERCISES = [
                     "headings, an error of one octant on every move). The catches may fall "
                     "too, but they depend on much else (the world, the object's moves), so "
                     "they are a weak witness. A robot that is always two octants off scores "
-                    "0: the measure cannot be gamed that way."),
+                    "0: the measure cannot be gamed that way. This is why the kit's "
+                    "experiment judges the exact heading (tolerance 0): there the sloppy "
+                    "robot scores 0 on eq. (1) too."),
 ]

@@ -61,8 +61,9 @@ def trainer_html(world: World, drive: int) -> str:
     heading = move >> 1
     off = trainer.octant_difference(drive, heading)
     verdict = ("right (exact)" if off == 0 else
-               f"right: {off} octant off is within the tolerance of "
-               f"{trainer.HEADING_TOLERANCE}" if off <= trainer.HEADING_TOLERANCE else
+               f"wrong: {off} octant{'s' * (off > 1)} off (the experiment judges the exact "
+               f"heading; at the trainer's looser tolerance of {trainer.HEADING_TOLERANCE}, "
+               "one octant off would count)" if off <= trainer.HEADING_TOLERANCE else
                f"wrong: {off} octants off")
     rows = []
     for b in trainer.PRIORITY:
