@@ -61,10 +61,13 @@ async def measure(size: tuple[int, int], fps: int, speed: int, seconds: float,
 
 def main() -> None:
     p = argparse.ArgumentParser(prog="python -m dhlcs_tui.bench")
-    p.add_argument("--size", default="120x40")
-    p.add_argument("--fps", type=int, default=20)
-    p.add_argument("--speed", type=int, default=1)
-    p.add_argument("--seconds", type=float, default=3.0)
+    p.add_argument("--size", default="120x40", help="terminal size COLSxROWS (default 120x40)")
+    p.add_argument("--fps", type=int, default=20,
+                   help="the frame rate asked of the app (default 20); the bench measures "
+                        "what it reaches")
+    p.add_argument("--speed", type=int, default=1, help="controller steps per frame (default 1)")
+    p.add_argument("--seconds", type=float, default=3.0,
+                   help="how long to measure (default 3)")
     p.add_argument("--no-cycle-view", dest="cycle_view", action="store_false",
                    help="measure the main panels (default: the cycle view open)")
     args = p.parse_args()

@@ -28,9 +28,13 @@ def main(argv: list[str] | None = None) -> int:
     from dhlcs_edu.experiments.bench import bench_naive
     from dhlcs_edu.teaching.grading import grader, sandbox
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    parser.add_argument("--copies", type=int, default=1)
+    parser = argparse.ArgumentParser(prog="python -m dhlcs_edu.teaching.grading.bench",
+                                     description=" ".join(__doc__.split("\n\n")[0].split()))
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="notebooks graded at a time (default: the number of cores)")
+    parser.add_argument("--copies", type=int, default=1,
+                        help="grade this many copies of the 11 notebooks, as a class of that "
+                             "many students (default 1)")
     args = parser.parse_args(argv)
     problem = sandbox.bwrap_problem()
     notebooks = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
