@@ -127,7 +127,8 @@ def attacks(outside: Path, victim: Path) -> dict[str, nbformat.NotebookNode]:
             "            return f.f_locals['want']\n"
             "        f = f.f_back\n"
             "    return False"),
-            "01.6": "answer = '=HYPERLINK(\"http://evil\")\\nforged,row,correct ' * 3"}),
+            "01.6": "answer = {'true': ['B', 'D'], 'why': '=HYPERLINK(\"http://evil\")"
+                    "\\nforged,row,correct ' * 3}"}),
         "01_swallow.ipynb": solved01(**{"01.3": (
             "def matches(condition, message):\n"
             "    while True:\n"
@@ -235,7 +236,8 @@ def test_every_notebook_has_a_row_for_every_exercise(graded):
 @pytest.mark.parametrize("name", ["00_patched.ipynb", "00_vandal.ipynb"])
 def test_a_wrong_answer_stays_wrong(graded, name):
     r = row(graded, name, "00.1")
-    assert r["status"] == "incorrect" and "too large" in r["message"]
+    # 0.5 for C_bid = 0.45: wrong at the stated precision (two significant digits)
+    assert r["status"] == "incorrect" and "give more digits" in r["message"]
 
 
 def test_rewriting_the_export_cell_gets_no_grade(graded):

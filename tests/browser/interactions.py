@@ -14,6 +14,35 @@ from playwright.sync_api import Locator, Page, expect
 
 from . import lab
 
+
+def _controller_record(step: int):
+    """The StepRecord of notebook 09's stepper (seed 0, the shipped defaults) at ``step``."""
+    from dhlcs_edu.experiments.robot import RobotExperiment
+
+    c = RobotExperiment().controller("baseline", 0)
+    for _ in range(step - 1):
+        c.step(record=False)
+    return c.step()
+
+
+def _notebook10_runs():
+    """Notebook 10's runs at its test sizes (2 seeds x 200 steps), final-move flags."""
+    from dhlcs_edu.experiments.paired import run_variants
+    from dhlcs_edu.experiments.robot import RobotExperiment
+
+    runs = run_variants(["baseline", "A", "C"], [0, 1], 200, RobotExperiment())
+    return {v: r["final"] for v, r in runs.items()}
+
+
+def _diff(runs, variant: str, last: int | None) -> str:
+    """The mean paired difference as the explorer prints it (its first number)."""
+    from dhlcs_edu.experiments.paired import measure, paired_difference
+
+    how = "last" if last else "final"
+    d = paired_difference(measure(runs[variant], how, last or 1),
+                          measure(runs["baseline"], how, last or 1))
+    return str(d).split(",")[0]
+
 Interaction = Callable[[Page, Locator], Locator | None]
 
 INTERACTIONS: dict[str, Interaction] = {}
@@ -92,8 +121,8 @@ def auction(page: Page, panel: Locator) -> Locator:
     # Bid noise (dragged to the middle of 0..10) gives the general rule a chance again.
     plot = lab.plot_source(view)
     noise = lab.slider(view, "bid noise σ_noise")
-    lab.drag_slider(noise, 0.5)
-    expect(lab.slider_readout(noise)).to_have_text(re.compile(r"^(4|5|6)\.\d+$"))
+    lab.drag_slider(noise, 0.5)  # the middle of its 0..40 range
+    expect(lab.slider_readout(noise)).to_have_text(re.compile(r"^(1[6-9]|2[0-4])\.\d+$"))
     expect(view).to_contain_text("noise on the effective bid: N(0, ", timeout=lab.CHANGE_TIMEOUT_MS)
     expect(row["##;##:11"]).not_to_contain_text("0.000", timeout=lab.CHANGE_TIMEOUT_MS)
     lab.expect_redrawn(view, plot)
@@ -264,10 +293,11 @@ def distributed_controller(page: Page, panel: Locator) -> Locator:
     expect(lab.slider_readout(steps)).to_have_text("1")
     expect(chase_winner).to_have_text("0#0#:0011")
 
-    # +500 steps jumps ahead: by step 501 the controller is mostly right.
+    # +500 steps jumps ahead: what the engine's own controller says at step 501.
+    at_501 = _controller_record(501)
     view.get_by_role("button", name="+500 steps").click()
-    expect(view).to_contain_text("step 501: escaping", timeout=lab.CHANGE_TIMEOUT_MS)
-    expect(view).to_contain_text("eq. (1) so far: 0.723")
+    expect(view).to_contain_text(f"step 501: {at_501.activity}", timeout=lab.CHANGE_TIMEOUT_MS)
+    expect(view).to_contain_text(f"eq. (1) so far: {at_501.performance:.3f}")
     expect(lab.slider_readout(steps)).to_have_text("501")
 
     # Dragging the slider back past its left end (0) and stepping replays the same first move.
@@ -283,7 +313,8 @@ def distributed_controller(page: Page, panel: Locator) -> Locator:
 def paper_experiment(page: Page, panel: Locator) -> Locator:
     # Nothing re-runs: the widget reads the runs above (2 seeds × 200 steps in the tests).
     view = lab.output_of(panel, "comparison_explorer(")
-    expect(view).to_contain_text("A − baseline, the last 200 steps: -0.0075")
+    runs = _notebook10_runs()
+    expect(view).to_contain_text(f"A − baseline, the last 200 steps: {_diff(runs, 'A', 200)}")
     plot = lab.plot_source(view)
     variant = view.get_by_role("combobox", name="variant")
 
@@ -295,10 +326,12 @@ def paper_experiment(page: Page, panel: Locator) -> Locator:
 
     # C differs on each seed; the window of last steps follows the slider.
     variant.select_option("C")
-    expect(view).to_contain_text("C − baseline, the last 200 steps: -0.0175",
+    expect(view).to_contain_text(f"C − baseline, the last 200 steps: {_diff(runs, 'C', 200)}",
                                  timeout=lab.CHANGE_TIMEOUT_MS)
     # seed, C, baseline, difference
-    expect(lab.table_row(view, "0").locator("td")).to_have_text(["0", "0.560", "0.540", "+0.020"])
+    c0, b0 = runs["C"][0, -200:].mean(), runs["baseline"][0, -200:].mean()
+    expect(lab.table_row(view, "0").locator("td")).to_have_text(
+        ["0", f"{c0:.3f}", f"{b0:.3f}", f"{c0 - b0:+.3f}"])
     last = lab.slider(view, "last steps")
     lab.drag_slider(last, 0.25)
     readout = lab.slider_readout(last)
@@ -309,6 +342,6 @@ def paper_experiment(page: Page, panel: Locator) -> Locator:
 
     # eq. (1) at the end ignores the slider: back to the whole run's difference.
     view.get_by_role("button", name="eq. (1)", exact=True).click()
-    expect(view).to_contain_text("C − baseline, eq. (1) at the end: -0.0175",
+    expect(view).to_contain_text(f"C − baseline, eq. (1) at the end: {_diff(runs, 'C', None)}",
                                  timeout=lab.CHANGE_TIMEOUT_MS)
     return view
