@@ -482,3 +482,24 @@ def test_an_absolute_tolerance_is_stated_and_judged_as_stated():
     assert ex.starter.endswith("(within ±0.005)")
     assert ex.check(0.86).status == ex.check(0.851).status == "correct"
     assert "close" in ex.check(0.85).message and ex.check(0.8).message == "too small"
+
+
+@pytest.mark.parametrize("exercise_id", ["07.2", "10.2"])
+def test_typical_wrong_thresholds_get_a_specific_message(exercise_id):
+    """Each shipped wrong function (except a missing return) is named for what it gets
+    wrong, computed after the student's function ran; a right one is still right."""
+    import numpy as np
+
+    from dhlcs_edu.teaching.exercises import exercise
+
+    ex = exercise(exercise_id)
+    for source in ex.wrong_answers:
+        namespace = {"np": np}
+        exec(source, namespace)
+        result = ex.evaluate({ex.var: namespace[ex.var]})
+        assert result.status == "incorrect"
+        if "return" in source:
+            assert "which is not right: " in result.message, source
+    namespace = {"np": np}
+    exec(ex.solution_code, namespace)
+    assert ex.evaluate({ex.var: namespace[ex.var]}).status == "correct"

@@ -598,6 +598,10 @@ class FunctionExercise(Exercise):
     reference: Callable = None
     cases: Callable[[], list[tuple]] = None
     equal: Callable[[Any, Any], bool] = None
+    mistakes: Sequence[tuple[Callable, str]] = ()
+    """Typical wrong functions and what each gets wrong: when the student's function
+    returns what one of them returns on every case, its message is added. Like the
+    reference, they are called only after the student's function has returned."""
     kind: str = field(default="function", init=False)
 
     def judge(self, value: Any) -> str:
@@ -632,8 +636,24 @@ class FunctionExercise(Exercise):
                             "False")
             same = self.equal(got, want) if self.equal else got == want
             if not same:
-                raise Wrong(f"{self._call(args)} returned {got!r}, which is not right")
+                raise Wrong(f"{self._call(args)} returned {got!r}, which is not right"
+                            + self._diagnosis(cases, outcomes))
         return f"it agrees with the library on all {len(cases)} test cases"
+
+    def _diagnosis(self, cases: list[tuple], outcomes: list[dict]) -> str:
+        """": " and the message of the typical mistake the outcomes match on every
+        case, or "" (never a verdict on its own: the function is already wrong)."""
+        if len(outcomes) < len(cases) or any("returned" not in o for o in outcomes):
+            return ""
+        same = self.equal or (lambda a, b: a == b)
+        for wrong, message in self.mistakes:
+            try:
+                if all(same(o["returned"], wrong(*args))
+                       for args, o in zip(cases, outcomes, strict=True)):
+                    return f": {message}"
+            except Exception:
+                continue
+        return ""
 
     def _call(self, args: tuple) -> str:
         return f"{self.var}({', '.join(repr(a) for a in args)})"
