@@ -219,7 +219,7 @@ def test_recording_does_not_change_the_trajectory():
 
 def test_controller_learns_far_above_chance():
     """Chance: 3 of 8 headings (tolerance 1) and the move bit -> about 0.19; the
-    printed configuration reached about 0.43 in 10,000 steps."""
+    first configuration reached about 0.43 in 10,000 steps."""
     c = RobotExperiment().controller("baseline", 1)
     flags = c.run(6000)
     assert flags["final"][-2000:].mean() > 0.85

@@ -22,7 +22,7 @@ references          reference policies run on the same seeds: any of "random",
 workers             worker processes for the local executor (default: all cores)
 batch               seeds per job, run in lockstep (default 10; the same results as 1)
 coordinators        "selector" (default: a coordinator chooses which input to
-                    pass up) or "pass_through" (the printed configuration's)
+                    pass up) or "pass_through" (the first configuration's)
 coordinator_target  how the trainer judges coordinators: "choice" (default,
                     selector only), "input", "exact" or "truth"
 heading_tolerance   octants a heading may be off and still be a correct move (default 0:

@@ -24,7 +24,7 @@ A coordinator is one of two kinds (``coordinators``; the paper does not say):
   lower-priority behaviour") and a more specific exception ``####;###1 → ###1``
   ("unless the higher-priority behaviour is active"). A selector adds no heading
   error of its own: the robot's heading is exactly the chosen behaviour's.
-* ``"pass_through"`` (the printed configuration): the coordinator's 4-bit action
+* ``"pass_through"`` (the first configuration): the coordinator's 4-bit action
   *is* its output; to pass an input up it must copy its four bits.
 
 One :meth:`Controller.step`: sense → the LCS cycles, bottom-up → act →

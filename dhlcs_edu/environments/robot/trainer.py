@@ -21,7 +21,7 @@ program watches the robot and rewards each classifier system:
     input of the behaviour that should be in control (Dorigo & Colombetti's
     suppression). What it passes up is that input unchanged, so nothing is
     added to the heading error on the way up.
-  - ``"input"`` (the printed configuration's, for *pass-through*
+  - ``"input"`` (the first configuration's, for *pass-through*
     coordinators): its 4-bit output must equal the input of the behaviour that
     should be in control, heading within ``tolerance`` octants. The tolerance
     adds up level by level: every LCS can be judged right while the final move
@@ -228,7 +228,7 @@ def reward_for(output: int | None, target: tuple[int, int], grades: Sequence[flo
     is ``k`` octants off the target's (the last grade beyond the list's end; a target
     that checks only the active bit gets ``grades[0]``).
 
-    ``grades = (1.0,)`` pays every right output in full (the printed configuration);
+    ``grades = (1.0,)`` pays every right output in full (the first configuration);
     ``(1.0, 0.5)`` pays an exact heading in full and one an octant off half."""
     value, care = target
     if output is None or care == ACTIVE_ONLY:
