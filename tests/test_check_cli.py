@@ -347,3 +347,14 @@ def test_answers_in_words_are_for_review_with_their_text_never_correct(tmp_path,
     assert "statement A is not true" in by["01_wrong.ipynb", "01.6"]["message"]
     assert by["01_bare.ipynb", "01.6"]["status"] == "incorrect"   # keywords alone: no verdict
     assert all(r["status"] != "correct" for k, r in by.items() if k[1] == "01.6")
+
+
+def test_a_kit_under_tmp_is_still_visible_in_the_sandbox(tmp_path, monkeypatch):
+    """CI may clone the kit under /tmp: the sandbox's fresh /tmp must come first, so the
+    kit (bound read-only) is mounted on top of it, not hidden under it."""
+    kit = Path("/tmp/some-clone/kit")
+    monkeypatch.setattr(sandbox, "needed", lambda: [kit])
+    cmd = sandbox.command(["true"], tmp_path, sandbox.Limits())
+    tmpfs = [i for i, a in enumerate(cmd) if a == "--tmpfs" and cmd[i + 1] == "/tmp"]
+    bind = [i for i, a in enumerate(cmd) if a == "--ro-bind" and cmd[i + 1] == str(kit)]
+    assert tmpfs and bind and tmpfs[0] < bind[0]

@@ -129,8 +129,9 @@ def command(argv: list[str], scratch: Path, limits: Limits, *, slot: int = 0,
     """The full command line that runs ``argv`` in ``scratch`` under the sandbox."""
     if unsafe:
         return _prlimit(limits, _own_tasks() + limits.processes) + argv
-    cmd = [shutil.which("bwrap") or "bwrap", *_root(), "--dev", "/dev", "--proc", "/proc",
-           "--tmpfs", "/tmp", "--tmpfs", "/dev/shm"]
+    # a fresh /tmp first, so that a kit that lives under /tmp (a CI clone) is bound on top
+    cmd = [shutil.which("bwrap") or "bwrap", "--tmpfs", "/tmp", *_root(), "--dev", "/dev",
+           "--proc", "/proc", "--tmpfs", "/dev/shm"]
     for folder in hide:
         cmd += ["--tmpfs", str(folder)]
     for folder in reversed(scratch.parents):  # mount points bwrap would make 0700
