@@ -74,3 +74,12 @@ def test_every_published_file_exists():
         assert (ROOT / "docs/results" / f"{stem}-summary.md").is_file()
         for target in figures.values():
             assert Path(ROOT / target).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_every_summary_says_what_a_catch_and_a_correct_move_are():
+    from dhlcs_edu.experiments.compare import LEGEND, judged_text
+
+    for _, (toml, stem, _) in PUBLISHED.items():
+        text = (ROOT / "docs/results" / f"{stem}-summary.md").read_text()
+        assert LEGEND in text, stem
+        assert judged_text(load_robot_experiment(ROOT / toml)) in text, stem

@@ -570,7 +570,8 @@ def write_seeds_csv(comparison: Comparison, path: Path) -> None:
 
 LEGEND = ("A catch: the robot reached the moving object before the object reached the "
           "goal; a loss: the object reached the goal first. The perfect robot's catches "
-          "are the ceiling.")
+          "are the reference (what the trainer's behaviours catch; in a short run another "
+          "policy can catch more by chance).")
 """What the catches column counts, printed under every summary."""
 
 
