@@ -36,6 +36,25 @@ def _same_number(got, want) -> bool:
     return math.isclose(got, want, rel_tol=1e-9, abs_tol=1e-12)
 
 
+C_THRESHOLD_MISTAKES = [
+    (lambda spec, has_hash, x: float(np.mean(spec)) * x,
+     "that is the mean over every rule (B's statistic); C takes A's, the mean over "
+     "the rules with a '#' only (specificity[has_hash])"),
+    (lambda spec, has_hash, x: float(np.mean(spec[has_hash])) if has_hash.any()
+     else float("nan"),
+     "that is the mean alone: C's step 4 multiplies it by X"),
+    (lambda spec, has_hash, x: float(np.sum(spec[has_hash]) / len(spec)) * x,
+     "that divides the '#'-rules' total by the number of all rules: take the mean "
+     "over the '#'-rules themselves"),
+    (lambda spec, has_hash, x: float(np.mean(spec[has_hash])) / len(spec)
+     if has_hash.any() else float("nan"),
+     "that is approach A's threshold (the mean divided by nclassifier); C's step 4 "
+     "multiplies the mean by X instead"),
+]
+"""Typical wrong versions of approach C's threshold (exercises 07.2 and 10.2) and what
+each gets wrong."""
+
+
 def _threshold_cases() -> list[tuple]:
     rng = np.random.default_rng(7)
     cases = []
@@ -84,21 +103,7 @@ EXERCISES = [
                  "    ...  # your code here"),
         reference=lambda spec, has_hash, x: APPROACHES["C"].threshold(spec, has_hash, x),
         cases=_threshold_cases, equal=_same_number,
-        mistakes=[
-            (lambda spec, has_hash, x: float(np.mean(spec)) * x,
-             "that is the mean over every rule (B's statistic); C takes A's, the mean over "
-             "the rules with a '#' only (specificity[has_hash])"),
-            (lambda spec, has_hash, x: float(np.mean(spec[has_hash])) if has_hash.any()
-             else float("nan"),
-             "that is the mean alone: C's step 4 multiplies it by X"),
-            (lambda spec, has_hash, x: float(np.sum(spec[has_hash]) / len(spec)) * x,
-             "that divides the '#'-rules' total by the number of all rules: take the mean "
-             "over the '#'-rules themselves"),
-            (lambda spec, has_hash, x: float(np.mean(spec[has_hash])) / len(spec)
-             if has_hash.any() else float("nan"),
-             "that is approach A's threshold (the mean divided by nclassifier); C's step 4 "
-             "multiplies the mean by X instead"),
-        ],
+        mistakes=C_THRESHOLD_MISTAKES,
         hints=["specificity[has_hash] keeps the σ of the rules with '#'.",
                "Average them and multiply by x. If no rule has a '#', there is nothing to "
                "average: return float('nan') (the library does, and then nothing passes).",

@@ -17,6 +17,7 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
+from dhlcs_edu.teaching.exercises.nb07 import C_THRESHOLD_MISTAKES
 
 VARIANT_103 = [0.951, 0.934, 0.968, 0.912, 0.957]
 BASELINE_103 = [0.944, 0.921, 0.962, 0.915, 0.941]
@@ -117,21 +118,7 @@ EXERCISES = [
                  "    ..."),
         reference=lambda spec, has_hash, x: APPROACHES["C"].threshold(spec, has_hash, x),
         cases=_threshold_cases, equal=_same_number,
-        mistakes=[
-            (lambda spec, has_hash, x: float(np.mean(spec)) * x,
-             "that is the mean over every rule (B's statistic); C takes A's, the mean over "
-             "the rules with a '#' only (specificity[has_hash])"),
-            (lambda spec, has_hash, x: float(np.mean(spec[has_hash])) if has_hash.any()
-             else float("nan"),
-             "that is the mean alone: C's step 4 multiplies it by X"),
-            (lambda spec, has_hash, x: float(np.sum(spec[has_hash]) / len(spec)) * x,
-             "that divides the '#'-rules' total by the number of all rules: take the mean "
-             "over the '#'-rules themselves"),
-            (lambda spec, has_hash, x: float(np.mean(spec[has_hash])) / len(spec)
-             if has_hash.any() else float("nan"),
-             "that is approach A's threshold (the mean divided by nclassifier); C's step 4 "
-             "multiplies the mean by X instead"),
-        ],
+        mistakes=C_THRESHOLD_MISTAKES,
         hints=["Approach C: 'If mclassifier & (σ < (Mean(σ) * X))' with A's mean: over the "
                "rules with '#'.",
                "specificity[has_hash] keeps the σ of the rules with a '#'; if no rule has "
