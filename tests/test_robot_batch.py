@@ -119,12 +119,12 @@ def test_the_tables_after_covering_and_the_ga_are_the_whole_tables(variant):
                           for b, cs in zip(before, batch.systems, strict=True))
             for node in batch.nodes:
                 for k, cs in enumerate(node.systems):
-                    matched = cycle.match(cs.store, node.every_message).matched
+                    matched = cycle.match(cs.store, node.group.every_message).matched
                     admitted = cycle.admit(matched, cs.compute_statistics(),
                                            cs.params.empty_pool).admitted
-                    assert np.array_equal(node.matched[k], matched)
-                    assert np.array_equal(node.admitted[k], admitted)
-                    assert np.array_equal(node.rates[k],
+                    assert np.array_equal(node.group.matched[k], matched)
+                    assert np.array_equal(node.group.admitted[k], admitted)
+                    assert np.array_equal(node.group.rates[k],
                                           cycle.tax_rates(matched, admitted, cs.params))
     finally:
         batch.release()
@@ -276,29 +276,28 @@ def test_changing_a_trainer_setting_takes_its_own_verdicts():
 def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
     """B-intended admits σ < Mean(σ): with every rule at σ = 0.5 none is eligible; one
     rule made fully specific raises the mean, and every other rule becomes eligible.
-    The columns taken again must then be all of them, not only the new rule's."""
+    The columns the stack takes again must then be all of them, not only the new rule's."""
     from dhlcs_edu.engine import cycle
-    from dhlcs_edu.environments.robot.batch import _Batch
+    from dhlcs_edu.engine.stack import Stack
 
     exp = RobotExperiment()
-    batch = _Batch([exp.controller("B-intended", s) for s in (0, 1)], 10)
+    stack = Stack([[exp.controller("B-intended", s).systems["chase"] for s in (0, 1)]])
     try:
-        r, node, k = 0, batch.by_row[0], 0
-        cs = node.systems[k]
+        group, cs = stack.groups[0], stack.systems[0]
         cs.store.symbols[:] = [0, 1, 2, 2]          # σ = 0.5 everywhere: none eligible
         cs.store.refresh()
         cs.rules_changed()
-        batch.load(r)
+        stack.refresh(0)
         assert not cs.compute_statistics().eligible.any()
         cs.store.symbols[7] = [0, 1, 1, 0]          # as covering would: one rule changes
         cs.store.refresh(7)
         cs.rules_changed()
-        batch.load(r, 7)
+        stack.refresh(0, 7)
         assert cs.compute_statistics().eligible.sum() == cs.store.n - 1
-        matched = cycle.match(cs.store, node.every_message).matched
+        matched = cycle.match(cs.store, group.every_message).matched
         admitted = cycle.admit(matched, cs.compute_statistics(), "no_winner").admitted
-        assert np.array_equal(node.matched[k], matched)
-        assert np.array_equal(node.admitted[k], admitted)
-        assert np.array_equal(node.rates[k], cycle.tax_rates(matched, admitted, cs.params))
+        assert np.array_equal(group.matched[0], matched)
+        assert np.array_equal(group.admitted[0], admitted)
+        assert np.array_equal(group.rates[0], cycle.tax_rates(matched, admitted, cs.params))
     finally:
-        batch.release()
+        stack.release()

@@ -25,10 +25,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dhlcs_edu.engine import covering, cycle
+from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
-from dhlcs_edu.engine.randomness import BLOCK
+from dhlcs_edu.engine.stack import Stack
 from dhlcs_edu.errors import ParameterError
 
 MAX_MESSAGE_BITS = 16
@@ -71,67 +71,6 @@ class _EachRun:
         pass
 
 
-def tables(cs: ClassifierSystem, messages: np.ndarray
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Steps 2, 3 and 5's rates of system ``cs`` for every message in ``messages`` at
-    once: the ``matched`` and ``admitted`` masks and the pre-winner tax ``rates``, each
-    (M, N), the same step functions a single run calls per message."""
-    p = cs.params
-    matched = cycle.match(cs.store, messages).matched  # one row per message
-    admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool).admitted
-    return matched, admitted, cycle.tax_rates(matched, admitted, p)
-
-
-def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
-                noise: np.ndarray | None) -> None:
-    """At a block boundary each system draws its next block of tie-breaks (and of bid
-    noise, if ``noise`` is given) into its row: the numbers it draws alone."""
-    for k, cs in enumerate(systems):
-        cs.tie.refill(out=ties[k])
-        if noise is not None:
-            cs.noise.refill(out=noise[k])
-
-
-def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
-                    correct: np.ndarray) -> None:
-    """Leave system ``cs`` of a batch as ``steps`` single cycles would: its counter, the
-    previous winner, its block streams' positions and eq. (1)'s counters."""
-    cs.cycle, cs.previous_winner = steps, int(previous_winner)
-    position = steps % BLOCK or BLOCK
-    for stream in (cs.tie, cs.noise):
-        if stream.block is not None:
-            stream.position = position
-    cs.performance.record_many(correct)
-
-
-class _Rules:
-    """The per-run data derived from the rules, stacked: a memo of steps 2, 3 and 5's
-    rates for every message, refreshed for run k after its rules change."""
-
-    def __init__(self, systems: Sequence[ClassifierSystem]):
-        self.systems = systems
-        b, n = len(systems), systems[0].store.n
-        messages = 2 ** systems[0].message_length
-        self.matched = np.empty((b, messages, n), dtype=bool)
-        self.admitted = np.empty((b, messages, n), dtype=bool)
-        self.rates = np.empty((b, messages, n))
-        self.threshold = np.empty(b)
-        self.eligible = np.empty((b, n), dtype=bool)
-        self.coefficient = np.empty((b, n))
-        self.action_code = np.empty((b, n), dtype=np.uint64)
-        for k in range(b):
-            self.load(k)
-
-    def load(self, k: int) -> None:
-        cs = self.systems[k]
-        stats = cs.compute_statistics()
-        self.matched[k], self.admitted[k], self.rates[k] = tables(
-            cs, np.arange(self.matched.shape[1]))
-        self.threshold[k] = stats.threshold
-        self.eligible[k], self.coefficient[k] = stats.eligible, stats.coefficient
-        self.action_code[k] = cs.store.action_code
-
-
 def _check(systems: Sequence[ClassifierSystem]) -> Params:
     p = systems[0].params
     for cs in systems:
@@ -154,81 +93,38 @@ def _check(systems: Sequence[ClassifierSystem]) -> Params:
 
 def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, steps: int
                 ) -> BatchResult:
-    """``steps`` cycles of fresh systems, run k against ``environments[k]``."""
+    """``steps`` cycles of fresh systems, run k against ``environments[k]``: row k of a
+    :class:`~dhlcs_edu.engine.stack.Stack` (the batch core the robot's lockstep shares)."""
     p = _check(systems)
     batched = getattr(type(environments[0]), "batched", None)
     world = batched(environments) if batched else _EachRun(environments, systems)
-    rules = _Rules(systems)
-    strength = np.stack([cs.store.strength for cs in systems])
-    every_run = np.arange(len(systems))
-    previous = np.full(len(systems), -1)
+    stack = Stack([systems])
+    rules, strength, every_run = stack.groups[0], stack.strength, np.arange(len(systems))
     correct = np.zeros((len(systems), steps), dtype=bool)
-    noisy = p.bid_noise > 0
-    ties = np.empty((len(systems), BLOCK))
-    noise = np.empty((len(systems), BLOCK, systems[0].store.n) if noisy else 0)
-    for t in range(steps):
-        i = t % BLOCK
-        if i == 0:  # each run draws its next block into its row
-            draw_blocks(systems, ties, noise if noisy else None)
-        msg = world.messages(t)                                        # step 1
-        admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
-                                    rules.admitted[every_run, msg], None, False)
-        if p.covering:                                                 # step 3b
-            admission = _cover(systems, rules, strength, msg, previous, admission)
-        bidding = cycle.auction(rules.coefficient, strength, admission,  # step 4
-                                noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
-        winner = bidding.winner
-        cycle.collect_taxes(strength, rules.rates[every_run, msg], winner,  # step 5
-                            p.tax_scheme)
-        cycle.clear(strength, bidding.bids, winner, previous, p.bucket_brigade)  # step 6
-        ok = world.judge(cycle.effect(rules.action_code, winner).action)      # step 7
-        correct[:, t] = ok
-        cycle.reinforce(strength, winner, ok, p.reward, p.punishment)         # step 8
-        previous = winner.of_run                                             # step 9
-        if cycle.ga_due(t + 1, p.ga_period):
-            for k, cs in enumerate(systems):
-                cs.store.strength[:] = strength[k]
-                advanced = cycle.advance(t, int(previous[k]), cs.store, cs.rngs["ga"], p)
-                previous[k] = advanced.previous_winner
-                cs.rules_changed()
-                rules.load(k)
-                strength[k] = cs.store.strength
-    _write_back(systems, strength, correct, previous, steps)
+    everything = slice(0, len(systems))
+    try:
+        for t in range(steps):
+            i = stack.draw(t)
+            msg = world.messages(t)                                        # step 1
+            admitted = rules.admitted[every_run, msg]                      # steps 2-3 (memo)
+            if p.covering:                                                 # step 3b
+                stack.cover(everything, msg, admitted)
+            admission = cycle.Admission(rules.threshold, rules.eligible, admitted, None,
+                                        False)
+            bidding = cycle.auction(stack.coefficient, strength, admission,  # step 4
+                                    stack.noise[:, i] if stack.noisy else None, p.bid_noise,
+                                    stack.ties[:, i])
+            winner = bidding.winner
+            cycle.collect_taxes(strength, rules.rates[every_run, msg], winner,  # step 5
+                                p.tax_scheme)
+            cycle.clear(strength, bidding.bids, winner, stack.previous,       # step 6
+                        p.bucket_brigade)
+            ok = world.judge(cycle.effect(stack.action_code, winner).action)  # step 7
+            correct[:, t] = ok
+            cycle.reinforce(strength, winner, ok, p.reward, p.punishment)     # step 8
+            stack.advance(t, winner.of_run)                                   # step 9
+    finally:
+        stack.release()
+    stack.leave_as_single(steps, correct)
     world.finish(steps)
     return BatchResult(correct, list(systems), list(environments))
-
-
-def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
-           previous: np.ndarray, admission: cycle.Admission) -> cycle.Admission:
-    """Covering for the runs that need it (rare): :func:`covering.may_need` marks the
-    runs whose pool may need a cover (empty, or with ``cover_below`` = φ > 0 weaker than
-    φ × the mean), :func:`covering.needed` decides for each as in a single run, and the
-    single run's step covers run k's store; then run k's tables are taken again."""
-    p = systems[0].params
-    changed = False
-    for k in np.flatnonzero(covering.may_need(admission.admitted, strength,
-                                              p.cover_below)).tolist():
-        if not covering.needed(admission.admitted[k].nonzero()[0], strength[k],
-                               p.cover_below):
-            continue
-        cs = systems[k]
-        cs.store.strength[:] = strength[k]
-        record, previous[k] = cycle.cover(cs.store, int(msg[k]), cs.approach, cs.params,
-                                          cs.rngs["cover"], int(previous[k]))
-        if record.replaced >= 0:
-            cs.rules_changed()
-            rules.load(k)
-            strength[k] = cs.store.strength
-            changed = True
-    if not changed:
-        return admission
-    every_run = np.arange(len(systems))
-    return cycle.Admission(rules.threshold, rules.eligible, rules.admitted[every_run, msg],
-                           None, False)
-
-
-def _write_back(systems, strength, correct, previous, steps) -> None:
-    """Leave each run's system as a single run of ``steps`` cycles would."""
-    for k, cs in enumerate(systems):
-        cs.store.strength[:] = strength[k]
-        leave_as_single(cs, steps, previous[k], correct[k])

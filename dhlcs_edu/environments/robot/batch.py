@@ -33,10 +33,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from dhlcs_edu.engine import covering, cycle
-from dhlcs_edu.engine.batch import draw_blocks, leave_as_single, tables
-from dhlcs_edu.engine.randomness import BLOCK
-from dhlcs_edu.engine.rules import match
+from dhlcs_edu.engine import cycle
+from dhlcs_edu.engine.stack import Group, Stack
 from dhlcs_edu.environments.robot.hierarchy import _READS_INPUTS, Controller, activity_index
 from dhlcs_edu.environments.robot.sensors import encode
 from dhlcs_edu.errors import ParameterError, check_int
@@ -120,55 +118,27 @@ def _levels(controllers: Sequence[Controller]) -> list[list[int]]:
 
 
 class _System:
-    """One classifier system of the wiring (node ``index``) in every robot: its rows
-    ``rows`` of the batch, and its tables of steps 2, 3 and 5's rates for every
-    message (``matched``, ``admitted``, ``rates``: (B, M, N)), taken with the
-    single-run step functions over all M messages at once, as
-    :mod:`dhlcs_edu.engine.batch` does."""
+    """One classifier system of the wiring (node ``index``) in every robot: its
+    :class:`~dhlcs_edu.engine.stack.Group` of the batch's stack (rows ``rows``, the
+    tables of every message it can read)."""
 
-    def __init__(self, index: int, controllers: Sequence[Controller], first_row: int):
+    def __init__(self, index: int, controllers: Sequence[Controller]):
         plans = [c._plans[index] for c in controllers]
         self.index = index
         self.node, _, self.plan, _, self.below, self.selector = plans[0]
         self.systems = [cs for _, cs, *_ in plans]
-        self.rows = slice(first_row, first_row + len(controllers))
-        b, n = len(self.systems), self.systems[0].store.n
-        self.every_message = np.arange(1 << self.systems[0].store.condition_length)
-        m = len(self.every_message)
-        self.matched = np.zeros((b, m, n), dtype=bool)
-        self.admitted = np.zeros((b, m, n), dtype=bool)
-        self.rates = np.zeros((b, m, n))
-        self.eligible = np.zeros((b, n), dtype=bool)
         self.n_inputs = len(self.node.inputs)
         self.choice: list[int] = []
+        self.group: Group | None = None
+        self.rows = slice(0, 0)
 
-    def tabulate(self, k: int, changed: int | None = None) -> None:
-        """Run k's rules changed: take its tables again, whole, or (``changed``: covering
-        replaced that one rule) only the columns that can differ: the new rule's, and
-        those of the rules whose eligibility the new threshold flipped. Every column of
-        the tables depends on its own rule only (step 3's ``empty_pool = "all_matched"``
-        is the exception, and is always taken whole)."""
-        cs = self.systems[k]
-        p, stats = cs.params, cs.compute_statistics()
-        if changed is None or p.empty_pool != "no_winner":
-            self.matched[k], self.admitted[k], self.rates[k] = tables(cs, self.every_message)
-            self.eligible[k] = stats.eligible
-            return
-        flipped = stats.eligible != self.eligible[k]
-        flipped[changed] = True
-        columns = flipped.nonzero()[0]
-        store = cs.store
-        matched = match(store.care[columns], store.value[columns], self.every_message)
-        admitted = matched & stats.eligible[columns]
-        self.matched[k][:, columns] = matched
-        self.admitted[k][:, columns] = admitted
-        self.rates[k][:, columns] = cycle.tax_rates(matched, admitted, p)
-        self.eligible[k] = stats.eligible
+    def place(self, group: Group) -> None:
+        self.group, self.rows = group, group.rows
 
 
 class _Batch:
-    """The batch's state: every system's strengths, bid coefficients, actions, random
-    blocks and previous winners as (L·B, ...) arrays, system by system."""
+    """The batch's state: a :class:`~dhlcs_edu.engine.stack.Stack` of every robot's
+    classifier systems, level by level, and every robot's per-step results."""
 
     def __init__(self, controllers: Sequence[Controller], steps: int):
         self.controllers = list(controllers)
@@ -177,25 +147,15 @@ class _Batch:
         b = self.b = len(controllers)
         self.levels = _levels(controllers)
         order = [j for level in self.levels for j in level]  # rows level by level
-        self.nodes = [None] * len(order)
-        for position, j in enumerate(order):
-            self.nodes[j] = _System(j, controllers, position * b)
-        self.by_row = [self.nodes[j] for j in order]
+        self.nodes = [_System(j, controllers) for j in range(len(order))]
+        self.stack = Stack([self.nodes[j].systems for j in order])
+        for j, group in zip(order, self.stack.groups, strict=True):
+            self.nodes[j].place(group)
         self.index_of = {node.node.name: node.index for node in self.nodes}
-        self.systems = [cs for node in self.by_row for cs in node.systems]  # row r's system
-        self.params = p = self.systems[0].params
+        self.systems = self.stack.systems  # row r's system
+        self.params = self.stack.params
+        self.strength = self.stack.strength
         rows, n = len(self.systems), self.systems[0].store.n
-        self.strength = np.stack([cs.store.strength for cs in self.systems])
-        for r, cs in enumerate(self.systems):
-            cs.store.strength = self.strength[r]  # a view: single-run steps change the batch
-        self.coefficient = np.empty((rows, n))
-        self.action_code = np.empty((rows, n), dtype=np.int64)
-        for r in range(rows):
-            self.load(r)
-        self.previous = np.array([cs.previous_winner for cs in self.systems])
-        self.noisy = p.bid_noise > 0
-        self.ties = np.empty((rows, BLOCK))
-        self.noise = np.empty((rows, BLOCK, n) if self.noisy else 0)
         self.admitted = np.zeros((rows, n), dtype=bool)
         self.rates = np.zeros((rows, n))
         self.bids = np.zeros((rows, n))
@@ -209,20 +169,10 @@ class _Batch:
         self.caught = np.zeros((b, steps), dtype=bool)
         self.robots = np.arange(b)  # row k of a per-robot array is robot k
 
-    def load(self, r: int, changed: int | None = None) -> None:
-        """Row r's rules changed (or are new; ``changed``: only that rule): take its
-        derived data again."""
-        node, k = self.by_row[r // self.b], r % self.b
-        cs = node.systems[k]
-        node.tabulate(k, changed)
-        self.coefficient[r] = cs.compute_statistics().coefficient
-        self.action_code[r] = cs.store.action_code
-
     # -- one step of every robot ------------------------------------------------------
     def step(self, t: int) -> None:
-        i = t % BLOCK
-        if i == 0:
-            draw_blocks(self.systems, self.ties, self.noise if self.noisy else None)
+        stack = self.stack
+        i = stack.draw(t)
         percepts = [w.percept() for w in self.worlds]
         message = np.array([encode(p, self.encoding) for p in percepts], dtype=np.int64)
         outputs: list[np.ndarray | None] = [None] * len(self.nodes)
@@ -233,19 +183,13 @@ class _Batch:
             self._decide(level, i, values, outputs)
         p, winner = self.params, cycle.winners(self.winner)         # steps 5-6
         cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
-        cycle.clear(self.strength, self.bids, winner, self.previous, p.bucket_brigade)
+        cycle.clear(self.strength, self.bids, winner, stack.previous, p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, values)
         ok = np.array(self.ok)                                       # steps 8-9
         cycle.reinforce(self.strength, winner, ok, np.array(self.reward)[winner.rows],
                         p.punishment)
         self.correct[:, t] = ok
-        self.previous = self.winner.copy()
-        if cycle.ga_due(t + 1, p.ga_period):
-            for r, cs in enumerate(self.systems):
-                advanced = cycle.advance(t, int(self.previous[r]), cs.store, cs.rngs["ga"], p)
-                self.previous[r] = advanced.previous_winner
-                cs.rules_changed()
-                self.load(r)
+        stack.advance(t, self.winner)
 
     def _inputs(self, node: _System, message: np.ndarray, outputs) -> list[np.ndarray]:
         """A node's input values (B,) for every robot, as :meth:`Controller.step` forms
@@ -265,20 +209,21 @@ class _Batch:
             for v, (_, _, width) in zip(values[j], node.plan, strict=True):
                 joined = (joined << width) | v
             node.message = joined
-            self.admitted[node.rows] = node.admitted[robots, joined]
+            self.admitted[node.rows] = node.group.admitted[robots, joined]
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
         if p.covering:
             self._cover(level, rows)
         for j in level:
             node = self.nodes[j]
-            self.rates[node.rows] = node.rates[robots, node.message]
+            self.rates[node.rows] = node.group.rates[robots, node.message]
         admission = cycle.Admission(None, None, self.admitted[rows], None, False)
-        noise = self.noise[rows, i] if self.noisy else None
-        bidding = cycle.auction(self.coefficient[rows], self.strength[rows], admission, noise,
-                                p.bid_noise, self.ties[rows, i])
+        stack = self.stack
+        noise = stack.noise[rows, i] if stack.noisy else None
+        bidding = cycle.auction(stack.coefficient[rows], self.strength[rows], admission, noise,
+                                p.bid_noise, stack.ties[rows, i])
         self.bids[rows] = bidding.bids
         self.winner[rows] = bidding.winner.of_run
-        action = cycle.effect(self.action_code[rows], bidding.winner).action
+        action = cycle.effect(stack.action_code[rows], bidding.winner).action
         for j in level:
             node = self.nodes[j]
             start = node.rows.start - rows.start
@@ -291,21 +236,10 @@ class _Batch:
             outputs[j] = own
 
     def _cover(self, level: list[int], rows: slice) -> None:
-        """Step 3b for every system of the level: :func:`covering.may_need` marks the
-        systems that may need a cover, and those ask :func:`covering.needed` itself."""
-        p = self.params
-        ask = covering.may_need(self.admitted[rows], self.strength[rows], p.cover_below)
-        for r in (np.flatnonzero(ask) + rows.start).tolist():
-            node, k = self.by_row[r // self.b], r % self.b
-            cs, msg = node.systems[k], int(node.message[k])
-            if not covering.needed(self.admitted[r].nonzero()[0], self.strength[r], p.cover_below):
-                continue
-            record, self.previous[r] = cycle.cover(cs.store, msg, cs.approach, p,
-                                                   cs.rngs["cover"], int(self.previous[r]))
-            if record.replaced >= 0:
-                cs.rules_changed()
-                self.load(r, record.replaced)
-                self.admitted[r] = node.admitted[k, msg]
+        """Step 3b for every system of the level, through the stack (each row as a
+        single run decides, :meth:`~dhlcs_edu.engine.stack.Stack.cover`)."""
+        messages = np.concatenate([self.nodes[j].message for j in level])
+        self.stack.cover(rows, messages, self.admitted[rows])
 
     def _act_and_judge(self, t: int, percepts, outputs, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
@@ -341,13 +275,12 @@ class _Batch:
     # -- afterwards -------------------------------------------------------------------
     def release(self) -> None:
         """Give each store its own strength array again."""
-        for r, cs in enumerate(self.systems):
-            cs.store.strength = self.strength[r].copy()
+        self.stack.release()
 
     def results(self, steps: int) -> list[dict[str, np.ndarray]]:
         """Each controller's per-step arrays; each left as ``steps`` single steps leave it."""
-        for r, cs in enumerate(self.systems):
-            leave_as_single(cs, steps, self.previous[r], self.correct[r])
+        self.stack.leave_as_single(steps, self.correct)
+        for cs in self.systems:
             cs.record = False  # as Controller.run leaves it
         out = []
         for k, c in enumerate(self.controllers):

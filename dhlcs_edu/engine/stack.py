@@ -1,0 +1,206 @@
+"""The batch core: a stack of R classifier systems advanced as one.
+
+Both batch modes are built on it: the multiplexer's batch (:mod:`dhlcs_edu.engine.batch`,
+R = B runs) and the robot's lockstep (:mod:`dhlcs_edu.environments.robot.batch`,
+R = 5·B: the five classifier systems of B robots, level by level). A :class:`Stack`
+holds, one row per system, what the batch calls the step functions of
+:mod:`~dhlcs_edu.engine.cycle` with:
+
+* the strengths, an (R, N) array. While the stack runs, each store's ``strength`` is
+  a view of its row, so the single-run functions of the rare events (covering, the GA)
+  change the stack in place, and nothing is copied back and forth;
+* the data derived from the rules: the bid coefficients and action codes (R, N) and,
+  per :class:`Group` of systems reading messages of one length, the tables of steps
+  2, 3 and 5's rates for every message (a memo of the pure steps, refreshed for a row
+  after its rules change);
+* each row's blocks of tie-breaks and bid noise, drawn from its own system's streams;
+* the previous winners (R,).
+
+The rare events go through the single-run step functions, row by row:
+:meth:`Stack.cover` (step 3b, :func:`~dhlcs_edu.engine.cycle.cover`) and
+:meth:`Stack.advance` (step 9's GA, :func:`~dhlcs_edu.engine.cycle.advance`).
+:meth:`Stack.release` gives each store its own strength array again and leaves every
+system as ``steps`` single cycles would, so row r of a stack is exactly a single run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from dhlcs_edu.engine import covering, cycle
+from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.randomness import BLOCK
+from dhlcs_edu.engine.rules import match
+
+
+def tables(cs: ClassifierSystem, messages: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Steps 2, 3 and 5's rates of system ``cs`` for every message in ``messages`` at
+    once: the ``matched`` and ``admitted`` masks and the pre-winner tax ``rates``, each
+    (M, N), the same step functions a single run calls per message."""
+    p = cs.params
+    matched = cycle.match(cs.store, messages).matched  # one row per message
+    admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool).admitted
+    return matched, admitted, cycle.tax_rates(matched, admitted, p)
+
+
+def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
+                noise: np.ndarray | None) -> None:
+    """At a block boundary each system draws its next block of tie-breaks (and of bid
+    noise, if ``noise`` is given) into its row: the numbers it draws alone."""
+    for k, cs in enumerate(systems):
+        cs.tie.refill(out=ties[k])
+        if noise is not None:
+            cs.noise.refill(out=noise[k])
+
+
+def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
+                    correct: np.ndarray) -> None:
+    """Leave system ``cs`` of a batch as ``steps`` single cycles would: its counter, the
+    previous winner, its block streams' positions and eq. (1)'s counters."""
+    cs.cycle, cs.previous_winner = steps, int(previous_winner)
+    position = steps % BLOCK or BLOCK
+    for stream in (cs.tie, cs.noise):
+        if stream.block is not None:
+            stream.position = position
+    cs.performance.record_many(correct)
+
+
+class Group:
+    """Systems of a stack that read messages of one length, in consecutive ``rows``:
+    their tables of steps 2, 3 and 5's rates for every message (``matched``,
+    ``admitted``, ``rates``: (b, M, N)), their thresholds (b,) and eligible masks (b, N)."""
+
+    def __init__(self, systems: Sequence[ClassifierSystem], rows: slice):
+        self.systems, self.rows = list(systems), rows
+        b, n = len(self.systems), self.systems[0].store.n
+        self.every_message = np.arange(1 << self.systems[0].store.condition_length)
+        m = len(self.every_message)
+        self.matched = np.zeros((b, m, n), dtype=bool)
+        self.admitted = np.zeros((b, m, n), dtype=bool)
+        self.rates = np.zeros((b, m, n))
+        self.threshold = np.zeros(b)
+        self.eligible = np.zeros((b, n), dtype=bool)
+        self.members = np.arange(b)  # row k of a per-group array is member k
+
+    def tabulate(self, k: int, changed: int | None = None) -> None:
+        """Member k's rules changed: take its tables again, whole, or (``changed``:
+        covering replaced that one rule) only the columns that can differ: the new
+        rule's, and those of the rules whose eligibility the new threshold flipped.
+        Every column depends on its own rule only (step 3's ``empty_pool =
+        "all_matched"`` is the exception, and is always taken whole)."""
+        cs = self.systems[k]
+        p, stats = cs.params, cs.compute_statistics()
+        self.threshold[k] = stats.threshold
+        if changed is None or p.empty_pool != "no_winner":
+            self.matched[k], self.admitted[k], self.rates[k] = tables(cs, self.every_message)
+            self.eligible[k] = stats.eligible
+            return
+        flipped = stats.eligible != self.eligible[k]
+        flipped[changed] = True
+        columns = flipped.nonzero()[0]
+        store = cs.store
+        matched = match(store.care[columns], store.value[columns], self.every_message)
+        admitted = matched & stats.eligible[columns]
+        self.matched[k][:, columns] = matched
+        self.admitted[k][:, columns] = admitted
+        self.rates[k][:, columns] = cycle.tax_rates(matched, admitted, p)
+        self.eligible[k] = stats.eligible
+
+
+class Stack:
+    """R classifier systems as one batch, in ``groups`` (lists of systems, each
+    reading messages of one length; rows are numbered group after group). The systems
+    must be fresh and share their parameters but for the approach, and their rule
+    count; see the module docstring for what the stack holds."""
+
+    def __init__(self, groups: Sequence[Sequence[ClassifierSystem]]):
+        self.groups: list[Group] = []
+        self.systems: list[ClassifierSystem] = []
+        self.place: list[tuple[Group, int]] = []  # row r is member k of its group
+        for members in groups:
+            group = Group(members, slice(len(self.systems), len(self.systems) + len(members)))
+            self.groups.append(group)
+            self.place += [(group, k) for k in range(len(members))]
+            self.systems += members
+        rows, n = len(self.systems), self.systems[0].store.n
+        self.params = p = self.systems[0].params
+        self.strength = np.stack([cs.store.strength for cs in self.systems])
+        for r, cs in enumerate(self.systems):
+            cs.store.strength = self.strength[r]  # a view: single-run steps change the stack
+        self.coefficient = np.empty((rows, n))
+        self.action_code = np.empty((rows, n), dtype=np.int64)
+        for r in range(rows):
+            self.refresh(r)
+        self.previous = np.array([cs.previous_winner for cs in self.systems])
+        self.noisy = p.bid_noise > 0
+        self.ties = np.empty((rows, BLOCK))
+        self.noise = np.empty((rows, BLOCK, n)) if self.noisy else None
+
+    def refresh(self, r: int, changed: int | None = None) -> None:
+        """Row r's rules changed (or are new; ``changed``: only that rule, after a
+        cover): take its derived data again."""
+        group, k = self.place[r]
+        cs = self.systems[r]
+        group.tabulate(k, changed)
+        self.coefficient[r] = cs.compute_statistics().coefficient
+        self.action_code[r] = cs.store.action_code
+
+    def draw(self, t: int) -> int:
+        """The position of cycle ``t`` in the random blocks; at a block boundary every
+        row first draws its next block."""
+        i = t % BLOCK
+        if i == 0:
+            draw_blocks(self.systems, self.ties, self.noise)
+        return i
+
+    def cover(self, rows: slice, messages: np.ndarray, admitted: np.ndarray) -> bool:
+        """Step 3b for the systems of ``rows``, given their ``messages`` and pools
+        ``admitted`` (changed in place): :func:`covering.may_need` marks the rows that
+        may need a cover, and those ask :func:`covering.needed` itself, as a single run
+        does; a row covered takes its tables again. Returns whether any rule changed."""
+        p = self.params
+        changed = False
+        ask = covering.may_need(admitted, self.strength[rows], p.cover_below)
+        for i in np.flatnonzero(ask).tolist():
+            r = rows.start + i
+            if not covering.needed(admitted[i].nonzero()[0], self.strength[r], p.cover_below):
+                continue
+            cs, message = self.systems[r], int(messages[i])
+            record, self.previous[r] = cycle.cover(cs.store, message, cs.approach, p,
+                                                   cs.rngs["cover"], int(self.previous[r]))
+            if record.replaced >= 0:
+                cs.rules_changed()
+                self.refresh(r, record.replaced)
+                group, k = self.place[r]
+                admitted[i] = group.admitted[k, message]
+                changed = True
+        return changed
+
+    def advance(self, t: int, winner: np.ndarray) -> None:
+        """Step 9 for every row: this cycle's ``winner`` (R,) becomes the previous
+        winner; when cycle ``t + 1`` ends a GA period, each row's GA runs
+        (:func:`cycle.advance`, which forgets a replaced winner) and its tables are
+        taken again."""
+        self.previous = winner.copy()
+        if not cycle.ga_due(t + 1, self.params.ga_period):
+            return
+        for r, cs in enumerate(self.systems):
+            advanced = cycle.advance(t, int(self.previous[r]), cs.store, cs.rngs["ga"],
+                                     cs.params)
+            self.previous[r] = advanced.previous_winner
+            cs.rules_changed()
+            self.refresh(r)
+
+    def release(self) -> None:
+        """Give each store its own strength array again (a batch ends, or stops)."""
+        for r, cs in enumerate(self.systems):
+            cs.store.strength = self.strength[r].copy()
+
+    def leave_as_single(self, steps: int, correct: np.ndarray) -> None:
+        """Leave every row's system as ``steps`` single cycles would (``correct``:
+        (R, steps), each row's verdicts, for eq. (1)'s counters)."""
+        for r, cs in enumerate(self.systems):
+            leave_as_single(cs, steps, self.previous[r], correct[r])
