@@ -76,6 +76,8 @@ def test_boundary_scan_sees_lazy_imports(tmp_path):
 CORE = ["dhlcs_edu", "dhlcs_edu.engine.classifier_system", "dhlcs_edu.engine.batch",
         "dhlcs_edu.environments.robot.hierarchy", "dhlcs_edu.environments.robot.world",
         "dhlcs_edu.experiments.robot", "dhlcs_edu.experiments.compare",
+        "dhlcs_edu.experiments.jobs", "dhlcs_edu.experiments.comparison",
+        "dhlcs_edu.experiments.statistics", "dhlcs_edu.experiments.reports",
         "dhlcs_edu.experiments.experiment", "dhlcs_edu.experiments.cli"]
 
 

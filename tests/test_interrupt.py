@@ -123,13 +123,13 @@ def test_one_ctrl_c_stops_a_multiplexer_run(args, unit, tmp_path):
 
 
 def test_interrupt_while_writing_says_the_files_are_partial(tmp_path, monkeypatch, capsys):
-    from dhlcs_edu.experiments import compare
+    from dhlcs_edu.experiments import reports
 
     def stop(*args):
         (tmp_path / "o").mkdir()
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(compare, "write_outputs", stop)
+    monkeypatch.setattr(reports, "write_outputs", stop)
     code = main(["run", "experiments/paper.toml", "--steps", "30", "--seeds", "1",
                  "--set", 'variants=["baseline"]', "--set", "references=[]",
                  "--workers", "1", "--no-progress", "--out", str(tmp_path / "o")])
@@ -200,7 +200,7 @@ def test_the_robot_bar_moves_from_inside_the_jobs(monkeypatch):
     moves by a block of steps x seeds before a job ends; the results are the same."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from dhlcs_edu.experiments import compare
+    from dhlcs_edu.experiments import jobs
     from dhlcs_edu.experiments.robot import load_robot_experiment
 
     advances = []
@@ -210,15 +210,15 @@ def test_the_robot_bar_moves_from_inside_the_jobs(monkeypatch):
             advances.append(units)
             super().advance(units)
 
-    monkeypatch.setattr(compare, "Progress", Recording)
+    monkeypatch.setattr(jobs, "Progress", Recording)
     exp = load_robot_experiment("experiments/paper.toml", {
         "steps": 400, "seeds": [0, 1], "variants": ["baseline"], "references": [],
         "workers": 1})
-    result = compare.compare(exp, progress=False)
+    result = jobs.compare(exp, progress=False)
     assert sum(a for a in advances if a > 0) == 2 * 400
-    assert 2 * compare.PROGRESS_EVERY in advances  # one block of a running job
+    assert 2 * jobs.PROGRESS_EVERY in advances  # one block of a running job
     with ThreadPoolExecutor(1) as threads:  # no progress queue: one advance per job
-        alone = compare.compare(exp, threads, progress=False)
+        alone = jobs.compare(exp, threads, progress=False)
     assert (alone.runs["baseline"]["final"] == result.runs["baseline"]["final"]).all()
 
 

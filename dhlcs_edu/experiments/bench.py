@@ -103,7 +103,7 @@ def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float,
     peak memory (the largest of this process and its worker processes), and runs."""
     import resource
 
-    from dhlcs_edu.experiments.compare import compare
+    from dhlcs_edu.experiments.jobs import compare
     from dhlcs_edu.experiments.robot import load_robot_experiment
 
     exp = load_robot_experiment(path)

@@ -311,9 +311,9 @@ def cmd_robot(args, overrides: dict, data: dict) -> int:
     """``dhlcs run`` on a robot experiment: every variant and seed, then the outputs."""
     from pathlib import Path
 
-    from dhlcs_edu.experiments.compare import (
+    from dhlcs_edu.experiments.jobs import compare
+    from dhlcs_edu.experiments.reports import (
         LEGEND,
-        compare,
         judged_text,
         summary_markdown,
         write_outputs,

@@ -1,6 +1,6 @@
 """Paired comparisons for students: two variants on the same seeds, in this process.
 
-:mod:`dhlcs_edu.experiments.compare` runs the paper's whole experiment on a
+:mod:`dhlcs_edu.experiments.jobs` runs the paper's whole experiment on a
 process pool. This module is its small, in-process companion for notebooks: it
 runs a few (variant, seed) jobs one after another, so an approach you
 registered in your session (:func:`dhlcs_edu.engine.approaches.register`) is
@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window
-from dhlcs_edu.experiments.compare import CONFIDENCE, mean_ci
 from dhlcs_edu.experiments.robot import DEFAULT_BATCH, RobotExperiment
+from dhlcs_edu.experiments.statistics import CONFIDENCE, mean_ci
 
 MEASURES = ("last", "final")
 """``"last"``: correct moves over the last ``last`` steps (what the robot does now);

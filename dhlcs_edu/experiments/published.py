@@ -47,7 +47,8 @@ MARKER = re.compile(r"(<!-- results: (?P<file>[\w./-]+) -->\n)(?P<body>.*?)(<!--
 
 def publish(name: str, root: Path = ROOT) -> list[Path]:
     """Run one shipped experiment and copy its results into ``docs/``."""
-    from dhlcs_edu.experiments.compare import compare, write_outputs
+    from dhlcs_edu.experiments.jobs import compare
+    from dhlcs_edu.experiments.reports import write_outputs
     from dhlcs_edu.experiments.robot import load_robot_experiment
 
     toml, stem, figures = PUBLISHED[name]

@@ -19,8 +19,8 @@ from dhlcs_edu.engine.performance import moving_window, proportion_correct
 from dhlcs_edu.engine.store import ClassifierStore
 from dhlcs_edu.environments.multiplexer import run_batch
 from dhlcs_edu.errors import ParameterError, check_int
-from dhlcs_edu.experiments.compare import CONFIDENCE, band, mean_ci
 from dhlcs_edu.experiments.experiment import ENVIRONMENTS, Experiment, replace
+from dhlcs_edu.experiments.statistics import CONFIDENCE, band, mean_ci
 
 
 @dataclass(frozen=True)

@@ -71,7 +71,7 @@ def draw_world(snapshot: Snapshot, arrows: Mapping[str, int] | None = None,
 
 
 def _mean_band(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    from dhlcs_edu.experiments.compare import band
+    from dhlcs_edu.experiments.statistics import band
 
     lo, hi = band(curves)
     return curves.mean(axis=0), lo, hi

@@ -1,0 +1,200 @@
+"""The paper's experiment as jobs: every configuration and seed, run on any executor.
+
+Each (configuration, seed) run is an independent job: a fresh controller, the
+same seed for every configuration (so the comparison is paired: the same world
+starts and the same initial rules), ``steps`` controller steps; a configuration's
+seeds run in lockstep groups of ``batch`` (:func:`batch_job`). The reference
+policies (:mod:`dhlcs_edu.environments.robot.references`: random = the floor,
+perfect = the ceiling, always-45°-off = the sloppy robot, always-90°-off = a
+consistently wrong policy) run on the same layout and seeds (:func:`reference_job`).
+:func:`plan_jobs` lists the jobs; :func:`compare` runs them on any
+:class:`concurrent.futures.Executor` — local processes by default, or a
+``dask.distributed`` cluster (``Client.get_executor()``) — with a progress bar and a
+clean Ctrl-C, and returns a :class:`~dhlcs_edu.experiments.comparison.Comparison`.
+Results do not depend on the executor or on job order.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import queue
+import signal
+import threading
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Executor, ProcessPoolExecutor, wait
+from contextlib import contextmanager
+
+import numpy as np
+
+from dhlcs_edu.environments.robot.batch import run_controllers
+from dhlcs_edu.environments.robot.hierarchy import WIRINGS
+from dhlcs_edu.environments.robot.references import run_reference
+from dhlcs_edu.experiments.comparison import Comparison
+from dhlcs_edu.experiments.progress import Interrupted, Progress
+from dhlcs_edu.experiments.robot import RobotExperiment
+
+PROGRESS_EVERY = 100
+"""A worker of the local pool reports its job's progress every 100 lockstep steps."""
+_REPORTS = None
+"""In a worker of :func:`compare`'s own pool: the queue its jobs report progress to."""
+
+
+def _worker_init(reports) -> None:
+    """A worker of :func:`compare`'s pool: Ctrl-C is the parent's to handle (it cancels
+    the queued jobs and ends the workers), and progress goes to ``reports``."""
+    global _REPORTS
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _REPORTS = reports
+
+
+def batch_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
+              seeds: Sequence[int], job: int = -1
+              ) -> list[tuple[str, int, dict[str, np.ndarray]]]:
+    """The runs of several seeds in lockstep (:func:`run_controllers`): for each seed,
+    exactly ``exp.controller(variant, seed, wiring).run(exp.steps)``, computed faster (a
+    top-level function, so process pools and dask workers can import it). In a worker
+    of :func:`compare`'s pool, ``(job, steps done)`` goes to its progress queue every
+    :data:`PROGRESS_EVERY` steps."""
+    controllers = [exp.controller(variant, s, wiring) for s in seeds]
+    reports = _REPORTS
+    progress = None if reports is None else (lambda t: reports.put((job, t)))
+    return [(label, s, arrays) for s, arrays in zip(
+        seeds, run_controllers(controllers, exp.steps, progress, PROGRESS_EVERY),
+        strict=True)]
+
+
+def reference_job(exp: RobotExperiment, policy: str,
+                  seed: int) -> list[tuple[str, int, dict[str, np.ndarray]]]:
+    """One run of a reference policy on the experiment's layout and seed (a list of
+    one, like :func:`batch_job`'s)."""
+    return [(policy, seed, run_reference(policy, seed, exp.steps, exp.load_layout(),
+                                         exp.heading_tolerance, WIRINGS[exp.wiring]))]
+
+
+def plan_jobs(exp: RobotExperiment) -> list[tuple[Callable, tuple, int]]:
+    """Every job of ``exp`` as ``(function, arguments, runs)``: each configuration's
+    seeds in lockstep groups of ``exp.batch`` (:func:`batch_job`), then one
+    :func:`reference_job` per reference policy and seed."""
+    jobs = [(batch_job, (exp, label, w, v, chunk), len(chunk))
+            for label, w, v in exp.runs() for chunk in _chunks(exp.seeds, exp.batch)]
+    jobs += [(reference_job, (exp, p, s), 1) for p in exp.references for s in exp.seeds]
+    return jobs
+
+
+def compare(exp: RobotExperiment, executor: Executor | None = None,
+            progress: bool = True, estimate: bool | None = None) -> Comparison:
+    """Run every (configuration, seed) job of ``exp`` and its references on
+    ``executor`` (default: a local process pool with ``exp.workers`` or all cores).
+
+    ``progress``: a bar of the steps done (per block of lockstep steps inside each
+    job on the local pool; per finished job elsewhere) with an ETA, and one line with
+    the estimated duration of a long run (``estimate``, default: as ``progress``). A Ctrl-C (KeyboardInterrupt) cancels the
+    queued jobs, ends the local pool's worker processes and raises :class:`Interrupted`
+    with the number of runs finished."""
+    own = executor is None
+    reports = None
+    if own:
+        context = multiprocessing.get_context()
+        reports = context.Queue()
+        executor = ProcessPoolExecutor(max_workers=exp.workers or os.cpu_count() or 1,
+                                       mp_context=context, initializer=_worker_init,
+                                       initargs=(reports,))
+    results: dict[tuple[str, int], dict[str, np.ndarray]] = {}
+    refs: dict[tuple[str, int], dict[str, np.ndarray]] = {}
+    jobs = plan_jobs(exp)
+    total = sum(n for _, _, n in jobs)
+    bar = Progress(total * exp.steps, "step", "runs", bar=progress,
+                   estimate=progress if estimate is None else estimate)
+    bar.note(f"0/{total} runs")
+    steps_done = [0] * len(jobs)  # per job, in steps x seeds
+    futures: dict = {}
+    try:
+        for k, (fn, fargs, _) in enumerate(jobs):
+            extra = (k,) if fn is batch_job else ()
+            futures[executor.submit(fn, *fargs, *extra)] = k
+        pending = set(futures)
+        while pending:
+            done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+            for job, t in _drain(reports):
+                n = jobs[job][2] * t
+                bar.advance(n - steps_done[job])
+                steps_done[job] = max(steps_done[job], n)
+            for future in done:
+                k = futures[future]
+                for label, seed, arrays in future.result():
+                    (refs if label in exp.references and label not in exp.labels
+                     else results)[(label, seed)] = arrays
+                bar.advance(jobs[k][2] * exp.steps - steps_done[k])
+                steps_done[k] = jobs[k][2] * exp.steps
+                bar.note(f"{len(results) + len(refs)}/{total} runs")
+    except BaseException as err:  # a Ctrl-C, or a job that failed: the rest would be waste
+        bar.close()
+        for future in futures:
+            future.cancel()
+        if own:
+            with _no_interrupts():  # a second Ctrl-C must not leave workers behind
+                _end_pool(executor)
+            own = False
+        if isinstance(err, KeyboardInterrupt):
+            raise Interrupted(len(results) + len(refs), total, "runs") from None
+        raise
+    finally:
+        bar.close()
+        if own:
+            executor.shutdown()
+    return Comparison(exp, _stack(results, exp.labels, exp.seeds),
+                      _stack(refs, exp.references, exp.seeds))
+
+
+def _drain(reports) -> list[tuple[int, int]]:
+    """Every progress report waiting in the queue (none without a queue)."""
+    out = []
+    while reports is not None:
+        try:
+            out.append(reports.get_nowait())
+        except queue.Empty:
+            break
+    return out
+
+
+@contextmanager
+def _no_interrupts():
+    """SIGINT ignored inside the block (only the main thread can set handlers)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _end_pool(executor: ProcessPoolExecutor) -> None:
+    """Cancel the pool's queued jobs and end its worker processes now (SIGTERM, then
+    SIGKILL after a second), without waiting for the running jobs. Python 3.14 has
+    ``terminate_workers()`` for this; before it, the pool's process table is the way."""
+    processes = list((getattr(executor, "_processes", None) or {}).values())
+    executor.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(timeout=1)
+        if p.is_alive():
+            p.kill()
+            p.join(timeout=1)
+
+
+def _chunks(seeds: Sequence[int], size: int) -> list[tuple[int, ...]]:
+    """``seeds`` in consecutive groups of ``size`` (the last may be shorter)."""
+    return [tuple(seeds[i:i + size]) for i in range(0, len(seeds), size)]
+
+
+def _stack(results, labels, seeds) -> dict[str, dict[str, np.ndarray]]:
+    out = {}
+    for label in labels:
+        per_seed = [results[(label, s)] for s in seeds]
+        out[label] = {k: np.stack([r[k] for r in per_seed]) for k in per_seed[0]}
+    return out
