@@ -16,10 +16,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
+from numbers import Integral
 
 import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window
+from dhlcs_edu.environments.robot.hierarchy import WIRINGS
+from dhlcs_edu.errors import ParameterError, check_choice, check_int
 from dhlcs_edu.experiments.robot import DEFAULT_BATCH, RobotExperiment
 from dhlcs_edu.experiments.statistics import CONFIDENCE, mean_ci
 
@@ -57,8 +60,9 @@ def paired_difference(a: Sequence[float], b: Sequence[float],
     """The paired difference ``a − b`` of two measures taken on the same seeds."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if a.shape != b.shape or a.ndim != 1 or len(a) == 0:
-        raise ValueError(f"a and b must be two equally long lists of per-seed values "
-                         f"(got shapes {a.shape} and {b.shape})")
+        raise ParameterError("a, b (shapes)", (a.shape, b.shape),
+                             "a and b must be two equally long, non-empty lists of "
+                             "per-seed values, in the same seed order")
     diff = a - b
     low, high = mean_ci(diff, confidence)
     return PairedDifference(float(diff.mean()), low, high, tuple(diff.tolist()), confidence)
@@ -75,28 +79,48 @@ def run_variants(variants: Sequence[str], seeds: Sequence[int], steps: int,
     the results of one run per seed, faster."""
     from dhlcs_edu.environments.robot.batch import run_controllers
 
-    exp = experiment or RobotExperiment()
-    if wiring is not None:
-        exp = dataclasses.replace(exp, wiring=wiring)
+    exp = _experiment(experiment, wiring, seeds, steps)
     return _run_jobs(variants, seeds, lambda v, group: run_controllers(
         [exp.controller(v, s) for s in group], steps), "runs", progress)
 
 
 def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
-                   experiment: RobotExperiment | None = None,
+                   experiment: RobotExperiment | None = None, wiring: str | None = None,
                    progress: bool = False) -> dict[str, dict[str, np.ndarray]]:
     """The reference policies (``"random"``: the floor, ``"perfect"``: the ceiling,
-    ``"octant-off"``: always 45° off, ``"wrong"``: always 90° off) on the same layout and seeds as :func:`run_variants`;
-    ``out[policy][key]`` is an ``(n_seeds, steps)`` array."""
+    ``"octant-off"``: always 45° off, ``"wrong"``: always 90° off) on the same layout
+    and seeds as :func:`run_variants`; ``out[policy][key]`` is an ``(n_seeds, steps)``
+    array. ``experiment`` and ``wiring`` as for :func:`run_variants`: give both the same
+    ``wiring`` (the "lookup" policy imitates that controller)."""
     from dhlcs_edu.environments.robot.references import run_reference
 
-    exp = experiment or RobotExperiment()
+    exp = _experiment(experiment, wiring, seeds, steps)
     layout = exp.load_layout()
-    from dhlcs_edu.environments.robot.hierarchy import WIRINGS
-
     return _run_jobs(policies, seeds, lambda p, group: [run_reference(
         p, s, steps, layout, exp.heading_tolerance, WIRINGS[exp.wiring]) for s in group],
         "references", progress)
+
+
+def _experiment(experiment: RobotExperiment | None, wiring: str | None,
+                seeds: Sequence[int], steps: int) -> RobotExperiment:
+    """``experiment`` (default: the shipped robot defaults) with ``wiring`` in place of
+    its own wirings, once ``seeds``, ``steps`` and ``wiring`` are checked."""
+    _check_seeds(seeds)
+    check_int("steps", steps, 1)
+    exp = experiment or RobotExperiment()
+    if wiring is None:
+        return exp
+    check_choice("wiring", wiring, list(WIRINGS))
+    return dataclasses.replace(exp, wiring=wiring, wirings=(wiring,))
+
+
+def _check_seeds(seeds: Sequence[int]) -> list[int]:
+    """``seeds`` as a list, if it is a non-empty list of integers >= 0."""
+    seeds = list(seeds)
+    if not seeds or not all(isinstance(s, Integral) and not isinstance(s, bool) and s >= 0
+                            for s in seeds):
+        raise ParameterError("seeds", seeds, "a non-empty list of integers >= 0")
+    return seeds
 
 
 def _run_jobs(names: Sequence[str], seeds: Sequence[int], run, desc: str,
@@ -124,10 +148,16 @@ def _run_jobs(names: Sequence[str], seeds: Sequence[int], run, desc: str,
 
 def measure(correct: np.ndarray, how: str = "last", last: int = 1000) -> np.ndarray:
     """One value per seed from ``(n_seeds, steps)`` correctness flags (see :data:`MEASURES`)."""
-    if how not in MEASURES:
-        raise ValueError(f"measure = {how!r}: use one of {', '.join(MEASURES)}")
+    _check_measure(how, last)
     correct = np.asarray(correct, dtype=float)
     return correct[:, -last:].mean(axis=1) if how == "last" else correct.mean(axis=1)
+
+
+def _check_measure(how: str, last: int) -> None:
+    check_choice("how", how, MEASURES)
+    if not isinstance(last, Integral) or isinstance(last, bool) or last < 1:
+        raise ParameterError("last", last, "a number of steps >= 1 (the window at the end "
+                             "of each run that the \"last\" measure averages)")
 
 
 def windowed(correct: np.ndarray, window: int) -> np.ndarray:
@@ -157,11 +187,13 @@ class PairedComparison:
 
 def compare_paired(a: str, b: str = "baseline", seeds: Sequence[int] = range(10),
                    steps: int = 20000, how: str = "last", last: int = 1000,
-                   experiment: RobotExperiment | None = None,
+                   experiment: RobotExperiment | None = None, wiring: str | None = None,
                    progress: bool = False) -> PairedComparison:
-    """Run variants ``a`` and ``b`` on the same ``seeds`` and compare them, paired."""
-    seeds = tuple(int(s) for s in seeds)
-    runs = run_variants([a, b], seeds, steps, experiment, progress=progress)
+    """Run variants ``a`` and ``b`` on the same ``seeds`` and compare them, paired
+    (``experiment`` and ``wiring`` as for :func:`run_variants`)."""
+    _check_measure(how, last)
+    seeds = tuple(int(s) for s in _check_seeds(seeds))
+    runs = run_variants([a, b], seeds, steps, experiment, wiring, progress=progress)
     va = measure(runs[a]["final"], how, last)
     vb = measure(runs[b]["final"], how, last)
     return PairedComparison(a, b, seeds, tuple(va.tolist()), tuple(vb.tolist()),

@@ -142,9 +142,11 @@ seeds 20-29 (course notes, 5.10).
 """
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class RobotExperiment:
-    """A validated robot experiment. ``wiring`` is the first of ``wirings``."""
+    """A validated robot experiment, built with keywords
+    (``RobotExperiment(steps=3000, seeds=(0, 1))``; every field has the shipped
+    default). ``wiring`` is the first of ``wirings``."""
 
     params: Params = ROBOT_PARAMS
     wiring: str = "hierarchical"
@@ -270,14 +272,16 @@ def robot_experiment_from_dict(data: dict, source: str = "experiment",
     check_choice("coordinators", coordinators, COORDINATORS)
     target = data.get("coordinator_target", "choice")
     check_choice("coordinator_target", target, COORDINATOR_TARGETS)
-    exp = RobotExperiment(params, wirings[0], layout, variants, tuple(seeds), steps,
-                          _positive_int("window", data.get("window", DEFAULT_WINDOW)),
-                          workers, base_dir,
-                          data.get("heading_tolerance", DEFAULT_HEADING_TOLERANCE), target,
-                          coordinators, check_grades(data.get("reward_grades",
-                                                              list(REWARD_GRADES))),
-                          wirings, final_window, references,
-                          _positive_int("batch", data.get("batch", DEFAULT_BATCH)))
+    exp = RobotExperiment(
+        params=params, wiring=wirings[0], wirings=wirings, layout=layout, variants=variants,
+        seeds=tuple(seeds), steps=steps,
+        window=_positive_int("window", data.get("window", DEFAULT_WINDOW)),
+        final_window=final_window, workers=workers, base_dir=base_dir,
+        heading_tolerance=data.get("heading_tolerance", DEFAULT_HEADING_TOLERANCE),
+        coordinator_target=target, coordinators=coordinators,
+        reward_grades=check_grades(data.get("reward_grades", list(REWARD_GRADES))),
+        references=references,
+        batch=_positive_int("batch", data.get("batch", DEFAULT_BATCH)))
     for w in wirings:
         exp.controller(wiring=w)  # bad values (e.g. heading_tolerance) are reported now
     return exp
