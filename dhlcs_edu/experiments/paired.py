@@ -22,7 +22,7 @@ import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window
 from dhlcs_edu.environments.robot.hierarchy import WIRINGS
-from dhlcs_edu.errors import ParameterError, check_choice, check_int
+from dhlcs_edu.errors import ParameterError, check_choice, check_int, suggestion
 from dhlcs_edu.experiments.robot import DEFAULT_BATCH, RobotExperiment
 from dhlcs_edu.experiments.statistics import CONFIDENCE, mean_ci
 
@@ -154,7 +154,9 @@ def measure(correct: np.ndarray, how: str = "last", last: int = 1000) -> np.ndar
 
 
 def _check_measure(how: str, last: int) -> None:
-    check_choice("how", how, MEASURES)
+    if how not in MEASURES:
+        raise ParameterError("how", how, "the measure: one of " + ", ".join(MEASURES)
+                             + suggestion(str(how), MEASURES))
     if not isinstance(last, Integral) or isinstance(last, bool) or last < 1:
         raise ParameterError("last", last, "a number of steps >= 1 (the window at the end "
                              "of each run that the \"last\" measure averages)")
