@@ -1,5 +1,6 @@
-"""The published results: the README shows what docs/results/ holds, and docs/results/
-is what the shipped experiments give (python -m dhlcs_edu.experiments.published)."""
+"""The published results: the README, docs/*.md and the course notes show what
+docs/results/ holds, and docs/results/ is what the shipped experiments give
+(python -m dhlcs_edu.experiments.published)."""
 
 import csv
 from pathlib import Path
@@ -8,35 +9,126 @@ import numpy as np
 import pytest
 
 from dhlcs_edu.experiments.published import (
+    GOLDBERG,
+    HEADLINE,
+    MARKER,
     PUBLISHED,
     ROOT,
     SHOWN_IN,
+    block_body,
+    goldberg_table,
+    headline,
     marked_blocks,
     splice_readme,
 )
 from dhlcs_edu.experiments.robot import load_robot_experiment
 
 
+DOCUMENTS = ["README.md", *sorted(p.relative_to(ROOT).as_posix()
+                                  for p in (ROOT / "docs").glob("*.md"))]
+"""The documents a newcomer reads: every table in them is a marked block."""
+
+
 @pytest.mark.parametrize("doc", SHOWN_IN)
 def test_the_documents_show_docs_results_unchanged(doc):
     text = (ROOT / doc).read_text()
     blocks = marked_blocks(text)
-    assert "docs/results/paper-summary.md" in blocks
+    assert blocks, f"{doc} is in SHOWN_IN but has no marked block"
     for name, body in blocks.items():
-        assert body == (ROOT / name).read_text().rstrip("\n") + "\n", (
+        assert body == block_body(name), (
             f"{doc}'s block of {name} is stale: run "
             "`uv run python -m dhlcs_edu.experiments.published --readme`")
     assert splice_readme(text) == text
 
 
+def test_the_readme_shows_the_headline_and_the_course_notes_the_full_summary():
+    assert HEADLINE.as_posix() in marked_blocks((ROOT / "README.md").read_text())
+    notes = marked_blocks((ROOT / "course_notes/05_robot_and_experiment.md").read_text())
+    assert "docs/results/paper-summary.md" in notes
+
+
+def test_every_document_with_a_marked_block_is_spliced_by_the_command():
+    """A marked block the command does not visit would go stale unseen."""
+    candidates = [*DOCUMENTS, *(p.relative_to(ROOT).as_posix()
+                                for p in (ROOT / "course_notes").glob("*.md"))]
+    marked = {doc for doc in candidates if "<!-- results:" in (ROOT / doc).read_text()}
+    assert marked == set(SHOWN_IN)
+    for doc in SHOWN_IN:  # every opening marker is closed, and names a file that exists
+        text = (ROOT / doc).read_text()
+        assert text.count("<!-- results:") == len(MARKER.findall(text)), doc
+        for name in marked_blocks(text):
+            assert (ROOT / name).is_file(), f"{doc} shows {name}, which does not exist"
+
+
+def _outside_blocks(text: str) -> str:
+    return MARKER.sub("", text)
+
+
 def test_no_result_table_is_copied_by_hand():
     """Every summary table in the documents sits inside a marked block."""
     for doc in SHOWN_IN:
-        text = (ROOT / doc).read_text()
-        outside = text
-        for body in marked_blocks(text).values():
-            outside = outside.replace(body, "")
-        assert "| variant | eq. (1) at the end |" not in outside, doc
+        assert "| variant | eq. (1) at the end |" not in _outside_blocks(
+            (ROOT / doc).read_text()), doc
+
+
+@pytest.mark.parametrize("doc", DOCUMENTS)
+def test_every_table_in_the_readme_and_docs_is_generated(doc):
+    """No Markdown table outside a marked block in the README or docs/*.md: each one is
+    a file a shipped command writes, spliced in."""
+    rows = [line for line in _outside_blocks((ROOT / doc).read_text()).splitlines()
+            if line.lstrip().startswith("|")]
+    assert not rows, f"{doc} has a table outside a marked block: {rows[0]}"
+
+
+def test_the_readme_is_short_and_maps_every_docs_page():
+    """The README is the front page (at most 150 lines); the depth is in docs/, and every
+    page there is linked from it."""
+    readme = (ROOT / "README.md").read_text()
+    assert len(readme.splitlines()) <= 150
+    for doc in DOCUMENTS[1:]:
+        assert f"]({doc})" in readme, f"the README's map of docs/ misses {doc}"
+
+
+def test_splicing_replaces_a_stale_block_and_keeps_the_rest(tmp_path):
+    (tmp_path / "t.md").write_text("| a |\n")
+    (tmp_path / "t.txt").write_text("out\n")
+    stale = ("x\n<!-- results: t.md -->\nold\n<!-- /results -->\n"
+             "<!-- results: t.txt -->\n<!-- /results -->\ny\n")
+    assert splice_readme(stale, tmp_path) == (
+        "x\n<!-- results: t.md -->\n| a |\n<!-- /results -->\n"
+        "<!-- results: t.txt -->\n```\nout\n```\n<!-- /results -->\ny\n")
+
+
+def test_the_headline_is_derived_from_the_published_summary():
+    summary = (ROOT / "docs/results/paper-summary.md").read_text()
+    assert (ROOT / HEADLINE).read_text() == headline(summary), (
+        f"{HEADLINE} is stale: run `uv run python -m dhlcs_edu.experiments.published --readme`")
+    lines = summary.splitlines()
+    first = {r.split(" | ")[0].strip("| "): [c.strip() for c in r.strip("|").split("|")]
+             for r in lines[2:lines.index("")]}
+    second_start = lines.index("") + 1
+    second = {r.split(" | ")[0].strip("| "): [c.strip() for c in r.strip("|").split("|")]
+              for r in lines[second_start + 2:] if r.startswith("|")}
+    rows = [r for r in headline(summary).splitlines()[2:] if r.startswith("|")]
+    assert len(rows) == len(first) == len(second) >= 10
+    for row in rows:
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        full, more = first[cells[0]], second[cells[0]]
+        # variant, last 1,000 steps and its CI, Δ and its CI; catches (share)
+        assert cells == [full[0], full[3], full[4], full[6], full[7],
+                         f"{more[4]} ({more[5]})"], cells[0]
+    assert "A catch:" in headline(summary) and "10 seeds x 20,000 steps" in headline(summary)
+
+
+@pytest.mark.slow
+def test_the_goldberg_table_is_what_the_shipped_files_give():
+    """Re-runs the four multiplexer files on seeds 0-4 (about 10 s)."""
+    published = (ROOT / "docs/results/goldberg-summary.md").read_text()
+    assert published == goldberg_table(), (
+        "docs/results/goldberg-summary.md is stale: run "
+        "`uv run python -m dhlcs_edu.experiments.published goldberg`")
+    for path in GOLDBERG:
+        assert f"`{path}`" in published and (ROOT / path).is_file()
 
 
 def _seed_rows(stem):

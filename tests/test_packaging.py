@@ -93,6 +93,19 @@ def test_lab_dry_run_says_why_it_adds_allow_root(capsys):
         assert "running as root (uid 0), so adding --allow-root" in captured.err
 
 
+def test_readme_quick_start_is_uv_then_the_main_job_and_the_tests():
+    """On a fresh machine: get uv (if missing), then `uv run dhlcs-tui` and `uv run pytest`;
+    the CI script runs exactly that test command."""
+    readme = (ROOT / "README.md").read_text()
+    quick = readme.split("## Quick start", 1)[1].split("```bash\n", 1)[1].split("```", 1)[0]
+    commands = [line.split("#")[0].strip() for line in quick.splitlines()]
+    assert commands == ["pipx install uv", "uv run dhlcs-tui", "uv run pytest"]
+    assert "Python 3.11+" in readme.split("## Quick start", 1)[1].split("```", 1)[0]
+    assert "curl -LsSf https://astral.sh/uv/install.sh | sh" in readme  # uv without pipx
+    ci = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()]
+    assert ci[-1] == "uv run pytest"
+
+
 @pytest.mark.slow
 def test_readme_jupyterlab_line_starts_the_server(tmp_path):
     """The README's notebook line, `uv run dhlcs lab`, as the user running the tests

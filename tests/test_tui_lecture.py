@@ -495,7 +495,9 @@ def test_readme_pictures_are_what_the_shipped_command_makes_now(path, tmp_path):
     ``uv run python -m dhlcs_tui.screenshot --readme``."""
     from dhlcs_tui.screenshot import README_PICTURES, make
 
-    assert path in README_PICTURES and f"({path})" in (ROOT / "README.md").read_text()
+    shown = (ROOT / "README.md").read_text() + "".join(  # docs/*.md link relative to docs/
+        doc.read_text().replace("](", "](docs/") for doc in (ROOT / "docs").glob("*.md"))
+    assert path in README_PICTURES and f"({path})" in shown
     fresh = tmp_path / "fresh.svg"
     make(fresh, **README_PICTURES[path])
     committed = svg_lines((ROOT / path).read_text())
