@@ -23,7 +23,6 @@ from dhlcs_edu.experiments.published import (
 )
 from dhlcs_edu.experiments.robot import load_robot_experiment
 
-
 DOCUMENTS = ["README.md", *sorted(p.relative_to(ROOT).as_posix()
                                   for p in (ROOT / "docs").glob("*.md"))]
 """The documents a newcomer reads: every table in them is a marked block."""

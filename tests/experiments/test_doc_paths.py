@@ -127,8 +127,9 @@ def test_every_named_module_and_object_exists(doc):
 def test_every_shown_figure_is_written_by_a_shipped_command():
     """A picture in the README or docs/ is one that `python -m dhlcs_edu.experiments.published`
     or `python -m dhlcs_tui.screenshot --readme` writes."""
-    from dhlcs_edu.experiments.published import PUBLISHED
     from dhlcs_tui.screenshot import README_PICTURES
+
+    from dhlcs_edu.experiments.published import PUBLISHED
 
     made = {f for *_, figures in PUBLISHED.values() for f in figures.values()}
     made |= set(README_PICTURES)
