@@ -3,7 +3,7 @@
 ``dhlcs check`` (:func:`cmd_check`) grades with :mod:`dhlcs_edu.teaching.grading`: each
 notebook runs in a bubblewrap sandbox, its kernel only exports the answers as plain
 data, and the verdicts are computed outside it, one row per exercise of the
-instructor's list (README, "Grading: ``dhlcs check``").
+instructor's list (``docs/grading.md``).
 
 The older functions below (:func:`grade`, :func:`grade_variants`, :func:`report_line`)
 grade *inside* the kernel, as a student's own ``check()`` does: the notebook tests use
