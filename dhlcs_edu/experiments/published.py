@@ -126,7 +126,7 @@ def headline(summary: str) -> str:
     catches = h2.index("catches per run")
     share = h2.index("of the perfect robot's")
     caught = {row[0]: (row[catches], row[share]) for row in second[2:]}
-    out = [f"| variant | {h1[last]} | 95% CI | {h1[delta]} | 95% CI of Δ | catches per run "
+    out = [f"| variant | correct moves, {h1[last]} | 95% CI | {h1[delta]} | 95% CI of Δ | catches per run "
            "(of the perfect robot's) |", "|---|---|---|---|---|---|"]
     for row in first[2:]:
         n, pct = caught[row[0]]
