@@ -1,6 +1,7 @@
 """Every link, file path, module and figure the README and ``docs/*.md`` name exists, and
 every figure they show is written by a shipped command."""
 
+import ast
 import importlib
 import importlib.util
 import re
@@ -137,6 +138,50 @@ def test_every_shown_figure_is_written_by_a_shipped_command():
              for doc in DOCUMENTS for image, target in links(doc) if image}
     assert "docs/paper-experiment.png" in shown and "docs/dhlcs-tui.svg" in shown
     assert not shown - made, f"pictures no shipped command writes: {sorted(shown - made)}"
+
+
+RESULT = re.compile(r"#\s+(?P<shown>[A-Z]\w*\(.*|None\b.*)$")
+
+
+def _shown_results(code: str) -> dict[int, tuple[str, bool]]:
+    """``{line: (shown, complete)}`` for each statement ``expr  # Record(...)`` of a block;
+    ``complete`` when the comment is the whole repr (no ``...``, not continued below)."""
+    lines = code.splitlines()
+    out = {}
+    for stmt in ast.parse(code).body:
+        m = RESULT.search(lines[stmt.end_lineno - 1])
+        if isinstance(stmt, ast.Expr) and m:
+            below = lines[stmt.end_lineno] if stmt.end_lineno < len(lines) else ""
+            complete = "..." not in m["shown"] and not below.lstrip().startswith("#")
+            out[stmt.lineno] = (m["shown"].strip(), complete)
+    return out
+
+
+@pytest.mark.parametrize("doc", DOCUMENTS)
+def test_every_python_block_runs_and_shows_what_it_returns(doc):
+    """The documents' Python examples, each document's blocks in order in one namespace;
+    a line commented with a record (``cs.match()  # Match(...)``) returns a record of that
+    name, and the comment is its repr (spaces aside) when it is shown whole (``None: ...`` is
+    None)."""
+    blocks = [m["body"] for m in FENCED.finditer((ROOT / doc).read_text())
+              if m["info"].strip() == "python"]
+    namespace: dict = {}
+    for k, code in enumerate(blocks):
+        where = f"{doc}, python block {k + 1}"
+        shown = _shown_results(code)
+        for stmt in ast.parse(code).body:
+            if stmt.lineno not in shown:
+                exec(compile(ast.Module([stmt], []), where, "exec"), namespace)
+                continue
+            value = eval(compile(ast.Expression(stmt.value), where, "eval"), namespace)
+            text, complete = shown[stmt.lineno]
+            at = f"{where}, line {stmt.lineno}"
+            if text.startswith("None"):
+                assert value is None, f"{at}: {value!r}"
+            elif complete:  # numpy pads its arrays: compare without the spaces
+                assert "".join(repr(value).split()) == "".join(text.split()), at
+            else:
+                assert type(value).__name__ == text.split("(")[0], f"{at}: {value!r}"
 
 
 def test_the_checks_catch_a_missing_file_a_placeholder_and_a_stale_module():
