@@ -424,7 +424,7 @@ def test_08_3_a_plain_bid_tie_is_a_tie_whichever_rule_comes_first():
 
 def test_rule_shares_split_a_tie_and_the_explorer_says_tie():
     from dhlcs_edu.engine.params import Params
-    from dhlcs_edu.teaching.widgets.matching import (
+    from dhlcs_edu.teaching.lessons.matching import (
         FIG2_QUASI,
         SPECIFICITY_BIDS,
         answer_shares,

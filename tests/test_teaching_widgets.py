@@ -9,24 +9,21 @@ import pytest
 
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
-from dhlcs_edu.teaching.widgets import demo
-from dhlcs_edu.teaching.widgets.auction import (
-    auction_explorer,
-    two_rule_win_probability,
-    win_probabilities,
-)
-from dhlcs_edu.teaching.widgets.controller import controller_stepper
-from dhlcs_edu.teaching.widgets.experiment import comparison_explorer
-from dhlcs_edu.teaching.widgets.matching import (
+from dhlcs_edu.teaching.lessons.auction import two_rule_win_probability, win_probabilities
+from dhlcs_edu.teaching.lessons.matching import (
     FIG2_HOMOMORPHIC,
     FIG2_QUASI,
     condition_matches,
     coverage,
-    matching_explorer,
-    rule_set_explorer,
 )
+from dhlcs_edu.teaching.lessons.taxes import steady_state, strength_history
+from dhlcs_edu.teaching.widgets import demo
+from dhlcs_edu.teaching.widgets.auction import auction_explorer
+from dhlcs_edu.teaching.widgets.controller import controller_stepper
+from dhlcs_edu.teaching.widgets.experiment import comparison_explorer
+from dhlcs_edu.teaching.widgets.matching import matching_explorer, rule_set_explorer
 from dhlcs_edu.teaching.widgets.robot_world import world_explorer
-from dhlcs_edu.teaching.widgets.taxes import steady_state, strength_history, tax_explorer
+from dhlcs_edu.teaching.widgets.taxes import tax_explorer
 
 
 def test_demo_renders_once_and_on_every_change_and_hides_errors():
@@ -141,7 +138,8 @@ def test_strength_history_is_the_engine_cycle():
 
 
 def test_cycle_stepper_shows_each_step_record_and_play_drives_it():
-    from dhlcs_edu.teaching.widgets.cycle import STEPS, cycle_records, cycle_stepper
+    from dhlcs_edu.teaching.lessons.cycle import STEPS, cycle_records
+    from dhlcs_edu.teaching.widgets.cycle import cycle_stepper
 
     box = cycle_stepper()
     assert "read_detectors()" in box.html.value and "Detectors" in box.html.value
@@ -160,11 +158,8 @@ def test_cycle_stepper_shows_each_step_record_and_play_drives_it():
 
 
 def test_bucket_brigade_explorer_and_chain():
-    from dhlcs_edu.teaching.widgets.bucket_brigade import (
-        bucket_brigade_explorer,
-        chain_history,
-        self_payment_run,
-    )
+    from dhlcs_edu.teaching.lessons.bucket_brigade import chain_history, self_payment_run
+    from dhlcs_edu.teaching.widgets.bucket_brigade import bucket_brigade_explorer
 
     assert chain_history(1)[1].tolist() == [10.0, 10.0, 28.0]
     assert np.allclose(chain_history(300)[-1], 50.0)
@@ -204,7 +199,8 @@ def test_two_rule_formula_is_symmetric_and_monotone(a, b, noise):
 
 # -- notebook 05: the GA ------------------------------------------------------------------
 def test_roulette_explorer_follows_the_strengths_and_the_spins():
-    from dhlcs_edu.teaching.widgets.ga import roulette_counts, roulette_explorer
+    from dhlcs_edu.teaching.lessons.ga import roulette_counts
+    from dhlcs_edu.teaching.widgets.ga import roulette_explorer
 
     box = roulette_explorer(strengths=(10, 5, 3, 1, 1), draws=100, seed=0)
     assert "ΣS = 20" in box.html.value and "0.500" in box.html.value
@@ -221,7 +217,8 @@ def test_roulette_explorer_follows_the_strengths_and_the_spins():
 
 
 def test_ga_step_explorer_shows_the_engines_pairs():
-    from dhlcs_edu.teaching.widgets.ga import GA_RULES, GA_STRENGTHS, ga_event, ga_step_explorer
+    from dhlcs_edu.teaching.lessons.ga import GA_RULES, GA_STRENGTHS, ga_event
+    from dhlcs_edu.teaching.widgets.ga import ga_step_explorer
 
     box = ga_step_explorer(seed=0)
     _, _, matings = ga_event(GA_RULES, GA_STRENGTHS, 0, 0.4, 1.0, 0.05)
@@ -244,7 +241,8 @@ def test_ga_step_explorer_shows_the_engines_pairs():
 
 # -- notebook 06: default hierarchies ---------------------------------------------------------
 def test_hierarchy_explorer_follows_the_bids_and_the_rule_set():
-    from dhlcs_edu.teaching.widgets.default_hierarchy import hierarchy_explorer, hierarchy_sweep
+    from dhlcs_edu.teaching.lessons.default_hierarchy import hierarchy_sweep
+    from dhlcs_edu.teaching.widgets.default_hierarchy import hierarchy_explorer
 
     box = hierarchy_explorer(seeds=3, steps=300)
     weighted = hierarchy_sweep("default hierarchy", True, 0.075, 3, 300)
@@ -263,7 +261,8 @@ def test_hierarchy_explorer_follows_the_bids_and_the_rule_set():
 # -- notebook 07: the five approaches -------------------------------------------------------
 def test_approach_explorer_follows_the_approach_and_the_store():
     from dhlcs_edu.engine.approaches import APPROACHES
-    from dhlcs_edu.teaching.widgets.approaches import approach_explorer, robot_store
+    from dhlcs_edu.teaching.lessons.approaches import robot_store
+    from dhlcs_edu.teaching.widgets.approaches import approach_explorer
 
     box = approach_explorer(approach="A", condition_length=8, seed=0, message="00000000")
     store = robot_store(8, seed=0)
@@ -415,7 +414,7 @@ def test_an_object_inside_an_obstacle_is_refused_with_a_message():
 
 
 def test_cycle_stepper_shows_bids_only_for_the_matching_pool():
-    from dhlcs_edu.teaching.widgets.cycle import WORKED_RULES, cycle_records, render_phase
+    from dhlcs_edu.teaching.lessons.cycle import WORKED_RULES, cycle_records, render_phase
 
     phases = cycle_records()
     auction = [p.step for p in phases].index("auction")

@@ -1,6 +1,8 @@
-'''The teaching layer: exercises that check themselves, widget builders, plots
-and ``dhlcs check``. It may import ipywidgets and matplotlib; the engine and
-the environments never import it.
+'''The teaching layer: exercises that check themselves, lessons, widget builders,
+plots and ``dhlcs check``. Only ``widgets/`` imports ipywidgets, and matplotlib is
+imported on first draw: the exercise registry, the lessons, the checker and the
+gradebook load no widget or plotting library. The engine, the environments and the
+experiments never import this layer.
 
 ::
 
@@ -10,7 +12,11 @@ the environments never import it.
                         ExplainExercise; Result (correct / incorrect / not attempted / for review)
         __init__.py     the registry: exercise("03.2"), bind(globals())
         nb01.py ...     EXERCISES = [...] of notebooks/01_*.ipynb
-      widgets/          widget builders, one module per mechanism (matching, auction, ...)
+      lessons/          what each lesson shows, one module per mechanism (matching,
+                        auction, ...): pure functions the engine answers, and render_*
+                        views (HTML, or HTML and a figure); the exercises use them
+        __init__.py     table_html, text_table_html, error_html
+      widgets/          ipywidgets builders, one module per lesson, wiring controls to it
         __init__.py     demo(controls, render): controls + HTML view + PNG image
       plots.py          matplotlib helpers (object-oriented API, return a Figure)
       plots_robot.py    the robot notebooks' pictures: the world, learning curves, Figs. 4-8
@@ -55,11 +61,14 @@ Authoring guide: adding notebook NN
    A ``ValueExercise`` states its precision (``digits``, ``decimals`` or
    ``integer``) and is judged at exactly that precision.
 
-2. **Widgets and plots.** Put builders in ``dhlcs_edu/teaching/widgets/<mechanism>.py``
-   (e.g. ``ga.py``) and build them with :func:`dhlcs_edu.teaching.widgets.demo`:
-   a dict of controls and a ``render(**values)`` that returns HTML, or
-   ``(html, figure)``. The engine does the computing; the render only lays
-   it out, must take well under a second, and shows bad input as one line.
+2. **Lessons, widgets and plots.** Put what the lesson computes and its views in
+   ``dhlcs_edu/teaching/lessons/<mechanism>.py`` (e.g. ``ga.py``): pure functions
+   that ask the engine, and a ``render_*(**values)`` that returns HTML, or
+   ``(html, figure)``; an exercise's ``expected`` may call them, so a lesson never
+   imports ipywidgets. The render only lays the result out, must take well under a
+   second, and shows bad input as one line. Put the builder in
+   ``dhlcs_edu/teaching/widgets/<mechanism>.py`` and build it with
+   :func:`dhlcs_edu.teaching.widgets.demo`: a dict of controls and the lesson's render.
    Plot helpers go in ``plots.py`` (or ``plots_<topic>.py``) and return a
    ``Figure``; use ``widgets.link``, not ``jslink``, where Python sets a value.
 

@@ -2,7 +2,8 @@
 
 Plain data in (a :class:`~dhlcs_edu.environments.robot.world.Snapshot`, per-step
 correctness arrays of shape ``(n_seeds, steps)``), a matplotlib
-:class:`~matplotlib.figure.Figure` out. Nothing here runs the controller.
+:class:`~matplotlib.figure.Figure` out. Nothing here runs the controller; matplotlib
+is imported on first use (as in :mod:`dhlcs_edu.teaching.plots`).
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ import math
 from collections.abc import Mapping
 
 import numpy as np
-from matplotlib.patches import Circle, FancyArrow, Polygon
 
 from dhlcs_edu.engine.performance import moving_window, proportion_correct
 from dhlcs_edu.environments.robot.world import Snapshot
@@ -28,6 +28,8 @@ def draw_world(snapshot: Snapshot, arrows: Mapping[str, int] | None = None,
     """The arena from above: obstacles, goal (with the emergency's hearing circle),
     lair, moving object and robot. ``arrows`` maps a label to a heading octant drawn
     from the robot (e.g. ``{"correct move": 3, "your move": 2}``)."""
+    from matplotlib.patches import Circle, FancyArrow, Polygon
+
     width, height = snapshot.arena
     fig, ax = new_figure(6.4, 6.4 * height / width + 0.5)
     ax.add_patch(Polygon([(0, 0), (width, 0), (width, height), (0, height)], fill=False,

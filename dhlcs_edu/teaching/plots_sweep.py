@@ -1,12 +1,17 @@
 """Plots of seed sweeps (:class:`~dhlcs_edu.experiments.sweep.Sweep`): the mean
-curve over seeds with its 95% band, eq. (1) beside the moving window."""
+curve over seeds with its 95% band, eq. (1) beside the moving window.
+matplotlib is imported on first use (as in :mod:`dhlcs_edu.teaching.plots`)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from matplotlib.figure import Figure
 
 from dhlcs_edu.teaching.plots import PALETTE
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def sweep_curves(sweeps: dict, title: str = "", references: dict[str, float] | None = None,
@@ -17,6 +22,8 @@ def sweep_curves(sweeps: dict, title: str = "", references: dict[str, float] | N
     ``window`` is the moving window's length (default: the experiment's). A sweep
     identical move for move to an earlier one is drawn dotted and labelled so, instead
     of hiding under it."""
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(9.5, 3.4), dpi=100, layout="constrained")
     left, right = fig.subplots(1, 2, sharey=True)
     seen: dict[str, object] = {}

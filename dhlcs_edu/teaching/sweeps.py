@@ -9,7 +9,7 @@ from pathlib import Path
 from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.experiments.experiment import Experiment, load_experiment
 from dhlcs_edu.experiments.sweep import Sweep, run_sweep
-from dhlcs_edu.teaching.widgets import table_html
+from dhlcs_edu.teaching.lessons import table_html
 
 EXPERIMENTS = Path(__file__).resolve().parents[2] / "experiments"
 """The kit's shipped experiment files (``experiments/`` at the repository root)."""

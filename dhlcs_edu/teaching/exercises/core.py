@@ -540,7 +540,7 @@ class RuleExercise(Exercise):
 
     def _judge_behaviour(self, texts: list[str]) -> str:
         from dhlcs_edu.engine.params import Params
-        from dhlcs_edu.teaching.widgets.matching import rule_shares
+        from dhlcs_edu.teaching.lessons.matching import rule_shares
 
         params = Params(**{"ga_period": 0, **self.params})
         actions = [t.split(":")[-1] for t in texts]

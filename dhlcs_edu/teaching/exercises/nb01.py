@@ -13,7 +13,7 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
-from dhlcs_edu.teaching.widgets.matching import condition_matches
+from dhlcs_edu.teaching.lessons.matching import condition_matches
 
 
 def _n_matching(condition: str) -> int:

@@ -9,7 +9,7 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
-from dhlcs_edu.teaching.widgets.auction import rule_bids, two_rule_win_probability
+from dhlcs_edu.teaching.lessons.auction import rule_bids, two_rule_win_probability
 
 
 def _tie_strength() -> float:

@@ -13,7 +13,7 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
-from dhlcs_edu.teaching.widgets.taxes import cycles_until_below, strength_history
+from dhlcs_edu.teaching.lessons.taxes import cycles_until_below, strength_history
 
 
 def _one_cycle_tax() -> float:

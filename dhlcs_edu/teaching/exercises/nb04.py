@@ -10,8 +10,8 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
-from dhlcs_edu.teaching.widgets.bucket_brigade import chain_history
-from dhlcs_edu.teaching.widgets.cycle import cycle_records
+from dhlcs_edu.teaching.lessons.bucket_brigade import chain_history
+from dhlcs_edu.teaching.lessons.cycle import cycle_records
 
 EXERCISES = [
     ChoiceExercise(

@@ -17,7 +17,7 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
-from dhlcs_edu.teaching.widgets.ga import selection_probabilities
+from dhlcs_edu.teaching.lessons.ga import selection_probabilities
 
 _CODES = {"0": 0, "1": 1, "#": 2}
 

@@ -12,9 +12,9 @@ from dhlcs_edu.teaching.exercises.core import (
     explain_source,
     explain_starter,
 )
+from dhlcs_edu.teaching.lessons.matching import FIG2_HOMOMORPHIC, coverage
+from dhlcs_edu.teaching.lessons.taxes import steady_state
 from dhlcs_edu.teaching.sweeps import shipped_experiment
-from dhlcs_edu.teaching.widgets.matching import FIG2_HOMOMORPHIC, coverage
-from dhlcs_edu.teaching.widgets.taxes import steady_state
 
 
 def _unanswered() -> int:

@@ -1,5 +1,6 @@
 """Widget builders: functions that return an ipywidgets box whose output depends
-on its controls.
+on its controls. They only wire controls to a lesson of
+:mod:`dhlcs_edu.teaching.lessons`, which computes and renders what they show.
 
 Every builder goes through :func:`demo`, which lays out the controls above an
 HTML view (and, if the render function returns a matplotlib figure, a PNG
@@ -9,7 +10,7 @@ The returned box carries ``.controls`` (name -> widget), ``.html`` and
 browser::
 
     box = matching_explorer()
-    box.controls["rule"].value = "1#0"
+    box.controls["condition"].value = "1#0"
     assert "matches" in box.html.value
 
 A render function never raises for a student's input: a bad rule or value is
@@ -19,32 +20,14 @@ second); anything slower belongs in a notebook cell with a progress bar.
 
 from __future__ import annotations
 
-import html
 from collections.abc import Callable
 
 import ipywidgets as widgets
 
+from dhlcs_edu.teaching.lessons import error_html, table_html
 from dhlcs_edu.teaching.plots import figure_png
 
-__all__ = ["demo", "error_html", "table_html"]
-
-
-def error_html(message: str) -> str:
-    """A one-line message for bad input in a widget view."""
-    return f'<div style="color:#b35900"><b>&#10008;</b> {html.escape(message)}</div>'
-
-
-def table_html(header: list[str], rows: list[list[object]], highlight: int | None = None) -> str:
-    """A small HTML table; ``highlight`` marks one row (e.g. the auction's winner)."""
-    def cell(tag: str, v: object) -> str:
-        return f'<{tag} style="padding:2px 8px; text-align:right">{html.escape(str(v))}</{tag}>'
-    head = "".join(cell("th", h) for h in header)
-    body = []
-    for i, row in enumerate(rows):
-        style = ' style="background:#dafbe1; font-weight:600"' if i == highlight else ""
-        body.append(f"<tr{style}>" + "".join(cell("td", v) for v in row) + "</tr>")
-    return (f'<table style="border-collapse:collapse; font-family:monospace">'
-            f"<tr>{head}</tr>{''.join(body)}</table>")
+__all__ = ["demo", "error_html", "table_html"]  # the two helpers: re-exported from lessons
 
 
 def demo(controls: dict[str, widgets.Widget], render: Callable[..., object],

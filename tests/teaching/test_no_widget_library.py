@@ -1,0 +1,67 @@
+"""The exercise registry, the checker and the gradebook judge answers without a widget
+or plotting library: each is imported, and every exercise's solution judged, in a fresh
+interpreter, which must not have loaded ipywidgets, matplotlib or textual.
+
+(The static import scan of tests/test_core_boundaries.py covers the lessons too; this
+test also sees what an import pulls in indirectly and what a check imports lazily.)
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+WIDGET_LIBRARIES = ("ipywidgets", "matplotlib", "textual", "IPython")
+KIT = Path(__file__).resolve().parents[2]
+
+
+def loaded_after(code: str) -> list[str]:
+    """The widget and plotting libraries loaded after ``code`` ran in a fresh interpreter."""
+    probe = (f"{code}\nimport json, sys\n"
+             f"print(json.dumps([m for m in {WIDGET_LIBRARIES!r} if m in sys.modules]))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True, cwd=KIT)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("module", [
+    "dhlcs_edu.teaching.exercises",
+    "dhlcs_edu.teaching.checking",
+    "dhlcs_edu.teaching.grading.gradebook",
+    "dhlcs_edu.teaching.grading.grader",
+    "dhlcs_edu.teaching.grading.plain",
+    "dhlcs_edu.teaching.grading.sandbox",
+    "dhlcs_edu.teaching.lessons.matching",
+    "dhlcs_edu.teaching.lessons.robot_world",
+    "dhlcs_edu.teaching.lessons.experiment",
+    "dhlcs_edu.teaching.lessons.default_hierarchy",
+    "dhlcs_edu.cli",
+])
+def test_import_loads_no_widget_library(module):
+    assert loaded_after(f"import {module}") == []
+
+
+def test_judging_every_solution_loads_no_widget_library():
+    """Every check the gradebook runs outside the sandbox (expected values, rule sets on
+    every message, reference functions), and the `dhlcs check` command line parser."""
+    code = (
+        "from dhlcs_edu.cli import _parser\n"
+        "from dhlcs_edu.teaching.exercises import all_exercises\n"
+        "from dhlcs_edu.teaching.grading import grader\n"
+        "_parser()\n"
+        "exercises = all_exercises()\n"
+        "assert len(exercises) > 40, len(exercises)\n"
+        "for ex in exercises:\n"
+        "    r = ex.check_source(ex.solution_code)\n"
+        "    assert r.status in ('correct', 'for review'), (ex.id, r)\n"
+        "    for wrong in ex.wrong_answers:\n"
+        "        ex.check_source(wrong)\n")
+    assert loaded_after(code) == []
+
+
+def test_the_probe_sees_a_widget_library():
+    assert "ipywidgets" in loaded_after("import dhlcs_edu.teaching.widgets.matching")
