@@ -2,7 +2,7 @@
 
 import sys
 
-from dhlcs_edu.experiments.cli import main
+from dhlcs_edu.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -3,9 +3,9 @@ import sys
 
 import pytest
 
+from dhlcs_edu.cli import main
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.experiments.cli import main
 from dhlcs_edu.experiments.experiment import experiment_from_dict
 
 
@@ -36,7 +36,7 @@ def test_unknown_config_key_suggests_nearest():
 
 
 def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", *args],
+    return subprocess.run([sys.executable, "-m", "dhlcs_edu", *args],
                           capture_output=True, text=True, cwd=cwd)
 
 

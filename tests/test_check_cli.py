@@ -19,7 +19,7 @@ import nbformat
 import pytest
 from notebook_helpers import NOTEBOOK_DIR, inject, read
 
-from dhlcs_edu.experiments.cli import main
+from dhlcs_edu.cli import main
 from dhlcs_edu.teaching.grading import gradebook, sandbox
 from dhlcs_edu.teaching.grading.gradebook import Row, Submission
 
@@ -207,7 +207,7 @@ def test_ctrl_c_stops_within_5_s_and_kills_every_sandbox(tmp_path):
                 "while True:\n    time.sleep(1)")
     for k in range(2):
         write(hang, tmp_path / f"00_hang{k}.ipynb")
-    proc = subprocess.Popen([sys.executable, "-m", "dhlcs_edu.experiments.cli", "check",
+    proc = subprocess.Popen([sys.executable, "-m", "dhlcs_edu", "check",
                              str(tmp_path), "--csv", "--out", str(tmp_path / "book.csv"),
                              "--jobs", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)

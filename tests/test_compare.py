@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dhlcs_edu.experiments.cli import main
+from dhlcs_edu.cli import main
 from dhlcs_edu.experiments.compare import compare, identical_to, mean_ci, write_outputs
 from dhlcs_edu.experiments.robot import load_robot_experiment
 
@@ -146,7 +146,7 @@ def test_cli_robot_run_json(tmp_path, capsys):
     (["--set", "references=['floor']"], "references"),
 ])
 def test_cli_robot_bad_input(args, fragment):
-    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run",
+    out = subprocess.run([sys.executable, "-m", "dhlcs_edu", "run",
                           "experiments/paper.toml", "--steps", "10", *args],
                          capture_output=True, text=True)
     assert out.returncode == 2
@@ -167,7 +167,7 @@ def test_cli_rejects_a_bad_layout_in_one_line(tmp_path):
     layout.write_text(bad)
     config = tmp_path / "exp.toml"
     config.write_text(f'environment = "robot"\nlayout = "{layout.name}"\nsteps = 10\n')
-    out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run", str(config),
+    out = subprocess.run([sys.executable, "-m", "dhlcs_edu", "run", str(config),
                           "--out", str(tmp_path / "out")], capture_output=True, text=True)
     assert out.returncode == 2, out.stdout
     lines = out.stderr.strip().splitlines()

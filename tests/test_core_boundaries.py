@@ -17,20 +17,26 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "dhlcs_edu"
 UI = {"textual", "ipywidgets", "IPython", "rich", "tui", "dhlcs_tui"}
 PLOTTING = {"matplotlib", "tqdm"}
+WIDGETS = {"ipywidgets", "IPython"}
+TERMINAL_UI = {"textual", "rich", "tui", "dhlcs_tui"}
 LAYERS = {
-    # layer: (its files, the top-level libraries it must not import, our layers it must not import)
+    # layer: (its files, the top-level libraries it must not import, our layers it must not
+    # import); engine < environments < experiments < teaching, and the command line on top
     "engine": (["engine/**/*.py", "errors.py", "files.py"], UI | PLOTTING,
-               {"environments", "experiments", "teaching"}),
-    "environments": (["environments/**/*.py"], UI | PLOTTING, {"experiments", "teaching"}),
-    "experiments": (["experiments/**/*.py"], UI, {"teaching"}),
+               {"environments", "experiments", "teaching", "cli"}),
+    "environments": (["environments/**/*.py"], UI | PLOTTING,
+                     {"experiments", "teaching", "cli"}),
+    "experiments": (["experiments/**/*.py"], UI, {"teaching", "cli"}),
+    "teaching": (["teaching/**/*.py", "kit.py"], TERMINAL_UI, {"cli"}),
+    # what judges and what a lesson computes: no widget library (only widgets/ has one)
+    "teaching without widgets": (
+        ["teaching/exercises/**/*.py", "teaching/lessons/**/*.py", "teaching/grading/*.py",
+         "teaching/checking.py", "teaching/sweeps.py"], WIDGETS | TERMINAL_UI,
+        {"cli", "teaching.widgets"}),
 }
 
-# Known crossings (an entry here needs a reason).
-ALLOWED: set[str] = {
-    # the `dhlcs check` hook: teaching.checking imports only the standard library at import
-    # time (nbclient when a notebook runs), so `dhlcs run` stays light
-    "experiments/cli.py: dhlcs_edu.teaching.checking",
-}
+# Known crossings (an entry here needs a reason). None is left: keep it so.
+ALLOWED: set[str] = set()
 
 
 def imported_modules(path: Path) -> set[str]:
@@ -59,12 +65,21 @@ def test_layer_imports_stay_inside_its_boundary(layer):
     for path in files:
         for module in imported_modules(path):
             top = module.split(".")[0]
-            inner = module.split(".")[1] if module.startswith("dhlcs_edu.") else None
+            ours = module.split(".")[1:] if module.startswith("dhlcs_edu.") else []
+            inner = {".".join(ours[:k]) for k in (1, 2)} if ours else set()
             where = f"{path.relative_to(PACKAGE)}: {module}"
-            if (top in libraries or inner in our_layers or module.startswith(".")) \
+            if (top in libraries or inner & our_layers or module.startswith(".")) \
                     and where not in ALLOWED:
                 bad.append(where)
     assert not bad, f"{layer} imports across its boundary: {bad}"
+
+
+def test_the_command_line_sits_on_top():
+    """Nothing in the package imports the command line (the TUI, above it, may)."""
+    importers = [f"{path.relative_to(PACKAGE)}: {module}"
+                 for path in layer_files(["**/*.py"]) if path.name != "__main__.py"
+                 for module in imported_modules(path) if module.startswith("dhlcs_edu.cli")]
+    assert not importers, importers
 
 
 def test_boundary_scan_sees_lazy_imports(tmp_path):
@@ -76,7 +91,7 @@ def test_boundary_scan_sees_lazy_imports(tmp_path):
 CORE = ["dhlcs_edu", "dhlcs_edu.engine.classifier_system", "dhlcs_edu.engine.batch",
         "dhlcs_edu.environments.robot.hierarchy", "dhlcs_edu.environments.robot.world",
         "dhlcs_edu.experiments.robot", "dhlcs_edu.experiments.compare",
-        "dhlcs_edu.experiments.experiment", "dhlcs_edu.experiments.cli"]
+        "dhlcs_edu.experiments.experiment", "dhlcs_edu.cli"]
 
 
 def test_core_imports_no_ui_library_at_run_time():
@@ -90,7 +105,7 @@ def test_core_imports_no_ui_library_at_run_time():
 
 def test_same_seed_same_output_across_processes():
     def once():
-        out = subprocess.run([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run",
+        out = subprocess.run([sys.executable, "-m", "dhlcs_edu", "run",
                               "experiments/goldberg_random_ga.toml", "--steps", "6000",
                               "--set", "ga_period=1000", "--seed", "7", "--json"],
                              capture_output=True, text=True, check=True)

@@ -187,7 +187,7 @@ def graded(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.chdir(folder)
     import subprocess
-    cmd = [sys.executable, "-m", "dhlcs_edu.experiments.cli", "check", str(folder), "--csv",
+    cmd = [sys.executable, "-m", "dhlcs_edu", "check", str(folder), "--csv",
            "--out", str(out), "--jobs", "2", "--timeout", "8", "--notebook-timeout", "90",
            "--function-timeout", "15",
            "--memory-mb", "2048"]

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from dhlcs_edu.cli import main
 from dhlcs_edu.experiments import progress as progress_module
-from dhlcs_edu.experiments.cli import main
 
 
 def _stat(pid: str) -> tuple[int, int] | None:
@@ -49,7 +49,7 @@ def group(pgid: int) -> list[int]:
 
 
 def start(*args: str, cwd=None) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "dhlcs_edu.experiments.cli", "run", *args],
+    return subprocess.Popen([sys.executable, "-m", "dhlcs_edu", "run", *args],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True, cwd=cwd)
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import dhlcs_edu
-from dhlcs_edu.experiments.cli import lab_command, main
+from dhlcs_edu.cli import lab_command, main
 
 ROOT = Path(__file__).resolve().parents[1]
 

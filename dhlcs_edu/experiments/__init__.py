@@ -1,2 +1,3 @@
 """The experiments layer: TOML experiments, the robot experiment, the compare
-runner, the command line and the benchmarks."""
+runner and the benchmarks (the ``dhlcs`` command line sits above every layer, in
+:mod:`dhlcs_edu.cli`)."""

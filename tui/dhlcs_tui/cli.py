@@ -18,10 +18,10 @@ import os
 import sys
 
 from dhlcs_edu import __version__
+from dhlcs_edu.cli import OneLineParser
+from dhlcs_edu.cli import fail as one_line_error
 from dhlcs_edu.environments.robot.world import render_ascii
 from dhlcs_edu.errors import ParameterError
-from dhlcs_edu.experiments.cli import OneLineParser
-from dhlcs_edu.experiments.cli import fail as one_line_error
 from dhlcs_edu.experiments.robot import load_robot_experiment
 
 from .session import SPEEDS, Session

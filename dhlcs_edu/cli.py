@@ -1,4 +1,5 @@
-"""The ``dhlcs`` command line.
+"""The ``dhlcs`` command line (also ``python -m dhlcs_edu``), above every layer: it
+runs the experiments and hands ``check`` to the teaching layer.
 
     dhlcs run FILE [--seed N | --seeds N|LIST] [--steps N] [--set key=value ...]
                    [--json] [--out DIR]
