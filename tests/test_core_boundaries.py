@@ -27,7 +27,7 @@ LAYERS = {
     "environments": (["environments/**/*.py"], UI | PLOTTING,
                      {"experiments", "teaching", "cli"}),
     "experiments": (["experiments/**/*.py"], UI, {"teaching", "cli"}),
-    "teaching": (["teaching/**/*.py", "kit.py"], TERMINAL_UI, {"cli"}),
+    "teaching": (["teaching/**/*.py"], TERMINAL_UI, {"cli"}),
     # what judges and what a lesson computes: no widget library (only widgets/ has one)
     "teaching without widgets": (
         ["teaching/exercises/**/*.py", "teaching/lessons/**/*.py", "teaching/grading/*.py",

@@ -65,3 +65,28 @@ def test_judging_every_solution_loads_no_widget_library():
 
 def test_the_probe_sees_a_widget_library():
     assert "ipywidgets" in loaded_after("import dhlcs_edu.teaching.widgets.matching")
+
+
+WIDGET_MODULES = ["matching", "auction", "taxes", "bucket_brigade", "cycle", "ga",
+                  "default_hierarchy", "approaches", "robot_world", "controller", "experiment"]
+
+
+@pytest.mark.parametrize("topic", WIDGET_MODULES)
+def test_a_widget_module_only_wires_its_lesson(topic):
+    """A name a widget module re-exports (for notebooks copied before the split) is the
+    lesson's own object, not a second copy; what it defines itself is a builder."""
+    import importlib
+    import inspect
+
+    widget = importlib.import_module(f"dhlcs_edu.teaching.widgets.{topic}")
+    lesson = importlib.import_module(f"dhlcs_edu.teaching.lessons.{topic}")
+    for name in getattr(widget, "__all__", []):
+        value = getattr(widget, name)
+        if getattr(value, "__module__", None) == widget.__name__:
+            continue
+        owner = lesson if hasattr(lesson, name) else importlib.import_module(
+            "dhlcs_edu.teaching.lessons")
+        assert getattr(owner, name) is value, name
+    own = [n for n, v in vars(widget).items()
+           if inspect.isfunction(v) and v.__module__ == widget.__name__]
+    assert own and all(n.endswith(("_explorer", "_stepper")) for n in own), own
