@@ -10,6 +10,7 @@ and what the trainer wanted.
 from __future__ import annotations
 
 import html
+from collections.abc import Callable
 
 from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
 from dhlcs_edu.environments.robot.world import render_ascii
@@ -46,3 +47,29 @@ def record_html(record: StepRecord, controller: Controller) -> str:
                              "passed up", "trainer wants", "right?", "reward"], rows, highlight)
     return (head + table +
             f'<pre style="line-height:1.0; font-size:11px">{html.escape(picture)}</pre>')
+
+
+def step_to(state: dict, target: int, fresh: Callable[[], Controller]) -> StepRecord | None:
+    """Bring ``state["controller"]`` to ``target`` steps done and return the record of its
+    last step (``state["record"]``; None at step 0). A controller already past ``target``
+    is replaced by ``fresh()`` and run again from the start: the same seed gives the same
+    run, so going back replays it. The steps before the last one run without records."""
+    c = state.get("controller")
+    if c is None or c.cycle > target:
+        c = state["controller"] = fresh()
+        state["record"] = None
+    if c.cycle < target:
+        if target - 1 > c.cycle:
+            c.run(target - 1 - c.cycle)
+        state["record"] = c.step()
+    return state["record"]
+
+
+def render_step(state: dict, steps: int, fresh: Callable[[], Controller]) -> str:
+    """The view of :func:`~dhlcs_edu.teaching.widgets.controller.controller_stepper` after
+    ``steps`` steps (:func:`step_to`, then :func:`record_html`)."""
+    record = step_to(state, steps, fresh)
+    if record is None:
+        return ("<p>Step 0: nothing has happened yet. Press <b>Step</b> (or Play) to "
+                "sense, run the five LCSs bottom-up, move and be judged.</p>")
+    return record_html(record, state["controller"])

@@ -1,14 +1,14 @@
 """Widget for notebook 09: the five-LCS controller stepped one move at a time
-(:func:`dhlcs_edu.teaching.lessons.controller.record_html` lays out each step's record).
+(:mod:`dhlcs_edu.teaching.lessons.controller` steps it and lays out each step's record).
 """
 
 from __future__ import annotations
 
 import ipywidgets as widgets
 
-from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
+from dhlcs_edu.environments.robot.hierarchy import Controller
 from dhlcs_edu.experiments.robot import RobotExperiment
-from dhlcs_edu.teaching.lessons.controller import record_html
+from dhlcs_edu.teaching.lessons.controller import render_step
 from dhlcs_edu.teaching.widgets import demo
 
 MAX_STEPS = 10000
@@ -31,28 +31,10 @@ def controller_stepper(approach: str = "baseline", wiring: str = "hierarchical",
         import dataclasses
         return dataclasses.replace(exp, wiring=wiring).controller(approach, seed)
 
-    def advance(target: int) -> StepRecord | None:
-        c = state.get("controller")
-        if c is None or c.cycle > target:
-            c = state["controller"] = fresh()
-            state["record"] = None
-        if c.cycle < target:
-            if target - 1 > c.cycle:
-                c.run(target - 1 - c.cycle)
-            state["record"] = c.step()
-        return state["record"]
-
-    def render(steps: int) -> str:
-        record = advance(steps)
-        if record is None:
-            return ("<p>Step 0: nothing has happened yet. Press <b>Step</b> (or Play) to "
-                    "sense, run the five LCSs bottom-up, move and be judged.</p>")
-        return record_html(record, state["controller"])
-
     slider = widgets.IntSlider(value=0, min=0, max=MAX_STEPS, description="steps done",
                                continuous_update=False,
                                layout=widgets.Layout(width="480px"))
-    box = demo({"steps": slider}, render)
+    box = demo({"steps": slider}, lambda steps: render_step(state, steps, fresh))
     play = widgets.Play(value=0, min=0, max=MAX_STEPS, step=1, interval=400,
                         description="play")
     widgets.link((play, "value"), (slider, "value"))
