@@ -162,8 +162,12 @@ def test_a_batch_refuses_used_or_unlike_controllers():
     used.run(3)
     with pytest.raises(ParameterError, match="controllers.*fresh"):
         run_controllers([exp.controller("baseline", 1), used], 10)
+    other = RobotExperiment(params=exp.params.replace(reward=10.0))
     with pytest.raises(ParameterError, match="controllers.*same parameters"):
-        run_controllers([exp.controller("baseline", 1), exp.controller("A", 2)], 10)
+        run_controllers([exp.controller("baseline", 1), other.controller("A", 2)], 10)
+    with pytest.raises(ParameterError, match="controllers.*same parameters"):
+        run_controllers([exp.controller("baseline", 1),
+                         RobotExperiment(heading_tolerance=1).controller("baseline", 2)], 10)
     with pytest.raises(ParameterError, match="controllers.*same parameters"):
         run_controllers([exp.controller("baseline", 1),
                          exp.controller("baseline", 2, "flat")], 10)
@@ -244,28 +248,34 @@ def test_refreshing_one_row_is_refreshing_all(seed, row, lengths):
 def test_shared_verdicts_are_keyed_on_every_setting_they_depend_on(first, second):
     """The trainer's verdict tables are shared by controllers with the same settings; a
     controller with other settings must not reuse them (it would judge and pay wrongly)."""
-    from dhlcs_edu.environments.robot import hierarchy
+    from dhlcs_edu.environments.robot.controller import Controller
+    from dhlcs_edu.environments.robot.judging import JUDGEMENTS
 
     def make(settings):
         base = {"params": RobotExperiment().params, "reward_grades": (1.0, 0.5)}
-        return hierarchy.Controller(**{**base, **settings}, seed=5)
+        return Controller(**{**base, **settings}, seed=5)
 
-    hierarchy._JUDGEMENTS.clear()
+    JUDGEMENTS.clear()
     make(first).run(300)           # fills the tables of the first settings
     after = make(second).run(300)  # must not read them
-    hierarchy._JUDGEMENTS.clear()
+    JUDGEMENTS.clear()
     alone = make(second).run(300)
     for key in alone:
         np.testing.assert_array_equal(after[key], alone[key], err_msg=key)
 
 
 def test_changing_a_trainer_setting_takes_its_own_verdicts():
-    from dhlcs_edu.environments.robot.hierarchy import Controller
+    from dhlcs_edu.environments.robot.controller import Controller
 
     c = Controller(RobotExperiment().params, tolerance=1)
     c.run(50)
+    percept = c.world.percept()
+    at_one = c.judgement(percept)
     c.tolerance = 0
-    assert c._judged is Controller(RobotExperiment().params, tolerance=0)._judged
+    assert c.settings.tolerance == 0
+    assert c.judgement(percept) is Controller(RobotExperiment().params,
+                                              tolerance=0).judgement(percept)
+    assert c.judgement(percept) is not at_one
     with pytest.raises(ParameterError, match="tolerance = 5"):
         c.tolerance = 5
     with pytest.raises(ParameterError, match="reward_grades"):
@@ -302,3 +312,43 @@ def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
         assert np.array_equal(node.rates[k], cycle.tax_rates(matched, admitted, cs.params))
     finally:
         batch.release()
+
+
+def _mixed_approaches_are_each_run_alone(exp, variants, seeds, steps):
+    alone = [exp.controller(v, s) for v in variants for s in seeds]
+    expected = [c.run(steps) for c in alone]
+    together = [exp.controller(v, s) for v in variants for s in seeds]
+    got = run_controllers(together, steps)
+    for e, g, a, t in zip(expected, got, alone, together, strict=True):
+        assert_same(e, g)
+        assert state_digest(a) == state_digest(t)
+    return got
+
+
+@pytest.mark.parametrize("config", ["default", "printed", "all_matched"])
+def test_one_batch_of_every_approach_is_each_run_alone(config):
+    """Controllers that differ in their approach (the paper's nine variants) share one
+    lockstep batch; each run is still exactly the run alone."""
+    exp = CONFIGS[config]
+    exp = RobotExperiment(**{**exp.__dict__, "params": exp.params.replace(**FAST_GA)})
+    variants = ("baseline", "A", "B", "C", "D", "E", "A-intended", "B-intended",
+                "E-intended")
+    got = _mixed_approaches_are_each_run_alone(exp, variants, (3, 4), 230)
+    assert not np.array_equal(got[0]["chase"], got[2]["chase"])  # they do differ
+
+
+def test_a_dynamic_approach_in_a_batch_is_each_run_alone():
+    """A student's approach decides the pool from the strengths in every step: in a
+    batch beside table-driven approaches, its runs are still exactly its runs alone."""
+    from dhlcs_edu.engine import approaches
+
+    name = "test-strong-specific"
+    approaches.register(name, admission=lambda s, h, m, S: m & ((s >= 0.5) | (S > 45.0)))
+    try:
+        exp = RobotExperiment()
+        exp = RobotExperiment(**{**exp.__dict__, "params": exp.params.replace(**FAST_GA)})
+        got = _mixed_approaches_are_each_run_alone(exp, ("baseline", name, "C"), (1, 2),
+                                                   230)
+        assert not all(np.array_equal(got[0][k], got[2][k]) for k in got[0])
+    finally:
+        approaches.unregister(name)

@@ -72,7 +72,7 @@ def test_octant_difference_wraps():
 
 def judge(c, node, percept, values, output=None, choice=None):
     """The trainer's verdict for one coordinator of controller ``c``."""
-    below = tuple(c._behaviours[spec] for spec in node.inputs)
+    below = next(plan.below for plan in c.plans if plan.node == node)
     target = trainer.node_target(node.role, c.coordinator_target, below, percept, values)
     return target, trainer.node_right(node.role, c.coordinator_target, output, choice, target,
                                       below, percept, c.tolerance)

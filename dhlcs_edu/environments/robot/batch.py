@@ -1,12 +1,20 @@
-"""Batched mode for the robot: the controllers of many seeds advanced in lockstep.
+"""Batched mode for the robot: the controllers of many seeds (and approaches) advanced
+in lockstep.
 
 The paper's experiment runs every variant on ten seeds. :func:`run_controllers`
-steps B fresh :class:`~dhlcs_edu.environments.robot.hierarchy.Controller`\\ s
-together. Each robot keeps its own world, stepped one by one, and the trainer's
-verdicts are each controller's own tables; but the classifier systems' cycles
-run on one (L·B, N) array of strengths, L classifier systems times B robots,
-through the same step functions of :mod:`~dhlcs_edu.engine.cycle` a single
-controller calls (as :mod:`dhlcs_edu.engine.batch` does for the multiplexer):
+steps B fresh :class:`~dhlcs_edu.environments.robot.controller.Controller`\\ s
+together; they may differ in their seed and in their approach (the approaches differ
+only in step 3, the admission, which is per system anyway). Each robot keeps its own
+world, stepped one by one, and the trainer's verdicts are each controller's own
+tables; but the classifier systems' cycles run on one (L·B, N) array of strengths,
+L classifier systems times B robots, through the same step functions of
+:mod:`~dhlcs_edu.engine.cycle` a single controller calls (as
+:mod:`dhlcs_edu.engine.batch` does for the multiplexer), and every node forms its
+input, output and verdict with the functions of
+:mod:`~dhlcs_edu.environments.robot.plans` and
+:mod:`~dhlcs_edu.environments.robot.judging` that
+:meth:`~dhlcs_edu.environments.robot.controller.Controller.step` calls, on (B,)
+arrays:
 
 * steps 1-4 (match, admission, covering, auction) level by level: the three
   basic behaviours of all B robots in one call, then the coordinators that read
@@ -25,6 +33,12 @@ covering (:func:`~dhlcs_edu.engine.cycle.cover`, and ZCS's φ test where the
 vectorised shortcut cannot decide) and the GA
 (:func:`~dhlcs_edu.engine.cycle.advance`). While the batch runs, each store's
 strength is a row of the batch's array, so those functions change it in place.
+
+Step 3 comes from tables of every message (the match, the admission and the
+pre-winner tax rates depend only on the message and the rules), except for a
+system whose approach has an ``admission`` function (a student's, which reads the
+strengths): its pool is taken every step through that function
+(:meth:`~dhlcs_edu.engine.approaches.Approach.admit`), as a single run takes it.
 """
 
 from __future__ import annotations
@@ -37,8 +51,20 @@ from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.batch import draw_blocks, leave_as_single, tables
 from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
-from dhlcs_edu.environments.robot.hierarchy import _READS_INPUTS, Controller, activity_index
+from dhlcs_edu.environments.robot import trainer
+from dhlcs_edu.environments.robot.controller import Controller
+from dhlcs_edu.environments.robot.judging import activity_index, node_verdict
+from dhlcs_edu.environments.robot.plans import (
+    NO_OUTPUT,
+    NodePlan,
+    input_values,
+    joined_input,
+    move,
+    node_output,
+)
+from dhlcs_edu.environments.robot.records import run_arrays
 from dhlcs_edu.environments.robot.sensors import encode
+from dhlcs_edu.environments.robot.wiring import levels
 from dhlcs_edu.errors import ParameterError, check_int
 
 __all__ = ["run_controllers"]
@@ -58,16 +84,17 @@ def run_controllers(controllers: Sequence[Controller], steps: int,
     ``controllers[k].run(steps)`` returns, and controller k is left as that leaves it.
 
     The controllers must be fresh (cycle 0), each given once, and alike in everything
-    but the seed: the same parameters, wiring, layout, encoding and trainer settings.
-    If the batch stops part-way (an error, or an interrupt), its controllers are in the
-    state of no single run: each is marked with cycle -1, and a batch refuses it.
-    ``progress(t)``, if given, is called after every ``every`` steps and at the end
-    with the steps done so far (for a progress bar; it cannot change the runs)."""
+    but the seed and the approach: the same parameters otherwise, wiring, layout,
+    encoding and trainer settings. If the batch stops part-way (an error, or an
+    interrupt), its controllers are in the state of no single run: each is marked with
+    cycle -1, and a batch refuses it. ``progress(t)``, if given, is called after every
+    ``every`` steps and at the end with the steps done so far (for a progress bar; it
+    cannot change the runs)."""
     check_int("steps", steps, 0)
     _check(controllers)
     if not controllers or steps == 0 or any(
-            cs.store.condition_length > MAX_MESSAGE_BITS or cs.approach.admission is not None
-            for cs in controllers[0].systems.values()):  # dynamic approach: one at a time
+            cs.store.condition_length > MAX_MESSAGE_BITS
+            for cs in controllers[0].systems.values()):
         return [c.run(steps) for c in controllers]
     batch = _Batch(controllers, steps)
     try:
@@ -96,41 +123,27 @@ def _check(controllers: Sequence[Controller]) -> None:
         if c.cycle != 0:
             raise ParameterError("controllers", c.seed, "a batch starts from fresh "
                                  f"controllers (cycle 0), not cycle {c.cycle}")
-        same = (c.params == first.params and c.wiring == first.wiring
-                and c.encoding == first.encoding and c.tolerance == first.tolerance
-                and c.coordinator_target == first.coordinator_target
-                and c.coordinators == first.coordinators
-                and c.reward_grades == first.reward_grades
+        same = (c.params.replace(approach=first.params.approach) == first.params
+                and c.settings == first.settings and c.encoding == first.encoding
                 and c.world.layout == first.world.layout)
         if not same:
             raise ParameterError("controllers", c.seed, "every controller of a batch needs "
-                                 "the same parameters, wiring, layout and trainer settings")
+                                 "the same parameters (the approach may differ), wiring, "
+                                 "layout and trainer settings")
 
 
-def _levels(controllers: Sequence[Controller]) -> list[list[int]]:
-    """The wiring's node indices by level: a node reading only the message is on
-    level 0, any other one level above the highest node it reads."""
-    depth: dict[str, int] = {}
-    for node in controllers[0].wiring.nodes:
-        below = [depth[s] for s in node.inputs if s in depth]
-        depth[node.name] = 1 + max(below) if below else 0
-    names = [n.name for n in controllers[0].wiring.nodes]
-    return [[names.index(n) for n in names if depth[n] == d]
-            for d in range(max(depth.values()) + 1)]
-
-
-class _System:
-    """One classifier system of the wiring (node ``index``) in every robot: its rows
+class _Node:
+    """One node of the wiring (its ``plan``, node ``index``) in every robot: its rows
     ``rows`` of the batch, and its tables of steps 2, 3 and 5's rates for every
     message (``matched``, ``admitted``, ``rates``: (B, M, N)), taken with the
     single-run step functions over all M messages at once, as
-    :mod:`dhlcs_edu.engine.batch` does."""
+    :mod:`dhlcs_edu.engine.batch` does. ``dynamic``: the robots whose approach decides
+    the pool every step (an admission function)."""
 
-    def __init__(self, index: int, controllers: Sequence[Controller], first_row: int):
-        plans = [c._plans[index] for c in controllers]
-        self.index = index
-        self.node, _, self.plan, _, self.below, self.selector = plans[0]
-        self.systems = [cs for _, cs, *_ in plans]
+    def __init__(self, index: int, plan: NodePlan, controllers: Sequence[Controller],
+                 first_row: int):
+        self.index, self.plan, self.name = index, plan, plan.name
+        self.systems = [c.systems[plan.name] for c in controllers]
         self.rows = slice(first_row, first_row + len(controllers))
         b, n = len(self.systems), self.systems[0].store.n
         self.every_message = np.arange(1 << self.systems[0].store.condition_length)
@@ -139,8 +152,10 @@ class _System:
         self.admitted = np.zeros((b, m, n), dtype=bool)
         self.rates = np.zeros((b, m, n))
         self.eligible = np.zeros((b, n), dtype=bool)
-        self.n_inputs = len(self.node.inputs)
-        self.choice: list[int] = []
+        self.dynamic = [k for k, cs in enumerate(self.systems) if cs.approach.admission]
+        self.reads_inputs = trainer.target_reads_inputs(
+            plan.node.role, controllers[0].settings.coordinator_target)
+        self.message = np.zeros(b, dtype=np.int64)
 
     def tabulate(self, k: int, changed: int | None = None) -> None:
         """Run k's rules changed: take its tables again, whole, or (``changed``: covering
@@ -165,6 +180,21 @@ class _System:
         self.rates[k][:, columns] = cycle.tax_rates(matched, admitted, p)
         self.eligible[k] = stats.eligible
 
+    def pool(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Robot k's step 3 and 5's rates for this step's message: from the tables, or
+        (a dynamic approach) through the approach's admission function on the store's
+        strengths now, as a single run takes it."""
+        cs, msg = self.systems[k], int(self.message[k])
+        matched = self.matched[k, msg]
+        if cs.approach.admission is None:
+            return self.admitted[k, msg], self.rates[k, msg]
+        store, p = cs.store, cs.params
+        dynamic = cs.approach.admit(store.specificity, store.has_hash, matched,
+                                    store.strength.copy())
+        admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool,
+                               dynamic).admitted
+        return admitted, cycle.tax_rates(matched, admitted, p)
+
 
 class _Batch:
     """The batch's state: every system's strengths, bid coefficients, actions, random
@@ -173,17 +203,18 @@ class _Batch:
     def __init__(self, controllers: Sequence[Controller], steps: int):
         self.controllers = list(controllers)
         self.worlds = [c.world for c in controllers]
-        self.encoding = controllers[0].encoding
+        first = controllers[0]
+        self.encoding, self.settings = first.encoding, first.settings
         b = self.b = len(controllers)
-        self.levels = _levels(controllers)
+        self.levels = levels(first.wiring)
         order = [j for level in self.levels for j in level]  # rows level by level
-        self.nodes = [None] * len(order)
+        self.nodes: list[_Node] = [None] * len(order)
         for position, j in enumerate(order):
-            self.nodes[j] = _System(j, controllers, position * b)
+            self.nodes[j] = _Node(j, first.plans[j], controllers, position * b)
         self.by_row = [self.nodes[j] for j in order]
-        self.index_of = {node.node.name: node.index for node in self.nodes}
+        self.top = first.wiring.top.name
         self.systems = [cs for node in self.by_row for cs in node.systems]  # row r's system
-        self.params = p = self.systems[0].params
+        self.params = p = self.systems[0].params  # all but the approach are shared
         rows, n = len(self.systems), self.systems[0].store.n
         self.strength = np.stack([cs.store.strength for cs in self.systems])
         for r, cs in enumerate(self.systems):
@@ -225,16 +256,17 @@ class _Batch:
             draw_blocks(self.systems, self.ties, self.noise if self.noisy else None)
         percepts = [w.percept() for w in self.worlds]
         message = np.array([encode(p, self.encoding) for p in percepts], dtype=np.int64)
-        outputs: list[np.ndarray | None] = [None] * len(self.nodes)
+        outputs: dict[str, np.ndarray] = {}
+        choices: dict[str, np.ndarray] = {}
         values: list[list[np.ndarray]] = [[] for _ in self.nodes]
         for level in self.levels:                                    # steps 1-4, 7
             for j in level:
-                values[j] = self._inputs(self.nodes[j], message, outputs)
-            self._decide(level, i, values, outputs)
+                values[j] = input_values(self.nodes[j].plan, message, outputs)
+            self._decide(level, i, values, outputs, choices)
         p, winner = self.params, cycle.winners(self.winner)         # steps 5-6
         cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
         cycle.clear(self.strength, self.bids, winner, self.previous, p.bucket_brigade)
-        self._act_and_judge(t, percepts, outputs, values)
+        self._act_and_judge(t, percepts, outputs, choices, values)
         ok = np.array(self.ok)                                       # steps 8-9
         cycle.reinforce(self.strength, winner, ok, np.array(self.reward)[winner.rows],
                         p.punishment)
@@ -242,36 +274,29 @@ class _Batch:
         self.previous = self.winner.copy()
         if cycle.ga_due(t + 1, p.ga_period):
             for r, cs in enumerate(self.systems):
-                advanced = cycle.advance(t, int(self.previous[r]), cs.store, cs.rngs["ga"], p)
+                advanced = cycle.advance(t, int(self.previous[r]), cs.store, cs.rngs["ga"],
+                                         cs.params)
                 self.previous[r] = advanced.previous_winner
                 cs.rules_changed()
                 self.load(r)
 
-    def _inputs(self, node: _System, message: np.ndarray, outputs) -> list[np.ndarray]:
-        """A node's input values (B,) for every robot, as :meth:`Controller.step` forms
-        them (an LCS that proposed nothing reads 0)."""
-        vals = []
-        for source, shift, width in node.plan:
-            vals.append((message >> shift) & ((1 << width) - 1) if source is None
-                        else np.maximum(outputs[self.index_of[source]], 0))
-        return vals
-
-    def _decide(self, level: list[int], i: int, values, outputs) -> None:
+    def _decide(self, level: list[int], i: int, values, outputs, choices) -> None:
         """Steps 1-4 and 7 for the systems of one level, of every robot at once."""
         p, robots = self.params, self.robots
         for j in level:
             node = self.nodes[j]
-            joined = np.zeros(self.b, dtype=np.int64)
-            for v, (_, _, width) in zip(values[j], node.plan, strict=True):
-                joined = (joined << width) | v
-            node.message = joined
-            self.admitted[node.rows] = node.admitted[robots, joined]
+            node.message = joined_input(node.plan, values[j])
+            self.admitted[node.rows] = node.admitted[robots, node.message]
+            for k in node.dynamic:
+                self.admitted[node.rows.start + k] = node.pool(k)[0]
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
         if p.covering:
             self._cover(level, rows)
         for j in level:
             node = self.nodes[j]
             self.rates[node.rows] = node.rates[robots, node.message]
+            for k in node.dynamic:
+                self.rates[node.rows.start + k] = node.pool(k)[1]
         admission = cycle.Admission(None, None, self.admitted[rows], None, False)
         noise = self.noise[rows, i] if self.noisy else None
         bidding = cycle.auction(self.coefficient[rows], self.strength[rows], admission, noise,
@@ -282,13 +307,8 @@ class _Batch:
         for j in level:
             node = self.nodes[j]
             start = node.rows.start - rows.start
-            own = action[start:start + self.b]
-            if node.selector:
-                bits = max(1, (node.n_inputs - 1).bit_length())
-                choice = np.where(own >= 0, (own & ((1 << bits) - 1)) % node.n_inputs, -1)
-                node.choice = choice.tolist()
-                own = np.where(choice >= 0, np.choose(np.maximum(choice, 0), values[j]), -1)
-            outputs[j] = own
+            outputs[node.name], choices[node.name] = node_output(
+                node.plan, action[start:start + self.b], values[j])
 
     def _cover(self, level: list[int], rows: slice) -> None:
         """Step 3b for every system of the level: :func:`covering.may_need` marks the
@@ -300,43 +320,42 @@ class _Batch:
             cs, msg = node.systems[k], int(node.message[k])
             if not covering.needed(self.admitted[r].nonzero()[0], self.strength[r], p.cover_below):
                 continue
-            record, self.previous[r] = cycle.cover(cs.store, msg, cs.approach, p,
+            record, self.previous[r] = cycle.cover(cs.store, msg, cs.approach, cs.params,
                                                    cs.rngs["cover"], int(self.previous[r]))
             if record.replaced >= 0:
                 cs.rules_changed()
                 self.load(r, record.replaced)
-                self.admitted[r] = node.admitted[k, msg]
+                self.admitted[r] = node.pool(k)[0]
 
-    def _act_and_judge(self, t: int, percepts, outputs, values) -> None:
+    def _act_and_judge(self, t: int, percepts, outputs, choices, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
-        nodes = self.nodes
-        out = [o.tolist() for o in outputs]
-        top = out[-1]
+        settings, reward = self.settings, self.params.reward
+        no_choice = [NO_OUTPUT] * self.b
+        nodes = [(node, node.rows.start, outputs[node.name].tolist(),
+                  choices[node.name].tolist() if node.plan.selector else no_choice,
+                  np.stack(values[node.index], axis=1).tolist() if node.reads_inputs else None)
+                 for node in self.nodes]
+        top = outputs[self.top].tolist()
         for k, (c, world, percept) in enumerate(zip(self.controllers, self.worlds, percepts,
                                                     strict=True)):
             f = top[k]
             before = world.catches
-            if f < 0:
+            action = move(f)
+            if action is None:
                 world.step(None, False)
             else:
-                world.step(f >> 1, bool(f & 1))
-            judged = c._judgements(percept)
+                world.step(*action)
+            judged = c.judgement(percept)
             self.final[k, t] = judged.final_ok[f]  # f = -1: the tables' last entry, no winner
             self.error[k, t] = judged.final_error[f]
             self.activity[k, t] = activity_index(percept)
             self.caught[k, t] = world.catches != before
-            for node, verdict in zip(nodes, judged.nodes, strict=True):
-                r = node.rows.start + k
-                if verdict.target is _READS_INPUTS:
-                    o = out[node.index][k]
-                    ok, reward, _ = c._judge_inputs(
-                        node.node, node.systems[k], node.below, percept,
-                        [int(v[k]) for v in values[node.index]], None if o < 0 else o)
-                else:
-                    key = node.choice[k] if verdict.target is None else out[node.index][k]
-                    ok, reward = verdict.ok[key], verdict.reward[key]
-                self.ok[r] = ok
-                self.reward[r] = self.params.reward if reward is None else reward
+            for (node, start, out, choice, vals), verdict in zip(nodes, judged.nodes,
+                                                                 strict=True):
+                ok, paid, _ = node_verdict(verdict, node.plan, settings, percept,
+                                           vals[k] if vals else (), out[k], choice[k])
+                self.ok[start + k] = ok
+                self.reward[start + k] = reward if paid is None else paid
 
     # -- afterwards -------------------------------------------------------------------
     def release(self) -> None:
@@ -351,15 +370,9 @@ class _Batch:
             cs.record = False  # as Controller.run leaves it
         out = []
         for k, c in enumerate(self.controllers):
-            c.cycle = steps
-            c.performance.record_many(self.final[k])
-            c.last_correct = bool(self.final[k, -1])
-            c.last_heading_error = int(self.error[k, -1])
-            c.last_activity = int(self.activity[k, -1])
-            arrays = {"final": self.final[k]}
-            for node in self.nodes:
-                arrays[node.node.name] = self.correct[node.rows.start + k]
-            arrays.update(heading_error=self.error[k], activity=self.activity[k],
-                          caught=self.caught[k])
-            out.append(arrays)
+            c.count_steps(self.final[k], self.error[k], self.activity[k])
+            out.append(run_arrays(
+                self.final[k], {node.name: self.correct[node.rows.start + k]
+                                for node in self.nodes},
+                self.error[k], self.activity[k], self.caught[k]))
         return out

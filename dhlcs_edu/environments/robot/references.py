@@ -27,32 +27,31 @@ guide: "compare with references measured on the same seeds"):
   not sensing. An input the table never saw gets silence (``0000``) or the first
   input.
 
-Each reference is run on the world of :func:`~dhlcs_edu.environments.robot.hierarchy.world_seed`
+Each reference is run on the world of :func:`~dhlcs_edu.environments.robot.controller.world_seed`
 (the same object starts a controller with that seed sees, as long as the
 robot's moves agree) and returns the arrays of
-:meth:`~dhlcs_edu.environments.robot.hierarchy.Controller.run` without the
+:meth:`~dhlcs_edu.environments.robot.controller.Controller.run` without the
 per-LCS ones.
 """
 
 from __future__ import annotations
 
-import functools
 from collections import Counter
 
 import numpy as np
 
 from dhlcs_edu.environments.robot import trainer
-from dhlcs_edu.environments.robot.hierarchy import (
-    HIERARCHICAL,
-    OUTPUT_BITS,
-    Node,
-    Wiring,
-    activity_index,
-    env_slice,
-    subtree_behaviours,
-    world_seed,
+from dhlcs_edu.environments.robot.controller import world_seed
+from dhlcs_edu.environments.robot.judging import activity_index
+from dhlcs_edu.environments.robot.plans import (
+    NodePlan,
+    input_values,
+    joined_input,
+    node_output,
+    node_plans,
 )
 from dhlcs_edu.environments.robot.sensors import DEFAULT_ENCODING, encode, slice_lengths
+from dhlcs_edu.environments.robot.wiring import HIERARCHICAL, Wiring
 from dhlcs_edu.environments.robot.world import Layout, Percept, World
 from dhlcs_edu.errors import check_choice
 
@@ -76,44 +75,24 @@ def policy_move(policy: str, correct: int, rng: np.random.Generator) -> int:
 MESSAGE_BITS = sum(slice_lengths(DEFAULT_ENCODING))
 
 
-@functools.lru_cache(maxsize=8)
-def input_plan(wiring: Wiring) -> tuple[tuple[Node, tuple[tuple[str | None, int, int], ...]], ...]:
-    """Per node, bottom-up: its inputs as ``(source node or None for the message, shift,
-    width)``, read from the wiring once."""
-    plan = []
-    for node in wiring.nodes:
-        parts = []
-        for spec in node.inputs:
-            if spec.startswith("env:"):
-                start, end = env_slice(spec, MESSAGE_BITS)
-                parts.append((None, MESSAGE_BITS - end, end - start))
-            else:
-                parts.append((spec, 0, OUTPUT_BITS))
-        plan.append((node, tuple(parts)))
-    return tuple(plan)
-
-
-def joined_input(parts, message: int, outputs: dict[str, int]) -> int:
-    """One node's conditions' bits, in order, from the message and the outputs below."""
-    value = 0
-    for source, shift, width in parts:
-        part = (message >> shift) & ((1 << width) - 1) if source is None else outputs[source]
-        value = (value << width) | part
-    return value
+def plans(wiring: Wiring) -> tuple[NodePlan, ...]:
+    """The controller's node plans (:func:`~dhlcs_edu.environments.robot.plans.node_plans`)
+    of the lookup controller: coordinators choose an input, as selectors do."""
+    return node_plans(wiring, "selector", MESSAGE_BITS)
 
 
 def _right_outputs(wiring: Wiring, p: Percept, message: int) -> tuple[dict, dict]:
     """What each LCS should answer (the trainer's target; a coordinator: the index of
     the input it should pass up) and each LCS's joined input, bottom-up."""
-    below = subtree_behaviours(wiring)
     outputs: dict[str, int] = {}
     answers: dict[str, int] = {}
     inputs: dict[str, int] = {}
-    for node, parts in input_plan(wiring):
-        inputs[node.name] = joined_input(parts, message, outputs)
-        if node.role == "coordinator":
-            k = trainer.right_choice([below.get(s, frozenset()) for s in node.inputs], p)
-            answers[node.name], outputs[node.name] = k, outputs[node.inputs[k]]
+    for plan in plans(wiring):
+        node, values = plan.node, input_values(plan, message, outputs)
+        inputs[node.name] = joined_input(plan, values)
+        if plan.selector:
+            k = trainer.right_choice(plan.below, p)
+            answers[node.name], outputs[node.name] = k, values[k]
         else:
             value, care = (trainer.correct_move(p)[0], trainer.ALL) if (
                 node.role == "monolithic") else trainer.behaviour_target(node.role, p)
@@ -147,10 +126,10 @@ def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
 def lookup_move(tables: dict[str, dict[int, int]], wiring: Wiring, message: int) -> int:
     """The final move of the lookup controller for one message."""
     outputs: dict[str, int] = {}
-    for node, parts in input_plan(wiring):
-        answer = tables[node.name].get(joined_input(parts, message, outputs), 0)
-        outputs[node.name] = (outputs[node.inputs[answer]] if node.role == "coordinator"
-                              else answer)
+    for plan in plans(wiring):  # a coordinator's answer is the index of its choice
+        values = input_values(plan, message, outputs)
+        answer = tables[plan.name].get(joined_input(plan, values), 0)
+        outputs[plan.name] = node_output(plan, answer, values)[0]
     return outputs[wiring.top.name]
 
 
