@@ -65,6 +65,12 @@ METRICS = ("final", "heading_error", "activity", "caught")
 
 PROGRESS_EVERY = 100
 """A worker of the local pool reports its job's progress every 100 lockstep steps."""
+TABLE_BUDGET = 384 * 2**20
+"""A lockstep job's tables of every message (:mod:`~dhlcs_edu.environments.robot.batch`)
+stay within 384 MiB: a wiring whose LCSs read 12 bits (flat, monolithic) runs fewer
+seeds per job."""
+TABLE_BYTES = 10
+"""Bytes per (message, rule) entry of those tables: two masks and a float."""
 _REPORTS = None
 """In a worker of :func:`compare`'s own pool: the queue its jobs report progress to."""
 
@@ -77,20 +83,40 @@ def _worker_init(reports) -> None:
     _REPORTS = reports
 
 
-def batch_job(exp: RobotExperiment, label: str, wiring: str, variant: str,
+def batch_job(exp: RobotExperiment, wiring: str, runs: Sequence[tuple[str, str]],
               seeds: Sequence[int], job: int = -1
               ) -> list[tuple[str, int, dict[str, np.ndarray]]]:
-    """The runs of several seeds in lockstep (:func:`run_controllers`): for each seed,
-    exactly ``exp.controller(variant, seed, wiring).run(exp.steps)``, computed faster (a
+    """The runs of every ``(label, variant)`` of ``runs`` with every seed, all in one
+    lockstep batch (:func:`run_controllers`: the approaches may differ): for each, exactly
+    ``exp.controller(variant, seed, wiring).run(exp.steps)``, computed faster (a
     top-level function, so process pools and dask workers can import it). In a worker
     of :func:`compare`'s pool, ``(job, steps done)`` goes to its progress queue every
     :data:`PROGRESS_EVERY` steps."""
-    controllers = [exp.controller(variant, s, wiring) for s in seeds]
+    keys = [(label, s) for label, _ in runs for s in seeds]
+    controllers = [exp.controller(variant, s, wiring) for _, variant in runs for s in seeds]
     reports = _REPORTS
     progress = None if reports is None else (lambda t: reports.put((job, t)))
-    return [(label, s, arrays) for s, arrays in zip(
-        seeds, run_controllers(controllers, exp.steps, progress, PROGRESS_EVERY),
+    return [(label, s, arrays) for (label, s), arrays in zip(
+        keys, run_controllers(controllers, exp.steps, progress, PROGRESS_EVERY),
         strict=True)]
+
+
+def batch_jobs(exp: RobotExperiment, workers: int) -> list[tuple[tuple, int]]:
+    """The lockstep jobs of ``exp``: per wiring, every variant in one batch, the seeds
+    split into at most ``exp.batch`` per job, into at least ``workers`` jobs where there
+    are seeds enough (so every worker process has one), and into batches whose tables
+    fit :data:`TABLE_BUDGET`. Each as ``(arguments of :func:`batch_job`, runs)``; the
+    results do not depend on the split."""
+    size = max(1, min(exp.batch, math.ceil(len(exp.seeds) / max(1, workers))))
+    jobs = []
+    for w in exp.wirings:
+        runs = tuple((label, v) for label, wiring, v in exp.runs() if wiring == w)
+        per_seed = len(runs) * sum((1 << cs.store.condition_length) * cs.store.n
+                                   for cs in exp.controller(wiring=w).systems.values())
+        fits = max(1, TABLE_BUDGET // (TABLE_BYTES * per_seed))
+        for chunk in _chunks(exp.seeds, min(size, fits)):
+            jobs.append(((exp, w, runs, chunk), len(runs) * len(chunk)))
+    return jobs
 
 
 def reference_job(exp: RobotExperiment, policy: str,
@@ -248,16 +274,16 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
     with the number of runs finished."""
     own = executor is None
     reports = None
+    workers = exp.workers or os.cpu_count() or 1
     if own:
         context = multiprocessing.get_context()
         reports = context.Queue()
-        executor = ProcessPoolExecutor(max_workers=exp.workers or os.cpu_count() or 1,
+        executor = ProcessPoolExecutor(max_workers=workers,
                                        mp_context=context, initializer=_worker_init,
                                        initargs=(reports,))
     results: dict[tuple[str, int], dict[str, np.ndarray]] = {}
     refs: dict[tuple[str, int], dict[str, np.ndarray]] = {}
-    jobs = [(batch_job, (exp, label, w, v, chunk), len(chunk))
-            for label, w, v in exp.runs() for chunk in _chunks(exp.seeds, exp.batch)]
+    jobs = [(batch_job, fargs, n) for fargs, n in batch_jobs(exp, workers)]
     jobs += [(reference_job, (exp, p, s), 1) for p in exp.references for s in exp.seeds]
     total = sum(n for _, _, n in jobs)
     bar = Progress(total * exp.steps, "step", "runs", bar=progress,
