@@ -98,6 +98,22 @@ def bench_lockstep(steps: int, seeds: int = 10, repeats: int = 3) -> float:
     return best
 
 
+def bench_lockstep_variants(steps: int, seeds: int = 5, repeats: int = 2) -> float:
+    """Full steps/s per robot when every variant of the paper experiment runs with
+    ``seeds`` seeds in one lockstep batch (9 variants x 5 seeds = 45 robots: one worker
+    process's share of the experiment on two cores): the best of ``repeats``."""
+    from dhlcs_edu.environments.robot.batch import run_controllers
+    from dhlcs_edu.experiments.robot import DEFAULT_VARIANTS, RobotExperiment
+
+    best = 0.0
+    for _ in range(repeats):
+        exp = RobotExperiment()
+        controllers = [exp.controller(v, s) for v in DEFAULT_VARIANTS for s in range(seeds)]
+        seconds = _timed(lambda c=controllers: run_controllers(c, steps))
+        best = max(best, len(controllers) * steps / seconds)
+    return best
+
+
 def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float, float, int]:
     """Wall time of the default paper experiment on this machine's cores, its
     peak memory (the largest of this process and its worker processes), and runs."""
@@ -123,7 +139,9 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
         ("full step (world + 5 LCSs), StepRecord each, best of 3",
          bench_controller(steps // 2, True), ""),
         ("full step, 10 robots in lockstep, per robot",
-         bench_lockstep(steps), ">= 2.5x naive"))]
+         bench_lockstep(steps), ">= 2.5x naive"),
+        ("full step, 9 variants x 5 seeds in lockstep, per robot",
+         bench_lockstep_variants(steps // 2), ""))]
     seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
               seconds, "s wall", ""),

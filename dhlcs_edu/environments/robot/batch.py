@@ -57,9 +57,8 @@ from dhlcs_edu.environments.robot.judging import activity_index, node_verdict
 from dhlcs_edu.environments.robot.plans import (
     NO_OUTPUT,
     NodePlan,
-    input_values,
-    joined_input,
     move,
+    node_input,
     node_output,
 )
 from dhlcs_edu.environments.robot.records import run_arrays
@@ -261,7 +260,8 @@ class _Batch:
         values: list[list[np.ndarray]] = [[] for _ in self.nodes]
         for level in self.levels:                                    # steps 1-4, 7
             for j in level:
-                values[j] = input_values(self.nodes[j].plan, message, outputs)
+                node = self.nodes[j]
+                values[j], node.message = node_input(node.plan, message, outputs)
             self._decide(level, i, values, outputs, choices)
         p, winner = self.params, cycle.winners(self.winner)         # steps 5-6
         cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
@@ -285,7 +285,6 @@ class _Batch:
         p, robots = self.params, self.robots
         for j in level:
             node = self.nodes[j]
-            node.message = joined_input(node.plan, values[j])
             self.admitted[node.rows] = node.admitted[robots, node.message]
             for k in node.dynamic:
                 self.admitted[node.rows.start + k] = node.pool(k)[0]
@@ -329,13 +328,15 @@ class _Batch:
 
     def _act_and_judge(self, t: int, percepts, outputs, choices, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
-        settings, reward = self.settings, self.params.reward
-        no_choice = [NO_OUTPUT] * self.b
-        nodes = [(node, node.rows.start, outputs[node.name].tolist(),
+        settings, reward, b = self.settings, self.params.reward, self.b
+        no_choice = [NO_OUTPUT] * b
+        nodes = [(node.plan, node.rows.start, outputs[node.name].tolist(),
                   choices[node.name].tolist() if node.plan.selector else no_choice,
                   np.stack(values[node.index], axis=1).tolist() if node.reads_inputs else None)
                  for node in self.nodes]
         top = outputs[self.top].tolist()
+        ok, pay = self.ok, self.reward
+        final, error, activity, caught = [], [], [], []
         for k, (c, world, percept) in enumerate(zip(self.controllers, self.worlds, percepts,
                                                     strict=True)):
             f = top[k]
@@ -346,16 +347,18 @@ class _Batch:
             else:
                 world.step(*action)
             judged = c.judgement(percept)
-            self.final[k, t] = judged.final_ok[f]  # f = -1: the tables' last entry, no winner
-            self.error[k, t] = judged.final_error[f]
-            self.activity[k, t] = activity_index(percept)
-            self.caught[k, t] = world.catches != before
-            for (node, start, out, choice, vals), verdict in zip(nodes, judged.nodes,
+            final.append(judged.final_ok[f])  # f = -1: the tables' last entry, no winner
+            error.append(judged.final_error[f])
+            activity.append(activity_index(percept))
+            caught.append(world.catches != before)
+            for (plan, start, out, choice, vals), verdict in zip(nodes, judged.nodes,
                                                                  strict=True):
-                ok, paid, _ = node_verdict(verdict, node.plan, settings, percept,
-                                           vals[k] if vals else (), out[k], choice[k])
-                self.ok[start + k] = ok
-                self.reward[start + k] = reward if paid is None else paid
+                ok[start + k], paid, _ = node_verdict(verdict, plan, settings, percept,
+                                                      vals[k] if vals else (), out[k],
+                                                      choice[k])
+                pay[start + k] = reward if paid is None else paid
+        self.final[:, t], self.error[:, t] = final, error
+        self.activity[:, t], self.caught[:, t] = activity, caught
 
     # -- afterwards -------------------------------------------------------------------
     def release(self) -> None:

@@ -38,9 +38,8 @@ from dhlcs_edu.environments.robot.judging import (
 from dhlcs_edu.environments.robot.plans import (
     NO_OUTPUT,
     NodePlan,
-    input_values,
-    joined_input,
     move,
+    node_input,
     node_output,
     node_plans,
 )
@@ -190,9 +189,10 @@ class Controller:
         inputs: dict[str, list[int]] = {}
         choices: dict[str, int] = {}
         for plan, name, cs in self._nodes:
-            values = inputs[name] = input_values(plan, message, outputs)
+            values, joined = node_input(plan, message, outputs)
+            inputs[name] = values
             cs.record = record
-            action = cs.decide(joined_input(plan, values))
+            action = cs.decide(joined)
             outputs[name], choices[name] = node_output(
                 plan, NO_OUTPUT if action is None else action, values)
         final = outputs[self.wiring.top.name]

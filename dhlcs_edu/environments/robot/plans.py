@@ -106,19 +106,17 @@ def silent(output):
     return output if output > 0 else 0
 
 
-def input_values(plan: NodePlan, message, outputs) -> list:
-    """The node's input values, one per condition: its slices of the ``message`` and
-    the ``outputs`` (by node name) of the nodes below it, silence read as 0."""
-    return [(message >> part.shift) & ((1 << part.width) - 1) if part.source is None
-            else silent(outputs[part.source]) for part in plan.inputs]
-
-
-def joined_input(plan: NodePlan, values) -> int:
-    """The node's conditions' bits, in order, as one message (its LCS's input)."""
-    joined = 0
-    for value, width in zip(values, plan.widths, strict=True):
+def node_input(plan: NodePlan, message, outputs) -> tuple[list, int]:
+    """The node's input: its values, one per condition (its slices of the ``message``
+    and the ``outputs``, by node name, of the nodes below it, silence read as 0), and
+    all its conditions' bits in order as one message (its LCS's input)."""
+    values, joined = [], 0
+    for source, shift, width in plan.inputs:
+        value = ((message >> shift) & ((1 << width) - 1) if source is None
+                 else silent(outputs[source]))
+        values.append(value)
         joined = (joined << width) | value
-    return joined
+    return values, joined
 
 
 def choose(action, n_inputs: int):

@@ -45,8 +45,7 @@ from dhlcs_edu.environments.robot.controller import world_seed
 from dhlcs_edu.environments.robot.judging import activity_index
 from dhlcs_edu.environments.robot.plans import (
     NodePlan,
-    input_values,
-    joined_input,
+    node_input,
     node_output,
     node_plans,
 )
@@ -88,8 +87,8 @@ def _right_outputs(wiring: Wiring, p: Percept, message: int) -> tuple[dict, dict
     answers: dict[str, int] = {}
     inputs: dict[str, int] = {}
     for plan in plans(wiring):
-        node, values = plan.node, input_values(plan, message, outputs)
-        inputs[node.name] = joined_input(plan, values)
+        node = plan.node
+        values, inputs[node.name] = node_input(plan, message, outputs)
         if plan.selector:
             k = trainer.right_choice(plan.below, p)
             answers[node.name], outputs[node.name] = k, values[k]
@@ -127,8 +126,8 @@ def lookup_move(tables: dict[str, dict[int, int]], wiring: Wiring, message: int)
     """The final move of the lookup controller for one message."""
     outputs: dict[str, int] = {}
     for plan in plans(wiring):  # a coordinator's answer is the index of its choice
-        values = input_values(plan, message, outputs)
-        answer = tables[plan.name].get(joined_input(plan, values), 0)
+        values, joined = node_input(plan, message, outputs)
+        answer = tables[plan.name].get(joined, 0)
         outputs[plan.name] = node_output(plan, answer, values)[0]
     return outputs[wiring.top.name]
 
