@@ -238,6 +238,8 @@ class _Batch:
         self.activity = np.zeros((b, steps), dtype=np.int8)
         self.caught = np.zeros((b, steps), dtype=bool)
         self.robots = np.arange(b)  # row k of a per-robot array is robot k
+        self.pools: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        """This step's pools and tax rates of the rows whose approach is dynamic."""
 
     def load(self, r: int, changed: int | None = None) -> None:
         """Row r's rules changed (or are new; ``changed``: only that rule): take its
@@ -282,12 +284,14 @@ class _Batch:
 
     def _decide(self, level: list[int], i: int, values, outputs, choices) -> None:
         """Steps 1-4 and 7 for the systems of one level, of every robot at once."""
-        p, robots = self.params, self.robots
+        p, robots, pools = self.params, self.robots, self.pools
         for j in level:
             node = self.nodes[j]
             self.admitted[node.rows] = node.admitted[robots, node.message]
             for k in node.dynamic:
-                self.admitted[node.rows.start + k] = node.pool(k)[0]
+                r = node.rows.start + k
+                pools[r] = node.pool(k)
+                self.admitted[r] = pools[r][0]
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
         if p.covering:
             self._cover(level, rows)
@@ -295,7 +299,7 @@ class _Batch:
             node = self.nodes[j]
             self.rates[node.rows] = node.rates[robots, node.message]
             for k in node.dynamic:
-                self.rates[node.rows.start + k] = node.pool(k)[1]
+                self.rates[node.rows.start + k] = pools.pop(node.rows.start + k)[1]
         admission = cycle.Admission(None, None, self.admitted[rows], None, False)
         noise = self.noise[rows, i] if self.noisy else None
         bidding = cycle.auction(self.coefficient[rows], self.strength[rows], admission, noise,
@@ -324,7 +328,10 @@ class _Batch:
             if record.replaced >= 0:
                 cs.rules_changed()
                 self.load(r, record.replaced)
-                self.admitted[r] = node.pool(k)[0]
+                pool = node.pool(k)  # steps 2-3 again over the changed store
+                if r in self.pools:
+                    self.pools[r] = pool
+                self.admitted[r] = pool[0]
 
     def _act_and_judge(self, t: int, percepts, outputs, choices, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
