@@ -4,6 +4,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.hierarchy import (
@@ -15,7 +17,9 @@ from dhlcs_edu.environments.robot.hierarchy import (
     activity_index,
     choose,
 )
+from dhlcs_edu.environments.robot.plans import NO_OUTPUT, move, node_input, node_output, node_plans
 from dhlcs_edu.environments.robot.sensors import encode, slice_lengths
+from dhlcs_edu.environments.robot.wiring import WIRINGS
 from dhlcs_edu.environments.robot.world import Percept
 from dhlcs_edu.errors import ParameterError
 from dhlcs_edu.experiments.robot import ROBOT_PARAMS, RobotExperiment, robot_experiment_from_dict
@@ -321,3 +325,48 @@ def test_exact_coordinators_use_no_heading_tolerance():
 def test_a_multiplexer_file_is_not_a_robot_experiment():
     with pytest.raises(ParameterError, match="not a robot experiment"):
         robot_experiment_from_dict({"environment": "multiplexer6", "rules": "1:1"})
+
+
+@settings(max_examples=60, deadline=None)
+@given(wiring=st.sampled_from(["hierarchical", "flat", "monolithic"]),
+       coordinators=st.sampled_from(["selector", "pass_through"]),
+       messages=st.lists(st.integers(0, 4095), min_size=1, max_size=6),
+       data=st.data())
+def test_the_node_functions_on_arrays_are_the_functions_on_each_int(wiring, coordinators,
+                                                                     messages, data):
+    """The lockstep run calls the node functions on (B,) arrays, a single step on ints:
+    each array element must be exactly the int function's answer for that robot."""
+    plans = node_plans(WIRINGS[wiring], coordinators, 12)
+    b = len(messages)
+    actions = {p.name: data.draw(st.lists(st.integers(-1, 15), min_size=b, max_size=b))
+               for p in plans}
+    outputs, choices, joined = {}, {}, {}
+    for plan in plans:
+        values, joined[plan.name] = node_input(plan, np.array(messages), outputs)
+        outputs[plan.name], choices[plan.name] = node_output(
+            plan, np.array(actions[plan.name]), values)
+    for k, message in enumerate(messages):
+        one = {}
+        for plan in plans:
+            values, joined_one = node_input(plan, message, one)
+            assert joined_one == joined[plan.name][k]
+            one[plan.name], choice = node_output(plan, actions[plan.name][k], values)
+            assert one[plan.name] == outputs[plan.name][k]
+            if plan.selector:
+                assert choice == choices[plan.name][k]
+                assert (choice == NO_OUTPUT) == (actions[plan.name][k] < 0)
+        assert move(one[plans[-1].name]) == (None if one[plans[-1].name] < 0 else (
+            one[plans[-1].name] >> 1, bool(one[plans[-1].name] & 1)))
+
+
+def test_a_silent_node_reads_as_0000_and_a_selector_passes_its_choice():
+    plans = node_plans(WIRINGS["hierarchical"], "selector", 12)
+    c2 = plans[3]
+    values, joined = node_input(c2, 0, {"chase": NO_OUTPUT, "avoid": 0b1011})
+    assert values == [0, 0b1011] and joined == 0b00001011
+    assert node_output(c2, 0b0111, values) == (0b1011, 1)
+    assert node_output(c2, 0b0110, values) == (0, 0)
+    assert node_output(c2, NO_OUTPUT, values) == (NO_OUTPUT, NO_OUTPUT)
+    chase = plans[0]
+    assert node_input(chase, 0b1010_0000_0001, {}) == ([0b1010], 0b1010)
+    assert node_output(chase, 0b0110, [0b1010]) == (0b0110, NO_OUTPUT)
