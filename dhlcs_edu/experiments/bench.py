@@ -141,7 +141,7 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
         ("full step, 10 robots in lockstep, per robot",
          bench_lockstep(steps), ">= 2.5x naive"),
         ("full step, 9 variants x 5 seeds in lockstep, per robot",
-         bench_lockstep_variants(steps // 2), ""))]
+         bench_lockstep_variants(steps // 4), ""))]
     seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
               seconds, "s wall", ""),
