@@ -53,7 +53,7 @@ from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
 from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.controller import Controller
-from dhlcs_edu.environments.robot.judging import activity_index, node_verdict
+from dhlcs_edu.environments.robot.judging import activity_index, node_verdicts
 from dhlcs_edu.environments.robot.plans import (
     NO_OUTPUT,
     NodePlan,
@@ -230,8 +230,8 @@ class _Batch:
         self.rates = np.zeros((rows, n))
         self.bids = np.zeros((rows, n))
         self.winner = np.full(rows, -1)
-        self.ok = [False] * rows
-        self.reward = [0.0] * rows
+        self.ok = np.zeros(rows, dtype=bool)
+        self.reward = np.zeros(rows)
         self.correct = np.zeros((rows, steps), dtype=bool)
         self.final = np.zeros((b, steps), dtype=bool)
         self.error = np.zeros((b, steps), dtype=np.int8)
@@ -269,9 +269,8 @@ class _Batch:
         cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
         cycle.clear(self.strength, self.bids, winner, self.previous, p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, choices, values)
-        ok = np.array(self.ok)                                       # steps 8-9
-        cycle.reinforce(self.strength, winner, ok, np.array(self.reward)[winner.rows],
-                        p.punishment)
+        ok = self.ok                                                 # steps 8-9
+        cycle.reinforce(self.strength, winner, ok, self.reward[winner.rows], p.punishment)
         self.correct[:, t] = ok
         self.previous = self.winner.copy()
         if cycle.ga_due(t + 1, p.ga_period):
@@ -335,37 +334,34 @@ class _Batch:
 
     def _act_and_judge(self, t: int, percepts, outputs, choices, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
-        settings, reward, b = self.settings, self.params.reward, self.b
-        no_choice = [NO_OUTPUT] * b
-        nodes = [(node.plan, node.rows.start, outputs[node.name].tolist(),
-                  choices[node.name].tolist() if node.plan.selector else no_choice,
-                  np.stack(values[node.index], axis=1).tolist() if node.reads_inputs else None)
-                 for node in self.nodes]
         top = outputs[self.top].tolist()
-        ok, pay = self.ok, self.reward
-        final, error, activity, caught = [], [], [], []
-        for k, (c, world, percept) in enumerate(zip(self.controllers, self.worlds, percepts,
-                                                    strict=True)):
-            f = top[k]
+        judged, final, error, activity, caught = [], [], [], [], []
+        for c, world, percept, f in zip(self.controllers, self.worlds, percepts, top,
+                                        strict=True):
             before = world.catches
             action = move(f)
             if action is None:
                 world.step(None, False)
             else:
                 world.step(*action)
-            judged = c.judgement(percept)
-            final.append(judged.final_ok[f])  # f = -1: the tables' last entry, no winner
-            error.append(judged.final_error[f])
+            j = c.judgement(percept)
+            judged.append(j)
+            final.append(j.final_ok[f])  # f = -1: the tables' last entry, no winner
+            error.append(j.final_error[f])
             activity.append(activity_index(percept))
             caught.append(world.catches != before)
-            for (plan, start, out, choice, vals), verdict in zip(nodes, judged.nodes,
-                                                                 strict=True):
-                ok[start + k], paid, _ = node_verdict(verdict, plan, settings, percept,
-                                                      vals[k] if vals else (), out[k],
-                                                      choice[k])
-                pay[start + k] = reward if paid is None else paid
         self.final[:, t], self.error[:, t] = final, error
         self.activity[:, t], self.caught[:, t] = activity, caught
+        settings, reward, no_choice = self.settings, self.params.reward, [NO_OUTPUT] * self.b
+        for node in self.nodes:
+            out = outputs[node.name].tolist()
+            ok, paid = node_verdicts(
+                [j.nodes[node.index] for j in judged], node.plan, settings, percepts,
+                np.stack(values[node.index], axis=1).tolist() if node.reads_inputs else None,
+                out, choices[node.name].tolist() if node.plan.selector else no_choice)
+            rows = node.rows
+            self.ok[rows] = ok
+            self.reward[rows] = [reward if r is None else r for r in paid]
 
     # -- afterwards -------------------------------------------------------------------
     def release(self) -> None:

@@ -138,6 +138,22 @@ def node_verdict(verdict: NodeVerdict, plan: NodePlan, settings: Settings, perce
     return verdict.ok[at], verdict.reward[at], target
 
 
+def node_verdicts(verdicts: Sequence[NodeVerdict], plan: NodePlan, settings: Settings,
+                  percepts: Sequence[Percept], values: Sequence[Sequence[int]] | None,
+                  outputs: Sequence[int], choices: Sequence[int]) -> tuple[list, list]:
+    """:func:`node_verdict` for one node of many robots (robot k: ``verdicts[k]``,
+    ``percepts[k]``, ``outputs[k]``, ``choices[k]`` and, needed only for a target that
+    reads the inputs, ``values[k]``): the lists of ``ok`` and of ``reward``."""
+    if verdicts and verdicts[0].target is READS_INPUTS:  # the node's role and mode decide
+        judged = [judge_inputs(plan, settings, p, v, None if o < 0 else o)
+                  for p, v, o in zip(percepts, values, outputs, strict=True)]
+        return [j[0] for j in judged], [j[1] for j in judged]
+    at = [c if v.target is None else o
+          for v, o, c in zip(verdicts, outputs, choices, strict=True)]
+    return ([v.ok[a] for v, a in zip(verdicts, at, strict=True)],
+            [v.reward[a] for v, a in zip(verdicts, at, strict=True)])
+
+
 def reward_paid(settings: Settings, output: int | None, target) -> float | None:
     """The strength paid to a right LCS's winner: None (the LCS's own ``reward``) unless
     the reward is graded (:func:`trainer.reward_for`)."""
