@@ -84,6 +84,9 @@ class Group:
         self.threshold = np.zeros(b)
         self.eligible = np.zeros((b, n), dtype=bool)
         self.members = np.arange(b)  # row k of a per-group array is member k
+        self.dynamic = [k for k, cs in enumerate(self.systems) if cs.approach.admission]
+        """The members whose approach has an admission function (a student's, which
+        reads the strengths): their pools are taken every cycle, not from the tables."""
 
     def tabulate(self, k: int, changed: int | None = None) -> None:
         """Member k's rules changed: take its tables again, whole, or (``changed``:
@@ -108,6 +111,32 @@ class Group:
         self.admitted[k][:, columns] = admitted
         self.rates[k][:, columns] = cycle.tax_rates(matched, admitted, p)
         self.eligible[k] = stats.eligible
+
+
+    def pool(self, k: int, message: int) -> tuple[np.ndarray, np.ndarray]:
+        """Member k's step 3 (its pool) and step 5's rates for ``message``: from the
+        tables, or (an approach with an admission function) through the approach's
+        own :meth:`~dhlcs_edu.engine.approaches.Approach.admit` on the strengths now,
+        as a single run takes it."""
+        cs = self.systems[k]
+        if cs.approach.admission is None:
+            return self.admitted[k, message], self.rates[k, message]
+        store, p = cs.store, cs.params
+        matched = self.matched[k, message]
+        dynamic = cs.approach.admit(store.specificity, store.has_hash, matched,
+                                    store.strength.copy())
+        admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool,
+                               dynamic).admitted
+        return admitted, cycle.tax_rates(matched, admitted, p)
+
+    def take(self, messages: np.ndarray, admitted: np.ndarray, rates: np.ndarray) -> None:
+        """Every member's pool and pre-winner tax rates for its message (``messages``:
+        (b,)), into ``admitted`` and ``rates`` (b, N): one table look-up for all, then
+        :meth:`pool` for the dynamic members."""
+        admitted[:] = self.admitted[self.members, messages]
+        rates[:] = self.rates[self.members, messages]
+        for k in self.dynamic:
+            admitted[k], rates[k] = self.pool(k, int(messages[k]))
 
 
 class Stack:
@@ -156,11 +185,14 @@ class Stack:
             draw_blocks(self.systems, self.ties, self.noise)
         return i
 
-    def cover(self, rows: slice, messages: np.ndarray, admitted: np.ndarray) -> bool:
+    def cover(self, rows: slice, messages: np.ndarray, admitted: np.ndarray,
+              rates: np.ndarray | None = None) -> bool:
         """Step 3b for the systems of ``rows``, given their ``messages`` and pools
-        ``admitted`` (changed in place): :func:`covering.may_need` marks the rows that
-        may need a cover, and those ask :func:`covering.needed` itself, as a single run
-        does; a row covered takes its tables again. Returns whether any rule changed."""
+        ``admitted`` (and, if given, their pre-winner tax ``rates``; both changed in
+        place): :func:`covering.may_need` marks the rows that may need a cover, and those
+        ask :func:`covering.needed` itself, as a single run does; a row covered takes its
+        tables and then steps 2-3 again over the changed store (:meth:`Group.pool`).
+        Returns whether any rule changed."""
         p = self.params
         changed = False
         ask = covering.may_need(admitted, self.strength[rows], p.cover_below)
@@ -175,7 +207,10 @@ class Stack:
                 cs.rules_changed()
                 self.refresh(r, record.replaced)
                 group, k = self.place[r]
-                admitted[i] = group.admitted[k, message]
+                pool, pool_rates = group.pool(k, message)
+                admitted[i] = pool
+                if rates is not None:
+                    rates[i] = pool_rates
                 changed = True
         return changed
 

@@ -1,12 +1,20 @@
-"""Batched mode for the robot: the controllers of many seeds advanced in lockstep.
+"""Batched mode for the robot: the controllers of many seeds (and approaches) advanced
+in lockstep.
 
 The paper's experiment runs every variant on ten seeds. :func:`run_controllers`
-steps B fresh :class:`~dhlcs_edu.environments.robot.hierarchy.Controller`\\ s
-together. Each robot keeps its own world, stepped one by one, and the trainer's
-verdicts are each controller's own tables; but the classifier systems' cycles
-run on one (L·B, N) array of strengths, L classifier systems times B robots,
-through the same step functions of :mod:`~dhlcs_edu.engine.cycle` a single
-controller calls (as :mod:`dhlcs_edu.engine.batch` does for the multiplexer):
+steps B fresh :class:`~dhlcs_edu.environments.robot.controller.Controller`\\ s
+together; they may differ in their seed and in their approach (the approaches differ
+only in step 3, the admission, which is per system anyway). Each robot keeps its own
+world, stepped one by one, and the trainer's verdicts are each controller's own
+tables; but the classifier systems' cycles run on one (L·B, N) array of strengths,
+L classifier systems times B robots, through the same step functions of
+:mod:`~dhlcs_edu.engine.cycle` a single controller calls (as
+:mod:`dhlcs_edu.engine.batch` does for the multiplexer), and every node forms its
+input, output and verdict with the functions of
+:mod:`~dhlcs_edu.environments.robot.plans` and
+:mod:`~dhlcs_edu.environments.robot.judging` that
+:meth:`~dhlcs_edu.environments.robot.controller.Controller.step` calls, on (B,)
+arrays:
 
 * steps 1-4 (match, admission, covering, auction) level by level: the three
   basic behaviours of all B robots in one call, then the coordinators that read
@@ -25,6 +33,12 @@ covering (:func:`~dhlcs_edu.engine.cycle.cover`, and ZCS's φ test where the
 vectorised shortcut cannot decide) and the GA
 (:func:`~dhlcs_edu.engine.cycle.advance`). While the batch runs, each store's
 strength is a row of the batch's array, so those functions change it in place.
+
+Step 3 comes from tables of every message (the match, the admission and the
+pre-winner tax rates depend only on the message and the rules), except for a
+system whose approach has an ``admission`` function (a student's, which reads the
+strengths): its pool is taken every step through that function
+(:meth:`~dhlcs_edu.engine.approaches.Approach.admit`), as a single run takes it.
 """
 
 from __future__ import annotations
@@ -35,8 +49,19 @@ import numpy as np
 
 from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.stack import Group, Stack
-from dhlcs_edu.environments.robot.hierarchy import _READS_INPUTS, Controller, activity_index
+from dhlcs_edu.environments.robot import trainer
+from dhlcs_edu.environments.robot.controller import Controller
+from dhlcs_edu.environments.robot.judging import activity_index, node_verdicts
+from dhlcs_edu.environments.robot.plans import (
+    NO_OUTPUT,
+    NodePlan,
+    move,
+    node_input,
+    node_output,
+)
+from dhlcs_edu.environments.robot.records import run_arrays
 from dhlcs_edu.environments.robot.sensors import encode
+from dhlcs_edu.environments.robot.wiring import levels
 from dhlcs_edu.errors import ParameterError, check_int
 
 __all__ = ["run_controllers"]
@@ -56,16 +81,17 @@ def run_controllers(controllers: Sequence[Controller], steps: int,
     ``controllers[k].run(steps)`` returns, and controller k is left as that leaves it.
 
     The controllers must be fresh (cycle 0), each given once, and alike in everything
-    but the seed: the same parameters, wiring, layout, encoding and trainer settings.
-    If the batch stops part-way (an error, or an interrupt), its controllers are in the
-    state of no single run: each is marked with cycle -1, and a batch refuses it.
-    ``progress(t)``, if given, is called after every ``every`` steps and at the end
-    with the steps done so far (for a progress bar; it cannot change the runs)."""
+    but the seed and the approach: the same parameters otherwise, wiring, layout,
+    encoding and trainer settings. If the batch stops part-way (an error, or an
+    interrupt), its controllers are in the state of no single run: each is marked with
+    cycle -1, and a batch refuses it. ``progress(t)``, if given, is called after every
+    ``every`` steps and at the end with the steps done so far (for a progress bar; it
+    cannot change the runs)."""
     check_int("steps", steps, 0)
     _check(controllers)
     if not controllers or steps == 0 or any(
-            cs.store.condition_length > MAX_MESSAGE_BITS or cs.approach.admission is not None
-            for cs in controllers[0].systems.values()):  # dynamic approach: one at a time
+            cs.store.condition_length > MAX_MESSAGE_BITS
+            for cs in controllers[0].systems.values()):
         return [c.run(steps) for c in controllers]
     batch = _Batch(controllers, steps)
     try:
@@ -94,45 +120,31 @@ def _check(controllers: Sequence[Controller]) -> None:
         if c.cycle != 0:
             raise ParameterError("controllers", c.seed, "a batch starts from fresh "
                                  f"controllers (cycle 0), not cycle {c.cycle}")
-        same = (c.params == first.params and c.wiring == first.wiring
-                and c.encoding == first.encoding and c.tolerance == first.tolerance
-                and c.coordinator_target == first.coordinator_target
-                and c.coordinators == first.coordinators
-                and c.reward_grades == first.reward_grades
+        same = (c.params.replace(approach=first.params.approach) == first.params
+                and c.settings == first.settings and c.encoding == first.encoding
                 and c.world.layout == first.world.layout)
         if not same:
             raise ParameterError("controllers", c.seed, "every controller of a batch needs "
-                                 "the same parameters, wiring, layout and trainer settings")
+                                 "the same parameters (the approach may differ), wiring, "
+                                 "layout and trainer settings")
 
 
-def _levels(controllers: Sequence[Controller]) -> list[list[int]]:
-    """The wiring's node indices by level: a node reading only the message is on
-    level 0, any other one level above the highest node it reads."""
-    depth: dict[str, int] = {}
-    for node in controllers[0].wiring.nodes:
-        below = [depth[s] for s in node.inputs if s in depth]
-        depth[node.name] = 1 + max(below) if below else 0
-    names = [n.name for n in controllers[0].wiring.nodes]
-    return [[names.index(n) for n in names if depth[n] == d]
-            for d in range(max(depth.values()) + 1)]
-
-
-class _System:
-    """One classifier system of the wiring (node ``index``) in every robot: its
+class _Node:
+    """One node of the wiring (its ``plan``, node ``index``) in every robot: its
     :class:`~dhlcs_edu.engine.stack.Group` of the batch's stack (rows ``rows``, the
-    tables of every message it can read)."""
+    tables of every message it can read) and this step's messages."""
 
-    def __init__(self, index: int, controllers: Sequence[Controller]):
-        plans = [c._plans[index] for c in controllers]
-        self.index = index
-        self.node, _, self.plan, _, self.below, self.selector = plans[0]
-        self.systems = [cs for _, cs, *_ in plans]
-        self.n_inputs = len(self.node.inputs)
-        self.choice: list[int] = []
+    def __init__(self, index: int, plan: NodePlan, controllers: Sequence[Controller]):
+        self.index, self.plan, self.name = index, plan, plan.name
+        self.systems = [c.systems[plan.name] for c in controllers]
+        self.reads_inputs = trainer.target_reads_inputs(
+            plan.node.role, controllers[0].settings.coordinator_target)
+        self.message = np.zeros(len(controllers), dtype=np.int64)
         self.group: Group | None = None
         self.rows = slice(0, 0)
 
     def place(self, group: Group) -> None:
+        """Its systems are ``group`` of the batch's stack."""
         self.group, self.rows = group, group.rows
 
 
@@ -143,31 +155,31 @@ class _Batch:
     def __init__(self, controllers: Sequence[Controller], steps: int):
         self.controllers = list(controllers)
         self.worlds = [c.world for c in controllers]
-        self.encoding = controllers[0].encoding
+        first = controllers[0]
+        self.encoding, self.settings = first.encoding, first.settings
         b = self.b = len(controllers)
-        self.levels = _levels(controllers)
+        self.levels = levels(first.wiring)
         order = [j for level in self.levels for j in level]  # rows level by level
-        self.nodes = [_System(j, controllers) for j in range(len(order))]
+        self.nodes = [_Node(j, first.plans[j], controllers) for j in range(len(order))]
         self.stack = Stack([self.nodes[j].systems for j in order])
         for j, group in zip(order, self.stack.groups, strict=True):
             self.nodes[j].place(group)
-        self.index_of = {node.node.name: node.index for node in self.nodes}
+        self.top = first.wiring.top.name
         self.systems = self.stack.systems  # row r's system
-        self.params = self.stack.params
+        self.params = self.stack.params  # all but the approach are shared
         self.strength = self.stack.strength
         rows, n = len(self.systems), self.systems[0].store.n
         self.admitted = np.zeros((rows, n), dtype=bool)
         self.rates = np.zeros((rows, n))
         self.bids = np.zeros((rows, n))
         self.winner = np.full(rows, -1)
-        self.ok = [False] * rows
-        self.reward = [0.0] * rows
+        self.ok = np.zeros(rows, dtype=bool)
+        self.reward = np.zeros(rows)
         self.correct = np.zeros((rows, steps), dtype=bool)
         self.final = np.zeros((b, steps), dtype=bool)
         self.error = np.zeros((b, steps), dtype=np.int8)
         self.activity = np.zeros((b, steps), dtype=np.int8)
         self.caught = np.zeros((b, steps), dtype=bool)
-        self.robots = np.arange(b)  # row k of a per-robot array is robot k
 
     # -- one step of every robot ------------------------------------------------------
     def step(self, t: int) -> None:
@@ -175,49 +187,34 @@ class _Batch:
         i = stack.draw(t)
         percepts = [w.percept() for w in self.worlds]
         message = np.array([encode(p, self.encoding) for p in percepts], dtype=np.int64)
-        outputs: list[np.ndarray | None] = [None] * len(self.nodes)
+        outputs: dict[str, np.ndarray] = {}
+        choices: dict[str, np.ndarray] = {}
         values: list[list[np.ndarray]] = [[] for _ in self.nodes]
         for level in self.levels:                                    # steps 1-4, 7
             for j in level:
-                values[j] = self._inputs(self.nodes[j], message, outputs)
-            self._decide(level, i, values, outputs)
+                node = self.nodes[j]
+                values[j], node.message = node_input(node.plan, message, outputs)
+            self._decide(level, i, values, outputs, choices)
         p, winner = self.params, cycle.winners(self.winner)         # steps 5-6
         cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
         cycle.clear(self.strength, self.bids, winner, stack.previous, p.bucket_brigade)
-        self._act_and_judge(t, percepts, outputs, values)
-        ok = np.array(self.ok)                                       # steps 8-9
-        cycle.reinforce(self.strength, winner, ok, np.array(self.reward)[winner.rows],
-                        p.punishment)
+        self._act_and_judge(t, percepts, outputs, choices, values)
+        ok = self.ok                                                 # steps 8-9
+        cycle.reinforce(self.strength, winner, ok, self.reward[winner.rows], p.punishment)
         self.correct[:, t] = ok
         stack.advance(t, self.winner)
 
-    def _inputs(self, node: _System, message: np.ndarray, outputs) -> list[np.ndarray]:
-        """A node's input values (B,) for every robot, as :meth:`Controller.step` forms
-        them (an LCS that proposed nothing reads 0)."""
-        vals = []
-        for source, shift, width in node.plan:
-            vals.append((message >> shift) & ((1 << width) - 1) if source is None
-                        else np.maximum(outputs[self.index_of[source]], 0))
-        return vals
-
-    def _decide(self, level: list[int], i: int, values, outputs) -> None:
+    def _decide(self, level: list[int], i: int, values, outputs, choices) -> None:
         """Steps 1-4 and 7 for the systems of one level, of every robot at once."""
-        p, robots = self.params, self.robots
+        p, stack = self.params, self.stack
         for j in level:
             node = self.nodes[j]
-            joined = np.zeros(self.b, dtype=np.int64)
-            for v, (_, _, width) in zip(values[j], node.plan, strict=True):
-                joined = (joined << width) | v
-            node.message = joined
-            self.admitted[node.rows] = node.group.admitted[robots, joined]
+            node.group.take(node.message, self.admitted[node.rows], self.rates[node.rows])
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
-        if p.covering:
-            self._cover(level, rows)
-        for j in level:
-            node = self.nodes[j]
-            self.rates[node.rows] = node.group.rates[robots, node.message]
+        if p.covering:  # step 3b, each row as a single run decides
+            messages = np.concatenate([self.nodes[j].message for j in level])
+            stack.cover(rows, messages, self.admitted[rows], self.rates[rows])
         admission = cycle.Admission(None, None, self.admitted[rows], None, False)
-        stack = self.stack
         noise = stack.noise[rows, i] if stack.noisy else None
         bidding = cycle.auction(stack.coefficient[rows], self.strength[rows], admission, noise,
                                 p.bid_noise, stack.ties[rows, i])
@@ -227,50 +224,39 @@ class _Batch:
         for j in level:
             node = self.nodes[j]
             start = node.rows.start - rows.start
-            own = action[start:start + self.b]
-            if node.selector:
-                bits = max(1, (node.n_inputs - 1).bit_length())
-                choice = np.where(own >= 0, (own & ((1 << bits) - 1)) % node.n_inputs, -1)
-                node.choice = choice.tolist()
-                own = np.where(choice >= 0, np.choose(np.maximum(choice, 0), values[j]), -1)
-            outputs[j] = own
+            outputs[node.name], choices[node.name] = node_output(
+                node.plan, action[start:start + self.b], values[j])
 
-    def _cover(self, level: list[int], rows: slice) -> None:
-        """Step 3b for every system of the level, through the stack (each row as a
-        single run decides, :meth:`~dhlcs_edu.engine.stack.Stack.cover`)."""
-        messages = np.concatenate([self.nodes[j].message for j in level])
-        self.stack.cover(rows, messages, self.admitted[rows])
-
-    def _act_and_judge(self, t: int, percepts, outputs, values) -> None:
+    def _act_and_judge(self, t: int, percepts, outputs, choices, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
-        nodes = self.nodes
-        out = [o.tolist() for o in outputs]
-        top = out[-1]
-        for k, (c, world, percept) in enumerate(zip(self.controllers, self.worlds, percepts,
-                                                    strict=True)):
-            f = top[k]
+        top = outputs[self.top].tolist()
+        judged, final, error, activity, caught = [], [], [], [], []
+        for c, world, percept, f in zip(self.controllers, self.worlds, percepts, top,
+                                        strict=True):
             before = world.catches
-            if f < 0:
+            action = move(f)
+            if action is None:
                 world.step(None, False)
             else:
-                world.step(f >> 1, bool(f & 1))
-            judged = c._judgements(percept)
-            self.final[k, t] = judged.final_ok[f]  # f = -1: the tables' last entry, no winner
-            self.error[k, t] = judged.final_error[f]
-            self.activity[k, t] = activity_index(percept)
-            self.caught[k, t] = world.catches != before
-            for node, verdict in zip(nodes, judged.nodes, strict=True):
-                r = node.rows.start + k
-                if verdict.target is _READS_INPUTS:
-                    o = out[node.index][k]
-                    ok, reward, _ = c._judge_inputs(
-                        node.node, node.systems[k], node.below, percept,
-                        [int(v[k]) for v in values[node.index]], None if o < 0 else o)
-                else:
-                    key = node.choice[k] if verdict.target is None else out[node.index][k]
-                    ok, reward = verdict.ok[key], verdict.reward[key]
-                self.ok[r] = ok
-                self.reward[r] = self.params.reward if reward is None else reward
+                world.step(*action)
+            j = c.judgement(percept)
+            judged.append(j)
+            final.append(j.final_ok[f])  # f = -1: the tables' last entry, no winner
+            error.append(j.final_error[f])
+            activity.append(activity_index(percept))
+            caught.append(world.catches != before)
+        self.final[:, t], self.error[:, t] = final, error
+        self.activity[:, t], self.caught[:, t] = activity, caught
+        settings, reward, no_choice = self.settings, self.params.reward, [NO_OUTPUT] * self.b
+        for node in self.nodes:
+            out = outputs[node.name].tolist()
+            ok, paid = node_verdicts(
+                [j.nodes[node.index] for j in judged], node.plan, settings, percepts,
+                np.stack(values[node.index], axis=1).tolist() if node.reads_inputs else None,
+                out, choices[node.name].tolist() if node.plan.selector else no_choice)
+            rows = node.rows
+            self.ok[rows] = ok
+            self.reward[rows] = [reward if r is None else r for r in paid]
 
     # -- afterwards -------------------------------------------------------------------
     def release(self) -> None:
@@ -284,15 +270,9 @@ class _Batch:
             cs.record = False  # as Controller.run leaves it
         out = []
         for k, c in enumerate(self.controllers):
-            c.cycle = steps
-            c.performance.record_many(self.final[k])
-            c.last_correct = bool(self.final[k, -1])
-            c.last_heading_error = int(self.error[k, -1])
-            c.last_activity = int(self.activity[k, -1])
-            arrays = {"final": self.final[k]}
-            for node in self.nodes:
-                arrays[node.node.name] = self.correct[node.rows.start + k]
-            arrays.update(heading_error=self.error[k], activity=self.activity[k],
-                          caught=self.caught[k])
-            out.append(arrays)
+            c.count_steps(self.final[k], self.error[k], self.activity[k])
+            out.append(run_arrays(
+                self.final[k], {node.name: self.correct[node.rows.start + k]
+                                for node in self.nodes},
+                self.error[k], self.activity[k], self.caught[k]))
         return out
