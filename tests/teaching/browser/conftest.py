@@ -26,12 +26,12 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from notebook_helpers import read, with_test_parameters
 from playwright.sync_api import Browser, Page, sync_playwright
 
+from ...paths import ROOT as REPO
+from ..notebook_helpers import read, with_test_parameters
 from .lab import ConsoleLog, shut_down_kernels
 
-REPO = Path(__file__).resolve().parents[2]
 NOTEBOOKS = REPO / "notebooks"
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 SCREENSHOTS = REPO / "out" / "browser"

@@ -17,11 +17,13 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from notebook_helpers import NOTEBOOK_DIR, inject, read
 
 from dhlcs_edu.experiments.cli import main
 from dhlcs_edu.teaching.grading import gradebook, sandbox
 from dhlcs_edu.teaching.grading.gradebook import Row, Submission
+
+from ..paths import ROOT
+from .notebook_helpers import NOTEBOOK_DIR, inject, read
 
 SOURCE = NOTEBOOK_DIR / "01_matching.ipynb"
 needs_bwrap = pytest.mark.skipif(sandbox.bwrap_problem() is not None,
@@ -166,7 +168,7 @@ def test_without_bwrap_it_refuses_a_gradebook_but_self_checks(tmp_path, capsys, 
     ([], "the following arguments are required: PATH"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, expected, tmp_path, capsys, monkeypatch):
-    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    monkeypatch.chdir(ROOT)
     args = [str(tmp_path) if a == "EMPTY" else a for a in args]
     try:
         status = main(["check", *args])

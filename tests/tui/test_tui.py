@@ -16,28 +16,18 @@ import pytest
 from dhlcs_tui.app import MIN_HEIGHT, MIN_WIDTH, DhlcsApp, main
 from dhlcs_tui.cli import FRAME_HEIGHT, FRAME_WIDTH
 from dhlcs_tui.help_screen import HelpScreen
-from dhlcs_tui.session import SPEEDS, Session
+from dhlcs_tui.session import SPEEDS
 from dhlcs_tui.widgets import HierarchyPanel, PerformancePlot, RuleTable, StatusBar, WorldView
 from dhlcs_tui.widgets.performance_plot import LABEL_WIDTH
 from dhlcs_tui.widgets.rule_table import rule_rows
 from dhlcs_tui.widgets.world_view import unseen_object, with_heading_arrow
 from rich.text import Text
-from textual.geometry import Region
-from textual.widgets import Input, Static, TextArea
+from textual.widgets import Static
 
 from dhlcs_edu.environments.robot.world import render_ascii
 from dhlcs_edu.experiments.robot import RobotExperiment
 
-
-@pytest.fixture(autouse=True)
-def no_cursor_blink(monkeypatch):
-    """Blinking cursors make screenshots depend on timing."""
-    monkeypatch.setattr(Input, "cursor_blink", False)
-    monkeypatch.setattr(TextArea, "cursor_blink", False)
-
-
-def paused_app(approach: str = "baseline", seed: int = 0, **kwargs) -> DhlcsApp:
-    return DhlcsApp(Session(approach=approach, seed=seed), paused=True, **kwargs)
+from .helpers import RecordingTimer, paused_app, screen_text, svg_text
 
 
 # -- layers -----------------------------------------------------------------------
@@ -59,22 +49,6 @@ async def test_step_keys_advance_one_cycle_each():
         await pilot.press("right", "n")
         assert app.session.cycle == 3
         assert not app.playing
-
-
-class RecordingTimer:
-    """Stands in for the app's Textual timer: records pause/resume, never ticks."""
-
-    def __init__(self):
-        self.calls = []
-
-    def pause(self):
-        self.calls.append("pause")
-
-    def resume(self):
-        self.calls.append("resume")
-
-    def stop(self):
-        self.calls.append("stop")
 
 
 async def test_space_toggles_play_and_the_timer():
@@ -420,16 +394,6 @@ async def test_hierarchy_fits_its_box_at_80x24():
 
 
 # -- review fixes -------------------------------------------------------------------
-def screen_text(widget) -> list[str]:
-    """What ``widget`` shows on screen, row by row (the compositor's own rendering)."""
-    return [strip.text for strip in widget.render_lines(Region(0, 0, *widget.size))]
-
-
-def svg_text(svg: str) -> str:
-    """The characters of an SVG screenshot (which also checks it is well-formed)."""
-    return "".join(ET.fromstring(svg).itertext()).replace("\xa0", " ")
-
-
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])
 async def test_no_color_runs(size, monkeypatch):
     """NO_COLOR is read when the App is built; every panel must draw in monochrome."""

@@ -11,13 +11,6 @@ from __future__ import annotations
 import pytest
 from dhlcs_tui.app import DhlcsApp
 from dhlcs_tui.session import Session
-from textual.widgets import Input, TextArea
-
-
-@pytest.fixture(autouse=True)
-def no_cursor_blink(monkeypatch):
-    monkeypatch.setattr(Input, "cursor_blink", False)
-    monkeypatch.setattr(TextArea, "cursor_blink", False)
 
 
 def app(approach: str = "baseline", seed: int = 1, theme: str = "dark") -> DhlcsApp:

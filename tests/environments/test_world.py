@@ -6,7 +6,6 @@ import sys
 
 import numpy as np
 import pytest
-from world_layouts import small_layout_data
 
 from dhlcs_edu.environments.robot.world import (
     EVENT_CAUGHT,
@@ -20,6 +19,8 @@ from dhlcs_edu.environments.robot.world.geometry import (
     point_in_convex_polygon,
     point_polygon_distance,
 )
+
+from .world_layouts import small_layout_data
 
 
 def small_layout(**changes):

@@ -26,8 +26,6 @@ from dhlcs_tui.themes import DARK_THEME, LIGHT_THEME
 from dhlcs_tui.widgets import CycleView, HierarchyPanel, PerformancePlot, RuleTable
 from dhlcs_tui.widgets.performance_plot import FLOOR_MARK
 from dhlcs_tui.words import APPROACH_FORMULA
-from textual.geometry import Region
-from textual.widgets import Input, TextArea
 from textual.widgets._toast import Toast
 
 from dhlcs_edu.engine.approaches import APPROACHES
@@ -35,48 +33,7 @@ from dhlcs_edu.environments.robot import trainer
 from dhlcs_edu.environments.robot.references import run_reference
 from dhlcs_edu.environments.robot.world.situations import SITUATIONS
 
-
-@pytest.fixture(autouse=True)
-def no_cursor_blink(monkeypatch):
-    monkeypatch.setattr(Input, "cursor_blink", False)
-    monkeypatch.setattr(TextArea, "cursor_blink", False)
-
-
-def paused_app(approach: str = "baseline", seed: int = 0, **kwargs) -> DhlcsApp:
-    return DhlcsApp(Session(approach=approach, seed=seed), paused=True, **kwargs)
-
-
-def screen_text(widget) -> list[str]:
-    """What ``widget`` shows on screen, row by row."""
-    return [strip.text for strip in widget.render_lines(Region(0, 0, *widget.size))]
-
-
-def _svg_lines(svg: str) -> list[str]:
-    import xml.etree.ElementTree as ET
-
-    root = ET.fromstring(svg)
-    ns = "{http://www.w3.org/2000/svg}"
-    rows: dict[float, list[tuple[float, str]]] = {}
-    for text in root.iter(f"{ns}text"):
-        y, x = float(text.get("y", 0)), float(text.get("x", 0))
-        rows.setdefault(y, []).append((x, "".join(text.itertext()).replace("\xa0", " ")))
-    return ["".join(part for _, part in sorted(parts)) for _, parts in sorted(rows.items())]
-
-
-class RecordingTimer:
-    """Stands in for the app's Textual timer: records pause/resume, never ticks."""
-
-    def __init__(self):
-        self.calls = []
-
-    def pause(self):
-        self.calls.append("pause")
-
-    def resume(self):
-        self.calls.append("resume")
-
-    def stop(self):
-        self.calls.append("stop")
+from .helpers import RecordingTimer, paused_app, screen_text, svg_lines, svg_text, view_text
 
 
 # -- 1. the cycle view --------------------------------------------------------------
@@ -86,7 +43,7 @@ async def test_c_opens_the_cycle_view_with_every_pool_member():
         await pilot.press("n", "n", "n", "c")
         assert app.cycle_open and app.query_one("#cycle-box").display
         assert not app.query_one("#top").display
-        text = "\n".join(line.plain for line in app.query_one(CycleView).lines())
+        text = view_text(app)
         trace = app.session.record.traces["chase"]
         assert "target " in text and "object visible" in text  # the message in words
         assert f"{len(trace.matched)} of 164 rules match" in text
@@ -158,7 +115,7 @@ async def test_cycle_view_follows_the_selected_lcs_and_tells_a_ga_event():
     async with app.run_test(size=(120, 40)) as pilot:
         app.session.step(4999)
         await pilot.press("n", "c")
-        text = "\n".join(line.plain for line in app.query_one(CycleView).lines())
+        text = view_text(app)
         assert "8 GA" in text and "offspring replaced" in text and "†GA" in text
         assert "parents" in text
         await pilot.press("5")
@@ -328,7 +285,7 @@ async def test_80x24_keeps_legend_counters_and_explains_flags():
     app = paused_app()
     async with app.run_test(size=(80, 24)) as pilot:
         await pilot.press("n")
-        lines = _svg_lines(app.export_screenshot())
+        lines = svg_lines(app.export_screenshot())
         text = "\n".join(lines)
         assert "# wall" in text and "@→ robot" in text and "caught 0 lost 0" in text
         assert "dmp" in text
@@ -351,7 +308,7 @@ async def test_nothing_is_cut(size):
         assert any("] escape" in line for line in hierarchy)
         rows = screen_text(app.query_one(RuleTable))
         assert rows[0].rstrip()[-4:].replace(".", "").isdigit()  # σ, the last column, shows
-        footer = _svg_lines(app.export_screenshot())[-1]
+        footer = svg_lines(app.export_screenshot())[-1]
         assert "q Quit" in footer and "? Help" in footer
 
 
@@ -466,7 +423,7 @@ async def test_footer_says_pause_while_playing():
     async with app.run_test(size=(80, 24)) as pilot:
         app.timer = RecordingTimer()
         def footer() -> str:
-            return _svg_lines(app.export_screenshot())[-1]
+            return svg_lines(app.export_screenshot())[-1]
 
         for _ in range(50):  # a loaded machine may paint the footer a few frames late
             await pilot.pause()
@@ -489,7 +446,7 @@ async def test_too_small_pauses_the_simulation_and_does_not_wrap():
         await pilot.resize_terminal(50, 15)
         await pilot.pause()
         assert app.timer.calls[-1] == "pause"
-        shown = [line.strip() for line in _svg_lines(app.export_screenshot())]
+        shown = [line.strip() for line in svg_lines(app.export_screenshot())]
         for line in TOO_SMALL_TEXT.splitlines():
             assert line in shown  # each on one row: nothing wraps
         await pilot.resize_terminal(80, 24)
@@ -540,9 +497,6 @@ def test_screenshot_command_keys_and_output(tmp_path):
 
     path = tmp_path / "shot.svg"
     asyncio.run(shoot(path, (80, 24), "C", 1, keys("n*2,c"), "light"))
-    assert "cycle 2" in _svg_text(path.read_text()) and "Cycle of [1] chase" in _svg_text(
+    assert "cycle 2" in svg_text(path.read_text()) and "Cycle of [1] chase" in svg_text(
         path.read_text())
 
-
-def _svg_text(svg: str) -> str:
-    return "\n".join(_svg_lines(svg))

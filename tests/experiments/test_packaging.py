@@ -8,14 +8,13 @@ import subprocess
 import sys
 import tomllib
 import zipfile
-from pathlib import Path
 
 import pytest
 
 import dhlcs_edu
 from dhlcs_edu.experiments.cli import lab_command, main
 
-ROOT = Path(__file__).resolve().parents[1]
+from ..paths import ROOT
 
 
 def test_version_is_the_installed_distribution_version():

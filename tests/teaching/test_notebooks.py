@@ -9,10 +9,12 @@ import re
 
 import nbformat
 import pytest
-from notebook_helpers import NOTEBOOKS, ROOT, inject, read, with_test_parameters
 
 from dhlcs_edu.teaching.checking import exercise_cells, grade_variants
 from dhlcs_edu.teaching.exercises import exercise, notebook_exercises
+
+from ..paths import ROOT
+from .notebook_helpers import NOTEBOOKS, inject, read, with_test_parameters
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 TIMEOUT = 60

@@ -17,10 +17,11 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from notebook_helpers import ROOT
 
 from dhlcs_edu.teaching.exercises import notebook_exercises
 from dhlcs_edu.teaching.grading import sandbox
+
+from ..paths import ROOT
 
 pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(sandbox.bwrap_problem() is not None,

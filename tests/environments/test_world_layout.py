@@ -3,9 +3,10 @@
 import copy
 
 import pytest
-from world_layouts import small_layout_data
 
 from dhlcs_edu.environments.robot.world import Layout, default_layout_path, load_layout
+
+from .world_layouts import small_layout_data
 
 
 def small_layout(**changes):

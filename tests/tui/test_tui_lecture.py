@@ -8,7 +8,6 @@ records over many cycles, covering and GA events included.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
 from dhlcs_tui.app import DhlcsApp
@@ -20,44 +19,14 @@ from dhlcs_tui.widgets.cycle_view import cycle_lines
 from dhlcs_tui.widgets.performance_plot import FLOOR_MARK, LABEL_WIDTH, floor_row, split_rows
 from hypothesis import given
 from hypothesis import strategies as st
-from textual.geometry import Region
-from textual.widgets import Input, TextArea
 
 from dhlcs_edu.experiments.robot import RobotExperiment, load_robot_experiment
 
-ROOT = Path(__file__).resolve().parents[1]
+from ..paths import ROOT
+from .helpers import paused_app, screen_text, svg_lines, view_text
+
 LECTURE = ROOT / "experiments" / "lecture_bucket_brigade.toml"
 SIZES = [(120, 40), (100, 30), (80, 24)]
-
-
-@pytest.fixture(autouse=True)
-def no_cursor_blink(monkeypatch):
-    monkeypatch.setattr(Input, "cursor_blink", False)
-    monkeypatch.setattr(TextArea, "cursor_blink", False)
-
-
-def paused_app(approach: str = "baseline", seed: int = 0, experiment=None, **kw) -> DhlcsApp:
-    return DhlcsApp(Session(experiment, approach=approach, seed=seed), paused=True, **kw)
-
-
-def screen_text(widget) -> list[str]:
-    return [strip.text for strip in widget.render_lines(Region(0, 0, *widget.size))]
-
-
-def svg_lines(svg: str) -> list[str]:
-    import xml.etree.ElementTree as ET
-
-    root = ET.fromstring(svg)
-    ns = "{http://www.w3.org/2000/svg}"
-    rows: dict[float, list[tuple[float, str]]] = {}
-    for text in root.iter(f"{ns}text"):
-        y, x = float(text.get("y", 0)), float(text.get("x", 0))
-        rows.setdefault(y, []).append((x, "".join(text.itertext()).replace("\xa0", " ")))
-    return ["".join(part for _, part in sorted(parts)) for _, parts in sorted(rows.items())]
-
-
-def view_text(app) -> str:
-    return "\n".join(line.plain for line in app.query_one(CycleView).lines())
 
 
 def table_rows(text: str) -> list[str]:

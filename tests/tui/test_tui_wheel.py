@@ -15,7 +15,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from ..paths import ROOT
+
 pytestmark = [
     pytest.mark.skipif(os.environ.get("DHLCS_SKIP_WHEEL") == "1", reason="DHLCS_SKIP_WHEEL=1"),
     pytest.mark.skipif(shutil.which("uv") is None, reason="needs uv"),
