@@ -1,7 +1,7 @@
 """`dhlcs check`: a notebook with a mix of correct, wrong and untouched answers, one
 that raises, one that is not a notebook at all, one whose name says no notebook number;
 the gradebook's format and hygiene; the `# tests:` sizes; no sandbox; Ctrl-C; bad input
-is one line and exit 2. The attacks are in tests/test_grading_attacks.py."""
+is one line and exit 2. The attacks are in tests/teaching/test_grading_attacks.py."""
 
 from __future__ import annotations
 

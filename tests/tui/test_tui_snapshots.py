@@ -2,7 +2,7 @@
 
 A paused app with a fixed seed, stepped by key presses, so the picture depends
 on nothing but the code. After an intended change of the layout, review the
-new pictures and refresh them with ``uv run pytest tests/test_tui_snapshots.py
+new pictures and refresh them with ``uv run pytest tests/tui/test_tui_snapshots.py
 --snapshot-update``.
 """
 

@@ -7,7 +7,7 @@
 
 ``--keys`` is a comma-separated list of Textual key names; ``KEY*N`` repeats a
 key. The same arguments always give the same picture; :data:`README_PICTURES`
-holds the arguments of README's pictures (tests/test_tui_lecture.py fails when a
+holds the arguments of README's pictures (tests/tui/test_tui_lecture.py fails when a
 committed picture is not what these arguments make now).
 """
 

@@ -1,10 +1,11 @@
 """Fixtures for the real-browser tests: a JupyterLab server and Debian's headless Chromium.
 
 The server is a real `jupyter lab` on 127.0.0.1 (a free port, no token) serving a temporary
-copy of `notebooks/` and of `tests/browser/fixtures/`, so autosave never writes into the repo.
-Chromium is Debian's `chromium-headless-shell` (or `chromium`), driven by Playwright through
-`executable_path`; Playwright's own browser download is never used. The server, the browser and
-Playwright itself live for the duration of tests/browser only (package scope).
+copy of `notebooks/` and of `tests/teaching/browser/fixtures/`, so autosave never writes into
+the repo. Chromium is Debian's `chromium-headless-shell` (or `chromium`), driven by Playwright
+through `executable_path`; Playwright's own browser download is never used. The server, the
+browser and Playwright itself live for the duration of tests/teaching/browser only (package
+scope).
 
 Without a browser the tests are skipped locally and fail when `CI=true`.
 """
@@ -88,10 +89,11 @@ def chromium_path() -> str:
     return require_chromium()
 
 
-# Playwright lives only while tests/browser runs (package scope), not for the whole session:
-# its sync API keeps an asyncio loop marked as running, and later tests that start their own
-# loop (Textual's run_test, pytest-asyncio) would fail with "cannot be called from a running
-# event loop". That is why these fixtures are ours and not pytest-playwright's (session-wide).
+# Playwright lives only while tests/teaching/browser runs (package scope), not for the whole
+# session: its sync API keeps an asyncio loop marked as running, and later tests that start
+# their own loop (Textual's run_test, pytest-asyncio) would fail with "cannot be called from a
+# running event loop". That is why these fixtures are ours and not pytest-playwright's
+# (session-wide).
 @pytest.fixture(scope="package")
 def browser(chromium_path) -> Iterator[Browser]:
     with sync_playwright() as playwright:

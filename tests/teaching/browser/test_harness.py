@@ -1,4 +1,4 @@
-"""The browser harness tested on its own fixture notebooks (tests/browser/fixtures/).
+"""The browser harness tested on its own fixture notebooks (tests/teaching/browser/fixtures/).
 
 `widgets_fixture.ipynb` must pass every check, and each control must work when operated;
 `broken_fixture.ipynb` breaks each check once, and the checks must say so.
