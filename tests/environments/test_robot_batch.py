@@ -58,6 +58,7 @@ def assert_same(a: dict, b: dict) -> None:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(config=st.sampled_from(sorted(CONFIGS)),
        variant=st.sampled_from(["baseline", "A", "B", "C", "D", "E-intended"]),
@@ -83,6 +84,7 @@ GRID += [("default", variant, wiring) for wiring in ("flat", "monolithic")
          for variant in ("baseline", "A", "C", "E-intended")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("config, variant, wiring", GRID)
 def test_every_configuration_and_approach_in_a_batch_is_each_run_alone(config, variant,
                                                                        wiring):

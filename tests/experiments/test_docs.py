@@ -44,6 +44,7 @@ def _seed_rows(stem):
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["paper", "paper_half_reward", "paper_printed"])
 def test_one_published_run_is_what_the_shipped_file_gives(name):
     """Re-run seed 0 of the baseline for the file's full length: its row must match."""

@@ -88,6 +88,7 @@ def test_structure(path):
                 f"{exercise_id}: the cell above the answer must list the statements"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
 def test_runs_untouched_and_with_solutions(path):
     """Top to bottom twice in one kernel: as committed (every exercise "not attempted")

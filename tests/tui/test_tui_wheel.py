@@ -18,6 +18,7 @@ import pytest
 from ..paths import ROOT
 
 pytestmark = [
+    pytest.mark.slow,
     pytest.mark.skipif(os.environ.get("DHLCS_SKIP_WHEEL") == "1", reason="DHLCS_SKIP_WHEEL=1"),
     pytest.mark.skipif(shutil.which("uv") is None, reason="needs uv"),
 ]

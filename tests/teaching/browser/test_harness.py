@@ -12,7 +12,7 @@ from playwright.sync_api import expect
 from . import lab
 from .conftest import FIXTURES
 
-pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(300)]
 
 
 def test_fixture_widgets_render_and_respond(page, lab_server, console, screenshot_dir):
