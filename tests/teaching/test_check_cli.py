@@ -71,6 +71,7 @@ def student_notebooks(tmp_path):
             broken, nameless)
 
 
+@pytest.mark.slow
 @needs_bwrap
 def test_check_grades_a_mix_and_survives_errors(student_notebooks, capsys):
     mixed, raises, broken, nameless = student_notebooks
@@ -104,6 +105,7 @@ def test_notebook_option_names_the_exercise_list(student_notebooks, capsys):
     assert by_row(capsys.readouterr().out)["homework.ipynb", "00.1"]["status"] == "correct"
 
 
+@pytest.mark.slow
 @needs_bwrap
 def test_the_tests_sizes_are_used_and_stated(tmp_path, capsys):
     nb = write(tiny("c_bid = 0.45 if STEPS == 50 else 0.0",
@@ -328,6 +330,7 @@ def test_a_notebook_that_ignores_interrupts_is_stopped_at_its_limit(tmp_path, ca
     assert _running("sleep 4245") == []
 
 
+@pytest.mark.slow
 @needs_bwrap
 def test_answers_in_words_are_for_review_with_their_text_never_correct(tmp_path, capsys):
     """The merged contract: the statements part is judged exactly in the grader, the text

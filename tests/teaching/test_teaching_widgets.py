@@ -386,6 +386,7 @@ def test_controller_stepper_bad_approach_is_one_line():
     assert "approach" in box.html.value and "Traceback" not in box.html.value
 
 
+@pytest.mark.slow
 def test_world_explorer_never_gets_stuck_against_an_obstacle():
     """Drive one tick toward an obstacle again and again: the explorer keeps a valid
     position (no "would overlap" for ever) and a move away still works."""
