@@ -2,7 +2,7 @@
 
 A paused app with a fixed seed, stepped by key presses, so the picture depends
 on nothing but the code. After an intended change of the layout, review the
-new pictures and refresh them with ``uv run pytest tests/test_tui_snapshots.py
+new pictures and refresh them with ``uv run pytest tests/tui/test_tui_snapshots.py
 --snapshot-update``.
 """
 
@@ -11,13 +11,6 @@ from __future__ import annotations
 import pytest
 from dhlcs_tui.app import DhlcsApp
 from dhlcs_tui.session import Session
-from textual.widgets import Input, TextArea
-
-
-@pytest.fixture(autouse=True)
-def no_cursor_blink(monkeypatch):
-    monkeypatch.setattr(Input, "cursor_blink", False)
-    monkeypatch.setattr(TextArea, "cursor_blink", False)
 
 
 def app(approach: str = "baseline", seed: int = 1, theme: str = "dark") -> DhlcsApp:

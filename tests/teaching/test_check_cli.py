@@ -1,7 +1,7 @@
 """`dhlcs check`: a notebook with a mix of correct, wrong and untouched answers, one
 that raises, one that is not a notebook at all, one whose name says no notebook number;
 the gradebook's format and hygiene; the `# tests:` sizes; no sandbox; Ctrl-C; bad input
-is one line and exit 2. The attacks are in tests/test_grading_attacks.py."""
+is one line and exit 2. The attacks are in tests/teaching/test_grading_attacks.py."""
 
 from __future__ import annotations
 
@@ -17,11 +17,13 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from notebook_helpers import NOTEBOOK_DIR, inject, read
 
 from dhlcs_edu.cli import main
 from dhlcs_edu.teaching.grading import gradebook, sandbox
 from dhlcs_edu.teaching.grading.gradebook import Row, Submission
+
+from ..paths import ROOT
+from .notebook_helpers import NOTEBOOK_DIR, inject, read
 
 SOURCE = NOTEBOOK_DIR / "01_matching.ipynb"
 needs_bwrap = pytest.mark.skipif(sandbox.bwrap_problem() is not None,
@@ -69,6 +71,7 @@ def student_notebooks(tmp_path):
             broken, nameless)
 
 
+@pytest.mark.slow
 @needs_bwrap
 def test_check_grades_a_mix_and_survives_errors(student_notebooks, capsys):
     mixed, raises, broken, nameless = student_notebooks
@@ -102,6 +105,7 @@ def test_notebook_option_names_the_exercise_list(student_notebooks, capsys):
     assert by_row(capsys.readouterr().out)["homework.ipynb", "00.1"]["status"] == "correct"
 
 
+@pytest.mark.slow
 @needs_bwrap
 def test_the_tests_sizes_are_used_and_stated(tmp_path, capsys):
     nb = write(tiny("c_bid = 0.45 if STEPS == 50 else 0.0",
@@ -166,7 +170,7 @@ def test_without_bwrap_it_refuses_a_gradebook_but_self_checks(tmp_path, capsys, 
     ([], "the following arguments are required: PATH"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, expected, tmp_path, capsys, monkeypatch):
-    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    monkeypatch.chdir(ROOT)
     args = [str(tmp_path) if a == "EMPTY" else a for a in args]
     try:
         status = main(["check", *args])
@@ -326,6 +330,7 @@ def test_a_notebook_that_ignores_interrupts_is_stopped_at_its_limit(tmp_path, ca
     assert _running("sleep 4245") == []
 
 
+@pytest.mark.slow
 @needs_bwrap
 def test_answers_in_words_are_for_review_with_their_text_never_correct(tmp_path, capsys):
     """The merged contract: the statements part is judged exactly in the grader, the text
