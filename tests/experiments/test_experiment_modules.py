@@ -42,10 +42,11 @@ def test_statistics_needs_no_robot():
 def test_plan_jobs_lists_every_run_once():
     exp = robot_experiment_from_dict({"variants": ["baseline", "A"], "seeds": 5, "batch": 2,
                                       "references": ["random", "perfect"], "steps": 10})
-    plan = jobs.plan_jobs(exp)
-    batches = [(args[1], args[4]) for fn, args, _ in plan if fn is jobs.batch_job]
-    assert batches == [("baseline", (0, 1)), ("baseline", (2, 3)), ("baseline", (4,)),
-                       ("A", (0, 1)), ("A", (2, 3)), ("A", (4,))]
+    plan = jobs.plan_jobs(exp)  # every variant of a wiring in one lockstep job
+    batches = [(args[1], args[2], args[3]) for fn, args, _ in plan if fn is jobs.batch_job]
+    runs = (("baseline", "baseline"), ("A", "A"))
+    assert batches == [("hierarchical", runs, (0, 1)), ("hierarchical", runs, (2, 3)),
+                       ("hierarchical", runs, (4,))]
     refs = [args[1:] for fn, args, _ in plan if fn is jobs.reference_job]
     assert refs == [(p, s) for p in ("random", "perfect") for s in range(5)]
     assert sum(n for _, _, n in plan) == 2 * 5 + 2 * 5
