@@ -225,7 +225,7 @@ def write_outputs(comparison: Comparison, directory: str | Path) -> dict[str, Pa
 def write_seeds_csv(comparison: Comparison, path: Path) -> None:
     """One row per configuration or reference and seed: eq. (1) at the end, the last
     ``final_window`` steps, exact headings and catches. Small enough to commit beside a
-    summary, and each row is one run, so a single re-run checks it (tests/test_docs.py)."""
+    summary, and each row is one run, so a single re-run checks it (tests/experiments/test_docs.py)."""
     exp = comparison.experiment
     n = exp.final_window
     with path.open("w", newline="") as f:

@@ -91,7 +91,7 @@ Authoring guide: adding notebook NN
 4. **Tests.** Nothing to add for the basics, all generic over
    ``notebooks/[0-9][0-9]_*.ipynb`` and the registry:
 
-   - ``tests/test_notebooks.py``: no outputs or widget state committed; the
+   - ``tests/teaching/test_notebooks.py``: no outputs or widget state committed; the
      first cell has title, objectives, prerequisites, time; a ``parameters``
      cell; the last cell has a summary and points to an existing
      ``course_notes/nbNN_*.md``; every answer cell holds exactly its
@@ -100,11 +100,11 @@ Authoring guide: adding notebook NN
      ``# tests:`` sizes): as committed, expecting every exercise "not
      attempted", and with every ``solution_code`` injected, expecting every
      exercise "correct". Both runs must raise nowhere.
-   - ``tests/test_exercises.py``: every exercise's starter is "not
+   - ``tests/teaching/test_exercises.py``: every exercise's starter is "not
      attempted", its solution "correct", each wrong answer "incorrect" with a
      one-line message free of the answer; at least two hints.
 
-   Add a widget test to ``tests/test_teaching_widgets.py`` (build, set a
+   Add a widget test to ``tests/teaching/test_teaching_widgets.py`` (build, set a
    control, assert the view changed as the engine says). Keep a notebook's
    test execution to a few seconds (the whole notebook set must stay under 3
    minutes): show long runs with small ``# tests:`` sizes. Try a notebook
