@@ -45,17 +45,17 @@ def test_one_cycle_by_hand():
 
 def test_steps_are_callable_one_by_one():
     cs = ClassifierSystem(Params(ga_period=0), rules=["1#:1", "##:0"], seed=0)
-    assert cs.read_detectors("11").message == 3
+    assert cs.detectors("11").message == 3
     assert cs.match().matched.tolist() == [True, True]
-    admission = cs.admit()
+    admission = cs.admission()
     assert admission.admitted.tolist() == [True, True] and admission.threshold == float("inf")
     assert cs.cover() is None  # covering is off
     bidding = cs.auction()
     assert bidding.bids.tolist() == [22.5, 22.5]
-    assert cs.collect_taxes().amounts[bidding.winner] == 0.0
-    assert cs.clear().payer == bidding.winner
-    assert cs.effect().action == int(cs.store.rule(bidding.winner).action, 2)
-    assert cs.reinforce(True).correct
+    assert cs.taxation().amounts[bidding.winner] == 0.0
+    assert cs.clearinghouse().payer == bidding.winner
+    assert cs.effector().action == int(cs.store.rule(bidding.winner).action, 2)
+    assert cs.reinforcement(True).correct
     assert cs.advance() == (1, bidding.winner, ())
 
 
@@ -196,14 +196,14 @@ def test_trace_names_the_rule_that_fired_even_when_the_ga_replaces_it():
     p = Params(n_rules=20, ga_period=1, p_select=1.0, p_mutation=0.3, bid_noise=0.5)
     cs, env = make_run(p, 3)
     for _ in range(200):
-        cs.read_detectors(env.message())
+        cs.detectors(env.message())
         before = cs.store.copy()
         cs.match()
-        cs.admit()
+        cs.admission()
         winner = cs.auction().winner
-        cs.collect_taxes()
-        cs.clear()
-        action = cs.effect().action
+        cs.taxation()
+        cs.clearinghouse()
+        action = cs.effector().action
         trace = cs.finish(env.judge(action))
         if winner >= 0:
             assert trace.winner_rule == before.rule_text(winner)

@@ -17,15 +17,15 @@ from dhlcs_edu.experiments import naive
 
 
 def by_hand(cs: ClassifierSystem, message, judge):
-    cs.read_detectors(message)
+    cs.detectors(message)
     cs.match()
-    cs.admit()
+    cs.admission()
     cs.cover()
     cs.auction()
-    cs.collect_taxes()
-    cs.clear()
-    action = cs.effect().action
-    cs.reinforce(judge(action))
+    cs.taxation()
+    cs.clearinghouse()
+    action = cs.effector().action
+    cs.reinforcement(judge(action))
     cs.advance()
     return cs.trace()
 
@@ -65,27 +65,27 @@ def test_bucket_brigade_and_winner_fields_by_hand():
 
 def test_steps_out_of_order_name_the_step_to_call_first():
     cs = ClassifierSystem(Params(ga_period=1), rules=["1#:1", "##:0"], seed=0)
-    with pytest.raises(StepOrderError, match=r"step = 'advance': call reinforce\(\) first"):
+    with pytest.raises(StepOrderError, match=r"step = 'advance': call reinforcement\(\) first"):
         cs.advance()  # the GA cannot run on cycle 0
-    with pytest.raises(StepOrderError, match=r"'admit': call match\(\) first"):
-        cs.admit()
-    with pytest.raises(StepOrderError, match=r"'auction': call admit\(\) first"):
+    with pytest.raises(StepOrderError, match=r"'admission': call match\(\) first"):
+        cs.admission()
+    with pytest.raises(StepOrderError, match=r"'auction': call admission\(\) first"):
         cs.auction()
-    with pytest.raises(StepOrderError, match=r"'trace': call reinforce\(\) first"):
+    with pytest.raises(StepOrderError, match=r"'trace': call reinforcement\(\) first"):
         cs.trace()
-    cs.read_detectors("11")
-    with pytest.raises(StepOrderError, match=r"'auction': call admit\(\) first "
-                                             r"\(the last step was read_detectors\(\)\)"):
+    cs.detectors("11")
+    with pytest.raises(StepOrderError, match=r"'auction': call admission\(\) first "
+                                             r"\(the last step was detectors\(\)\)"):
         cs.auction()  # no winner from a previous message's pool
-    with pytest.raises(StepOrderError, match=r"'read_detectors': call advance\(\) first"):
-        cs.read_detectors("00")
+    with pytest.raises(StepOrderError, match=r"'detectors': call advance\(\) first"):
+        cs.detectors("00")
     assert isinstance(StepOrderError("a", "b", "c"), ParameterError)
     cs.match()
-    cs.admit()
+    cs.admission()
     covering = ClassifierSystem(Params(ga_period=0, covering=True), rules=["11:1"], seed=0)
-    covering.read_detectors("00")
+    covering.detectors("00")
     covering.match()
-    covering.admit()
+    covering.admission()
     with pytest.raises(StepOrderError, match=r"'auction': call cover\(\) first"):
         covering.auction()  # the pool is empty and covering is on
     assert covering.cover().replaced == 0
@@ -111,7 +111,7 @@ def test_pure_steps_from_explicit_inputs_equal_the_methods():
     trace = cs.step(message, env.judge)
     stats = cycle.compute_statistics(store, cs.approach, p)
     matching = cycle.match(store, message)
-    admission = cycle.admit(matching.matched, stats, p.empty_pool)
+    admission = cycle.admission(matching.matched, stats, p.empty_pool)
     assert matching.matched.tolist() == trace.matched_mask.tolist()
     assert admission.admitted.tolist() == trace.admitted_mask.tolist()
     assert admission.threshold == trace.threshold
@@ -120,12 +120,13 @@ def test_pure_steps_from_explicit_inputs_equal_the_methods():
                             cs.tie.block[cs.tie.position - 1])
     assert bidding.winner == trace.winner
     rates = cycle.tax_rates(matching.matched, admission.admitted, p)
-    taxes = cycle.collect_taxes(store.strength, rates, bidding.winner, p.tax_scheme)
+    taxes = cycle.taxation(store.strength, rates, bidding.winner, p.tax_scheme)
     assert taxes.amounts.tolist() == trace.taxes.tolist()
-    clearing = cycle.clear(store.strength, bidding.bids, bidding.winner, previous,
-                           p.bucket_brigade)
-    action = cycle.effect(store.action_code, bidding.winner).action
-    cycle.reinforce(store.strength, bidding.winner, env.judge(action), p.reward, p.punishment)
+    clearing = cycle.clearinghouse(store.strength, bidding.bids, bidding.winner, previous,
+                                   p.bucket_brigade)
+    action = cycle.effector(store.action_code, bidding.winner).action
+    cycle.reinforcement(store.strength, bidding.winner, env.judge(action), p.reward,
+                        p.punishment)
     assert clearing.amount == trace.payments[0].amount
     assert store.strength.tolist() == cs.store.strength.tolist()
 
@@ -217,6 +218,6 @@ def test_batch_takes_any_environment():
 
 
 def test_steps_are_listed_in_the_papers_order():
-    assert STEPS == ("read_detectors", "match", "admit", "cover", "auction", "collect_taxes",
-                     "clear", "effect", "reinforce", "advance")
+    assert STEPS == ("detectors", "match", "admission", "cover", "auction", "taxation",
+                     "clearinghouse", "effector", "reinforcement", "advance")
     assert np.all([callable(getattr(ClassifierSystem, s)) for s in STEPS])

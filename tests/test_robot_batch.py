@@ -120,8 +120,8 @@ def test_the_tables_after_covering_and_the_ga_are_the_whole_tables(variant):
             for node in batch.nodes:
                 for k, cs in enumerate(node.systems):
                     matched = cycle.match(cs.store, node.every_message).matched
-                    admitted = cycle.admit(matched, cs.compute_statistics(),
-                                           cs.params.empty_pool).admitted
+                    admitted = cycle.admission_table(matched, cs.compute_statistics(),
+                                                     cs.params.empty_pool)
                     assert np.array_equal(node.matched[k], matched)
                     assert np.array_equal(node.admitted[k], admitted)
                     assert np.array_equal(node.rates[k],
@@ -296,7 +296,7 @@ def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
         batch.load(r, 7)
         assert cs.compute_statistics().eligible.sum() == cs.store.n - 1
         matched = cycle.match(cs.store, node.every_message).matched
-        admitted = cycle.admit(matched, cs.compute_statistics(), "no_winner").admitted
+        admitted = cycle.admission_table(matched, cs.compute_statistics(), "no_winner")
         assert np.array_equal(node.matched[k], matched)
         assert np.array_equal(node.admitted[k], admitted)
         assert np.array_equal(node.rates[k], cycle.tax_rates(matched, admitted, cs.params))

@@ -3,7 +3,8 @@
 Classroom sweeps run dozens of seeds. Here the strengths of B classifier
 systems are stacked into a (B, N) array and every step of
 :mod:`~dhlcs_edu.engine.cycle` runs once for all of them: the same functions a
-single run calls, given (B, N) arrays and a (B,) array of winners. As in a
+single run calls, in their batch forms (``cycle.auction_batch`` and so on: (B, N)
+arrays, the batch's :class:`~dhlcs_edu.engine.cycle.Winners`). As in a
 single run, the match, the admission and the pre-winner tax rates depend only
 on the message and the rules, so they are tabulated per message (a memo,
 refreshed after each GA event). The random draws come from each run's own
@@ -29,6 +30,7 @@ from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.randomness import BLOCK
+from dhlcs_edu.engine.rules import match
 from dhlcs_edu.errors import ParameterError
 
 MAX_MESSAGE_BITS = 16
@@ -76,9 +78,9 @@ def tables(cs: ClassifierSystem, messages: np.ndarray
     """Steps 2, 3 and 5's rates of system ``cs`` for every message in ``messages`` at
     once: the ``matched`` and ``admitted`` masks and the pre-winner tax ``rates``, each
     (M, N), the same step functions a single run calls per message."""
-    p = cs.params
-    matched = cycle.match(cs.store, messages).matched  # one row per message
-    admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool).admitted
+    p, store = cs.params, cs.store
+    matched = match(store.care, store.value, messages)  # one row per message
+    admitted = cycle.admission_table(matched, cs.compute_statistics(), p.empty_pool)
     return matched, admitted, cycle.tax_rates(matched, admitted, p)
 
 
@@ -115,8 +117,6 @@ class _Rules:
         self.matched = np.empty((b, messages, n), dtype=bool)
         self.admitted = np.empty((b, messages, n), dtype=bool)
         self.rates = np.empty((b, messages, n))
-        self.threshold = np.empty(b)
-        self.eligible = np.empty((b, n), dtype=bool)
         self.coefficient = np.empty((b, n))
         self.action_code = np.empty((b, n), dtype=np.uint64)
         for k in range(b):
@@ -124,11 +124,9 @@ class _Rules:
 
     def load(self, k: int) -> None:
         cs = self.systems[k]
-        stats = cs.compute_statistics()
         self.matched[k], self.admitted[k], self.rates[k] = tables(
             cs, np.arange(self.matched.shape[1]))
-        self.threshold[k] = stats.threshold
-        self.eligible[k], self.coefficient[k] = stats.eligible, stats.coefficient
+        self.coefficient[k] = cs.compute_statistics().coefficient
         self.action_code[k] = cs.store.action_code
 
 
@@ -171,20 +169,20 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
         if i == 0:  # each run draws its next block into its row
             draw_blocks(systems, ties, noise if noisy else None)
         msg = world.messages(t)                                        # step 1
-        admission = cycle.Admission(rules.threshold, rules.eligible,   # steps 2-3 (memo)
-                                    rules.admitted[every_run, msg], None, False)
+        admitted = rules.admitted[every_run, msg]                      # steps 2-3 (memo)
         if p.covering:                                                 # step 3b
-            admission = _cover(systems, rules, strength, msg, previous, admission)
-        bidding = cycle.auction(rules.coefficient, strength, admission,  # step 4
-                                noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
-        winner = bidding.winner
-        cycle.collect_taxes(strength, rules.rates[every_run, msg], winner,  # step 5
-                            p.tax_scheme)
-        cycle.clear(strength, bidding.bids, winner, previous, p.bucket_brigade)  # step 6
-        ok = world.judge(cycle.effect(rules.action_code, winner).action)      # step 7
+            admitted = _cover(systems, rules, strength, msg, previous, admitted)
+        auction = cycle.auction_batch(rules.coefficient, strength, admitted,  # step 4
+                                      noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
+        winners = auction.winners
+        cycle.taxation_batch(strength, rules.rates[every_run, msg], winners,  # step 5
+                             p.tax_scheme)
+        cycle.clearinghouse_batch(strength, auction.bids, winners, previous,  # step 6
+                                  p.bucket_brigade)
+        ok = world.judge(cycle.effector_batch(rules.action_code, winners).action)  # step 7
         correct[:, t] = ok
-        cycle.reinforce(strength, winner, ok, p.reward, p.punishment)         # step 8
-        previous = winner.of_run                                             # step 9
+        cycle.reinforcement_batch(strength, winners, ok, p.reward, p.punishment)  # step 8
+        previous = winners.of_run                                            # step 9
         if cycle.ga_due(t + 1, p.ga_period):
             for k, cs in enumerate(systems):
                 cs.store.strength[:] = strength[k]
@@ -199,16 +197,16 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
 
 
 def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
-           previous: np.ndarray, admission: cycle.Admission) -> cycle.Admission:
+           previous: np.ndarray, admitted: np.ndarray) -> np.ndarray:
     """Covering for the runs that need it (rare): :func:`covering.may_need` marks the
     runs whose pool may need a cover (empty, or with ``cover_below`` = φ > 0 weaker than
     φ × the mean), :func:`covering.needed` decides for each as in a single run, and the
-    single run's step covers run k's store; then run k's tables are taken again."""
+    single run's step covers run k's store; then run k's tables are taken again.
+    Returns every run's pool (``admitted``, (B, N)) after covering."""
     p = systems[0].params
     changed = False
-    for k in np.flatnonzero(covering.may_need(admission.admitted, strength,
-                                              p.cover_below)).tolist():
-        if not covering.needed(admission.admitted[k].nonzero()[0], strength[k],
+    for k in np.flatnonzero(covering.may_need(admitted, strength, p.cover_below)).tolist():
+        if not covering.needed(admitted[k].nonzero()[0], strength[k],
                                p.cover_below):
             continue
         cs = systems[k]
@@ -221,10 +219,8 @@ def _cover(systems, rules: _Rules, strength: np.ndarray, msg: np.ndarray,
             strength[k] = cs.store.strength
             changed = True
     if not changed:
-        return admission
-    every_run = np.arange(len(systems))
-    return cycle.Admission(rules.threshold, rules.eligible, rules.admitted[every_run, msg],
-                           None, False)
+        return admitted
+    return rules.admitted[np.arange(len(systems)), msg]
 
 
 def _write_back(systems, strength, correct, previous, steps) -> None:

@@ -4,14 +4,14 @@ The cycle's steps are the functions of :mod:`~dhlcs_edu.engine.cycle`; this
 class keeps the state between cycles (the store, the cycle counter, the
 previous winner for the bucket brigade, the random streams, eq. (1)'s
 counters) and offers each step as a method that feeds the step function from
-that state and keeps its record:
+that state and keeps its record in ``cs.last`` under the step's name:
 
- 1. :meth:`read_detectors` -> ``Detectors``   6. :meth:`clear`     -> ``Clearing``
- 2. :meth:`match`          -> ``Match``       7. :meth:`effect`    -> ``Effect``
- 3. :meth:`admit`          -> ``Admission``   8. :meth:`reinforce` -> ``Reinforcement``
- 3b. :meth:`cover`         -> ``Cover``/None  9. :meth:`advance`   -> ``Advance``
- 4. :meth:`auction`        -> ``Auction``     then :meth:`trace`   -> :class:`Trace`
- 5. :meth:`collect_taxes`  -> ``Taxes``
+ 1. :meth:`detectors` -> ``Detectors``    6. :meth:`clearinghouse` -> ``Clearinghouse``
+ 2. :meth:`match`     -> ``Match``        7. :meth:`effector`      -> ``Effector``
+ 3. :meth:`admission` -> ``Admission``    8. :meth:`reinforcement` -> ``Reinforcement``
+ 3b. :meth:`cover`    -> ``Cover``/None   9. :meth:`advance`       -> ``Advance``
+ 4. :meth:`auction`   -> ``Auction``      then :meth:`trace`       -> :class:`Trace`
+ 5. :meth:`taxation`  -> ``Taxation``
 
 Calling them in this order gives exactly what :meth:`step` gives (the bucket
 brigade and the GA included); calling one too early raises a
@@ -30,6 +30,7 @@ import numpy as np
 
 from dhlcs_edu.engine import covering, cycle, state
 from dhlcs_edu.engine.approaches import APPROACHES
+from dhlcs_edu.engine.cycle import STEPS
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.performance import Performance
 from dhlcs_edu.engine.randomness import BlockStream, generators
@@ -39,13 +40,32 @@ from dhlcs_edu.engine.trace import Payment, Trace, build_trace
 from dhlcs_edu.errors import ParameterError, StepOrderError
 from dhlcs_edu.files import read_json
 
-__all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS"]
+__all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS", "StepRecords"]
 
-STEPS = ("read_detectors", "match", "admit", "cover", "auction", "collect_taxes", "clear",
-         "effect", "reinforce", "advance")
-"""The steps of one cycle, in order (``cover`` does nothing unless it is needed)."""
 _CACHE_LIMIT = 4096
 _READ, _MATCH, _ADMIT, _COVER, _AUCTION, _TAX, _CLEAR, _EFFECT, _REINFORCE, _ADVANCE = range(10)
+
+
+class StepRecords:
+    """The record of each step of the cycle in progress (or the last one), under the
+    step's name (:data:`~dhlcs_edu.engine.cycle.STEPS`): ``cs.last.auction`` is the
+    :class:`~dhlcs_edu.engine.cycle.Auction` that ``cs.auction()`` returned. None: that
+    step has not been taken yet (``cover`` and ``advance`` are None again once the next
+    cycle's ``detectors`` step starts)."""
+
+    __slots__ = STEPS
+
+    def __init__(self):
+        for name in STEPS:
+            setattr(self, name, None)
+
+    def items(self) -> list[tuple[str, object]]:
+        """``(step name, record)`` of every step taken, in the cycle's order."""
+        return [(name, record) for name in STEPS
+                if (record := getattr(self, name)) is not None]
+
+    def __repr__(self) -> str:
+        return "StepRecords(" + ", ".join(name for name, _ in self.items()) + ")"
 
 
 class ClassifierSystem:
@@ -56,9 +76,9 @@ class ClassifierSystem:
     rules. ``seed`` drives every random choice. ``record`` (default True) makes
     :meth:`step` and :meth:`finish` return a :class:`Trace`.
 
-    The records of the cycle in progress (or the last one) stay readable as
-    ``detectors``, ``matching``, ``admission``, ``covered``, ``bidding``,
-    ``taxation``, ``clearing``, ``effector``, ``reinforcement`` and ``advanced``.
+    The records of the cycle in progress (or the last one) stay readable in
+    :attr:`last` (a :class:`StepRecords`) under the names of the steps that made them:
+    ``cs.last.detectors``, ``cs.last.match``, … ``cs.last.advance``.
     """
 
     def __init__(self, params: Params | None = None, rules: str | Sequence[str] | None = None,
@@ -86,9 +106,7 @@ class ClassifierSystem:
         self._n_messages = 2 ** self.store.condition_length
         self.rules_changed()
         self._stage = _ADVANCE  # ready for read_detectors
-        self.detectors = self.matching = self.admission = self.covered = None
-        self.bidding = self.taxation = self.clearing = self.effector = None
-        self.reinforcement = self.advanced = None
+        self.last = StepRecords()
         self._winner_rule: str | None = None
         self._hit: tuple[cycle.Match, cycle.Admission, np.ndarray] | None = None
 
@@ -118,8 +136,8 @@ class ClassifierSystem:
                 store = self.store
                 dynamic = self.approach.admit(store.specificity, store.has_hash,
                                               matching.matched, store.strength.copy())
-            admission = cycle.admit(matching.matched, self.compute_statistics(),
-                                    self.params.empty_pool, dynamic)
+            admission = cycle.admission(matching.matched, self.compute_statistics(),
+                                        self.params.empty_pool, dynamic)
             rates = cycle.tax_rates(matching.matched, admission.admitted, self.params)
             for array in (matching.matched, admission.admitted, rates):
                 array.flags.writeable = False  # shared by the memo and the traces
@@ -140,7 +158,7 @@ class ClassifierSystem:
         return encode_message(messages, self.store.split)
 
     # -- the execution cycle, step by step ----------------------------------------
-    def read_detectors(self, messages: int | str | Sequence[str]) -> cycle.Detectors:
+    def detectors(self, messages: int | str | Sequence[str]) -> cycle.Detectors:
         """Step 1: read messages by detectors and place them on the message list."""
         if type(messages) is int and 0 <= messages < self._n_messages:
             message = messages  # the common case, checked without a call
@@ -149,104 +167,108 @@ class ClassifierSystem:
         if self._stage != _ADVANCE:
             raise self._out_of_order(_READ, _ADVANCE)
         self._stage = _READ
-        self.covered = self.advanced = None
+        last = self.last
+        last.cover = last.advance = None
         self._winner_rule = None
-        self.detectors = cycle.read_detectors(self.cycle, message)
-        return self.detectors
+        last.detectors = cycle.detectors(self.cycle, message)
+        return last.detectors
 
     def match(self) -> cycle.Match:
         """Step 2: compare the message list with all conditions."""
         if self._stage != _READ:
             raise self._out_of_order(_MATCH, _READ)
         self._stage = _MATCH
-        self._hit = self._analysed(self.detectors.message)
-        self.matching = self._hit[0]
-        return self.matching
+        self._hit = self._analysed(self.last.detectors.message)
+        self.last.match = self._hit[0]
+        return self.last.match
 
-    def admit(self) -> cycle.Admission:
+    def admission(self) -> cycle.Admission:
         """Step 3: the matching rules passing the approach enter the matching pool
         (``empty_pool`` says what happens when none does)."""
         if self._stage != _MATCH:
             raise self._out_of_order(_ADMIT, _MATCH)
         self._stage = _ADMIT
-        self.admission = self._hit[1]
-        return self.admission
+        self.last.admission = self._hit[1]
+        return self.last.admission
 
     def cover(self) -> covering.Cover | None:
         """Step 3b: with ``covering`` on and an empty pool (or, with ``cover_below`` = φ > 0,
-        a pool weaker than φ × the store's mean: :func:`covering.needed`), a new rule for this message
-        enters the pool (None: not needed). The derived data are refreshed as after
-        the GA, and the match and admission are taken again over the new store."""
+        a pool weaker than φ × the store's mean: :func:`covering.needed`), a new rule for
+        this message enters the pool (None: not needed). The derived data are refreshed as
+        after the GA, and the match and admission are taken again over the new store."""
         if self._stage != _ADMIT:
             raise self._out_of_order(_COVER, _ADMIT)
         self._stage = _COVER
-        p = self.params
-        if not p.covering or not covering.needed(self.admission.pool, self.store.strength,
+        p, last = self.params, self.last
+        if not p.covering or not covering.needed(last.admission.pool, self.store.strength,
                                                  p.cover_below):
             return None
-        message = self.detectors.message
-        self.covered, self.previous_winner = cycle.cover(
+        message = last.detectors.message
+        last.cover, self.previous_winner = cycle.cover(
             self.store, message, self.approach, p, self.rngs["cover"], self.previous_winner)
-        if self.covered.replaced >= 0:
+        if last.cover.replaced >= 0:
             self.rules_changed()
             self._hit = self._analysed(message)
-            self.matching, self.admission = self._hit[0], self._hit[1]
-        return self.covered
+            last.match, last.admission = self._hit[0], self._hit[1]
+        return last.cover
 
     def auction(self) -> cycle.Auction:
         """Step 4: every pool member bids; the highest effective bid wins (-1: none)."""
         p = self.params
         if self._stage == _ADMIT and not (p.covering and covering.needed(
-                self.admission.pool, self.store.strength, p.cover_below)):
+                self.last.admission.pool, self.store.strength, p.cover_below)):
             self._stage = _COVER  # nothing to cover: step 3b may be skipped
         if self._stage != _COVER:
             raise self._out_of_order(_AUCTION, _COVER if p.covering else _ADMIT)
         self._stage = _AUCTION
         noise = self.noise.next() if p.bid_noise > 0 else None
-        self.bidding = cycle.auction(self.compute_statistics().coefficient,
-                                     self.store.strength, self.admission, noise,
-                                     p.bid_noise, self.tie.next())
-        return self.bidding
+        self.last.auction = cycle.auction(self.compute_statistics().coefficient,
+                                          self.store.strength, self.last.admission, noise,
+                                          p.bid_noise, self.tie.next())
+        return self.last.auction
 
-    def collect_taxes(self) -> cycle.Taxes:
+    def taxation(self) -> cycle.Taxation:
         """Step 5: Tax_bid and Tax_life under ``tax_scheme`` (the paper's exempts the winner)."""
         if self._stage != _AUCTION:
             raise self._out_of_order(_TAX, _AUCTION)
         self._stage = _TAX
-        rates = self._hit[2]
-        self.taxation = cycle.collect_taxes(self.store.strength, rates, self.bidding.winner,
-                                            self.params.tax_scheme)
-        return self.taxation
+        last = self.last
+        last.taxation = cycle.taxation(self.store.strength, self._hit[2], last.auction.winner,
+                                       self.params.tax_scheme)
+        return last.taxation
 
-    def clear(self) -> cycle.Clearing:
+    def clearinghouse(self) -> cycle.Clearinghouse:
         """Step 6: the clearinghouse; the winner pays the bid it made in step 4."""
         if self._stage != _TAX:
             raise self._out_of_order(_CLEAR, _TAX)
         self._stage = _CLEAR
-        self.clearing = cycle.clear(self.store.strength, self.bidding.bids, self.bidding.winner,
-                                    self.previous_winner, self.params.bucket_brigade)
-        return self.clearing
+        last = self.last
+        last.clearinghouse = cycle.clearinghouse(self.store.strength, last.auction.bids,
+                                                 last.auction.winner, self.previous_winner,
+                                                 self.params.bucket_brigade)
+        return last.clearinghouse
 
-    def effect(self) -> cycle.Effect:
+    def effector(self) -> cycle.Effector:
         """Step 7: the winner's action goes to the effectors (None: no winner)."""
         if self._stage != _CLEAR:
             raise self._out_of_order(_EFFECT, _CLEAR)
         self._stage = _EFFECT
-        self.effector = cycle.effect(self._actions, self.bidding.winner)
-        return self.effector
+        self.last.effector = cycle.effector(self._actions, self.last.auction.winner)
+        return self.last.effector
 
-    def reinforce(self, correct: bool, reward: float | None = None) -> cycle.Reinforcement:
+    def reinforcement(self, correct: bool, reward: float | None = None
+                      ) -> cycle.Reinforcement:
         """Step 8: reward (or punish) the winner; record the move for eq. (1).
         ``reward`` overrides ``params.reward`` for this cycle (the robot's graded reward)."""
         if self._stage != _EFFECT:
             raise self._out_of_order(_REINFORCE, _EFFECT)
         self._stage = _REINFORCE
-        p = self.params
-        self.reinforcement = cycle.reinforce(self.store.strength, self.bidding.winner, correct,
-                                             p.reward if reward is None else reward,
-                                             p.punishment)
-        self.performance.record(self.reinforcement.correct)
-        return self.reinforcement
+        p, last = self.params, self.last
+        last.reinforcement = cycle.reinforcement(self.store.strength, last.auction.winner,
+                                                 correct, p.reward if reward is None
+                                                 else reward, p.punishment)
+        self.performance.record(last.reinforcement.correct)
+        return last.reinforcement
 
     def advance(self) -> cycle.Advance:
         """Step 9: count the cycle, run the GA when due, remember the winner for the
@@ -254,36 +276,37 @@ class ClassifierSystem:
         if self._stage != _REINFORCE:
             raise self._out_of_order(_ADVANCE, _REINFORCE)
         self._stage = _ADVANCE
-        winner = self.bidding.winner
+        winner = self.last.auction.winner
         due = cycle.ga_due(self.cycle + 1, self.params.ga_period)
         if due and winner >= 0:
             self._winner_rule = self.rule_text(winner)  # the GA may replace it
-        self.advanced = advanced = cycle.advance(self.cycle, winner, self.store,
-                                                 self.rngs["ga"], self.params)
+        self.last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
+                                                     self.rngs["ga"], self.params)
         self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
         if advanced.births:
             self.rules_changed()
-        return self.advanced
+        return advanced
 
     def trace(self) -> Trace:
-        """The :class:`Trace` of the cycle whose steps ran last (after reinforce)."""
-        if self._stage not in (_REINFORCE, _ADVANCE) or self.reinforcement is None:
-            raise StepOrderError("trace", "reinforce", STEPS[self._stage])
-        winner = self.bidding.winner
+        """The :class:`Trace` of the cycle whose steps ran last (after reinforcement)."""
+        last = self.last
+        if self._stage not in (_REINFORCE, _ADVANCE) or last.reinforcement is None:
+            raise StepOrderError("trace", "reinforcement", STEPS[self._stage])
+        winner = last.auction.winner
         rule = self._winner_rule or (self.rule_text(winner) if winner >= 0 else None)
-        births = self.advanced.births if self._stage == _ADVANCE else ()
-        return build_trace(self.detectors, self.store.split, self.store.action_length,
-                           self.matching, self.admission, self.covered, self.bidding,
-                           self.taxation, self.clearing, self.effector, self.reinforcement,
-                           births, rule)
+        births = last.advance.births if self._stage == _ADVANCE else ()
+        return build_trace(last.detectors, self.store.split, self.store.action_length,
+                           last.match, last.admission, last.cover, last.auction,
+                           last.taxation, last.clearinghouse, last.effector,
+                           last.reinforcement, births, rule)
 
     # -- whole cycles -------------------------------------------------------------
     def decide(self, messages: int | str | Sequence[str]) -> int | None:
         """Steps 1-7: from detector messages to the effector action.
 
-        Exactly :meth:`read_detectors`, :meth:`match`, :meth:`admit`, :meth:`cover`,
-        :meth:`auction`, :meth:`collect_taxes`, :meth:`clear` and :meth:`effect` in
-        order (tested), calling the same step functions of
+        Exactly :meth:`detectors`, :meth:`match`, :meth:`admission`, :meth:`cover`,
+        :meth:`auction`, :meth:`taxation`, :meth:`clearinghouse` and :meth:`effector`
+        in order (tested), calling the same step functions of
         :mod:`~dhlcs_edu.engine.cycle`; only the order checks between the steps are
         left out, since this is the order. The robot runs this five times per step."""
         if self._stage != _ADVANCE:
@@ -292,30 +315,31 @@ class ClassifierSystem:
             message = messages  # the common case, checked without a call
         else:
             message = self.encode(messages)
-        self.covered = self.advanced = self._winner_rule = None
-        self.detectors = cycle.read_detectors(self.cycle, message)
+        last = self.last
+        last.cover = last.advance = self._winner_rule = None
+        last.detectors = cycle.detectors(self.cycle, message)
         p, strength = self.params, self.store.strength
         hit = self._hit = self._memo.get(message) or self._analysed(message)
-        self.matching, self.admission = hit[0], hit[1]
+        last.match, last.admission = hit[0], hit[1]
         self._stage = _ADMIT
         if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):
             self.cover()  # rare: the method, which takes steps 2 and 3 again
             hit = self._hit
         noise = self.noise.next() if p.bid_noise > 0 else None
         statistics = self._statistics or self.compute_statistics()
-        self.bidding = bidding = cycle.auction(statistics.coefficient, strength, hit[1], noise,
-                                               p.bid_noise, self.tie.next())
-        winner = bidding.winner
-        self.taxation = cycle.collect_taxes(strength, hit[2], winner, p.tax_scheme)
-        self.clearing = cycle.clear(strength, bidding.bids, winner, self.previous_winner,
-                                    p.bucket_brigade)
-        self.effector = effector = cycle.effect(self._actions, winner)
+        last.auction = auction = cycle.auction(statistics.coefficient, strength, hit[1],
+                                               noise, p.bid_noise, self.tie.next())
+        winner = auction.winner
+        last.taxation = cycle.taxation(strength, hit[2], winner, p.tax_scheme)
+        last.clearinghouse = cycle.clearinghouse(strength, auction.bids, winner,
+                                                 self.previous_winner, p.bucket_brigade)
+        last.effector = effector = cycle.effector(self._actions, winner)
         self._stage = _EFFECT
         return effector.action
 
     def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
-        """Steps 8-9: exactly :meth:`reinforce` then :meth:`advance` (tested), on the same
-        step functions without the order checks between them; returns the trace if
+        """Steps 8-9: exactly :meth:`reinforcement` then :meth:`advance` (tested), on the
+        same step functions without the order checks between them; returns the trace if
         ``record`` is on.
 
         If the GA replaced this cycle's winner, the next cycle's bucket-brigade
@@ -323,8 +347,9 @@ class ClassifierSystem:
         """
         if self._stage != _EFFECT:
             raise self._out_of_order(_REINFORCE, _EFFECT)
-        p, winner = self.params, self.bidding.winner
-        self.reinforcement = reinforcement = cycle.reinforce(
+        p, last = self.params, self.last
+        winner = last.auction.winner
+        last.reinforcement = reinforcement = cycle.reinforcement(
             self.store.strength, winner, correct, p.reward if reward is None else reward,
             p.punishment)
         self.performance.record(reinforcement.correct)
@@ -333,8 +358,8 @@ class ClassifierSystem:
             self.advance()  # the method: it keeps the winner's text before the GA
         else:
             self._stage = _ADVANCE
-            self.advanced = advanced = cycle.advance(self.cycle, winner, self.store,
-                                                     self.rngs["ga"], p)
+            last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
+                                                    self.rngs["ga"], p)
             self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
         return self.trace() if self.record else None
 
@@ -363,12 +388,14 @@ class ClassifierSystem:
     @property
     def winner(self) -> int:
         """This cycle's winner (-1: none, or no auction yet)."""
-        return self.bidding.winner if self._stage >= _AUCTION and self.bidding else -1
+        auction = self.last.auction
+        return auction.winner if self._stage >= _AUCTION and auction else -1
 
     @property
     def correct(self) -> bool | None:
         """Was the last reinforced move correct (None before the first)."""
-        return self.reinforcement.correct if self.reinforcement is not None else None
+        reinforcement = self.last.reinforcement
+        return reinforcement.correct if reinforcement is not None else None
 
     def rule_text(self, i: int) -> str:
         """Rule i as text (cached until the rules change)."""
@@ -381,14 +408,15 @@ class ClassifierSystem:
         (see :func:`~dhlcs_edu.engine.store.store_view`)."""
         if self._texts is None:
             self._texts = self.store.texts()
-        if self.detectors is None or self._stage < _ADMIT:
+        last = self.last
+        if last.detectors is None or self._stage < _ADMIT:
             return store_view(self.store, self._texts)
         born = set()
-        if self.advanced is not None:
-            born = {b.replaced for b in self.advanced.births}
-        winner = self.bidding.winner if self._stage >= _AUCTION else -1
-        return store_view(self.store, self._texts, self.matching.matched,
-                          self.admission.admitted, winner, born)
+        if last.advance is not None:
+            born = {b.replaced for b in last.advance.births}
+        winner = last.auction.winner if self._stage >= _AUCTION else -1
+        return store_view(self.store, self._texts, last.match.matched,
+                          last.admission.admitted, winner, born)
 
     # -- save and load (see dhlcs_edu.engine.state) -------------------------------
     def state_dict(self) -> dict:

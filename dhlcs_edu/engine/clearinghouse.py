@@ -4,6 +4,11 @@
 by amount of its bid value and to increase its strength by reward value."
 With the bucket brigade on, the winner's payment goes to the previous
 cycle's winner (Holland; Goldberg's SCS ``clearinghouse``).
+
+Each step has two forms over the same arithmetic: one run (``strength`` of shape
+(N,), one winner) and a batch of runs (shape (B, N); ``rows`` are the runs that have
+a winner and ``winners`` their winners, as :class:`~dhlcs_edu.engine.cycle.Winners`
+holds them).
 """
 
 from __future__ import annotations
@@ -25,6 +30,21 @@ def clear(strength: np.ndarray, winner: int, payment: float, previous_winner: in
     return -1
 
 
+def clear_batch(strength: np.ndarray, rows: np.ndarray, winners: np.ndarray,
+                payments: np.ndarray, previous_winner: np.ndarray,
+                bucket_brigade: bool) -> np.ndarray:
+    """:func:`clear` for the runs ``rows`` of a batch at once: run ``rows[j]``'s winner
+    ``winners[j]`` pays ``payments[j]``; ``previous_winner`` holds every run's previous
+    winner (B,). Returns who received each payment (-1: nobody)."""
+    strength[rows, winners] -= payments
+    if not bucket_brigade:
+        return np.full(len(rows), -1)
+    payees = previous_winner[rows]
+    has = payees >= 0
+    strength[rows[has], payees[has]] += payments[has]
+    return payees
+
+
 def reinforce(strength: np.ndarray, winner: int, correct: bool, reward: float,
               punishment: float) -> float:
     """The environment's reward goes to the current winner (step 9).
@@ -40,4 +60,18 @@ def reinforce(strength: np.ndarray, winner: int, correct: bool, reward: float,
         return 0.0
     change = -min(punishment, float(strength[winner]))
     strength[winner] += change
+    return change
+
+
+def reinforce_batch(strength: np.ndarray, rows: np.ndarray, winners: np.ndarray,
+                    correct: np.ndarray, reward, punishment: float) -> np.ndarray:
+    """:func:`reinforce` for the runs ``rows`` of a batch at once: ``correct`` (B,) is
+    every run's verdict, ``reward`` one value or one per winning run. Returns the
+    changes applied, one per winning run."""
+    right = correct[rows]
+    change = np.where(right, reward, 0.0)
+    if punishment:
+        wrong = ~right
+        change[wrong] = -np.minimum(punishment, strength[rows[wrong], winners[wrong]])
+    strength[rows, winners] += change
     return change

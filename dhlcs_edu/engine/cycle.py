@@ -1,26 +1,33 @@
 """The execution cycle, one function per step, each returning a small frozen record.
 
-The paper's cycle (sections II and VI), in its order:
+The paper's cycle (sections II and VI), in its order; each step has one name, shared
+by its function here, its record and the :class:`ClassifierSystem` method and
+attribute (``cs.auction()`` returns an :class:`Auction`, kept as ``cs.last.auction``):
 
- 1. :func:`read_detectors` – the detector message(s) go on the message list
- 2. :func:`match`          – which classifiers' conditions match the message
- 3. :func:`admit`          – the approach's statistic of σ and its threshold
-                             decide which matching classifiers enter the matching pool
- 3b. covering (optional, :mod:`~dhlcs_edu.engine.covering`) – a new rule if the pool is empty
- 4. :func:`auction`        – every pool member bids; the highest effective bid wins
- 5. :func:`collect_taxes`  – Tax_bid and Tax_life
- 6. :func:`clear`          – the clearinghouse: the winner pays its bid (bucket brigade)
- 7. :func:`effect`         – the winner's action goes to the effectors
- 8. :func:`reinforce`      – the environment's reward (or punishment) goes to the winner
- 9. :func:`advance`        – the cycle counter, the previous winner for the bucket
-                             brigade, and the GA every ``ga_period`` cycles
+ 1. :func:`detectors`     – the detector message(s) go on the message list
+ 2. :func:`match`         – which classifiers' conditions match the message
+ 3. :func:`admission`     – the approach's statistic of σ and its threshold
+                            decide which matching classifiers enter the matching pool
+ 3b. :func:`cover`        – optional (:mod:`~dhlcs_edu.engine.covering`): a new rule if
+                            the pool is empty
+ 4. :func:`auction`       – every pool member bids; the highest effective bid wins
+ 5. :func:`taxation`      – Tax_bid and Tax_life
+ 6. :func:`clearinghouse` – the winner pays its bid (bucket brigade)
+ 7. :func:`effector`      – the winner's action goes to the effectors
+ 8. :func:`reinforcement` – the environment's reward (or punishment) goes to the winner
+ 9. :func:`advance`       – the cycle counter, the previous winner for the bucket
+                            brigade, and the GA every ``ga_period`` cycles
+
+(The paper's words: "In AOC the processes auction, clearinghouse and taxation are
+achieved"; detectors, effectors, reinforcement and advance are Goldberg's SCS.)
 
 Every function takes what it needs as arguments: nothing comes from a hidden
 earlier call. Steps 5-8 change ``strength`` in place (that is what they do in
-the paper) and return what they did. The same functions serve one run (arrays
-of shape (N,), ``winner`` an int, -1 for an empty pool) and a batch of runs
-(shape (B, N), ``winner`` a :class:`Winners` record): see
-:mod:`~dhlcs_edu.engine.batch`.
+the paper) and return what they did. Steps 4-8 also have a batch form for B runs
+at once (strengths of shape (B, N)), ``auction_batch`` and so on, returning batch
+records whose fields say what they hold; both forms call the same mechanism
+functions (:mod:`~dhlcs_edu.engine.auction`, :mod:`~dhlcs_edu.engine.taxes`,
+:mod:`~dhlcs_edu.engine.clearinghouse`). See :mod:`~dhlcs_edu.engine.batch`.
 """
 
 from __future__ import annotations
@@ -31,11 +38,18 @@ from typing import NamedTuple
 import numpy as np
 
 from dhlcs_edu.engine import auction as bidding
-from dhlcs_edu.engine import clearinghouse, covering, ga, taxes
+from dhlcs_edu.engine import clearinghouse as house
+from dhlcs_edu.engine import covering, ga, taxes
 from dhlcs_edu.engine.approaches import Approach
 from dhlcs_edu.engine.params import Params
-from dhlcs_edu.engine.rules import match as match_store
+from dhlcs_edu.engine.rules import match as match_rules
 from dhlcs_edu.engine.store import ClassifierStore
+
+STEPS = ("detectors", "match", "admission", "cover", "auction", "taxation", "clearinghouse",
+         "effector", "reinforcement", "advance")
+"""The steps of one cycle, in order (``cover`` does nothing unless it is needed): the
+names of the step functions, of the :class:`ClassifierSystem` methods and of the
+records kept in ``cs.last``."""
 
 
 class Statistics(NamedTuple):
@@ -64,13 +78,13 @@ class Match(NamedTuple):
 
 class Admission(NamedTuple):
     """Step 3: the approach's ``threshold`` and ``eligible`` mask, the ``admitted`` mask
-    (the matching pool), its indices ``pool`` (None in a batch), and ``fallback``: True
-    when nothing passed and ``empty_pool = "all_matched"`` admitted every match."""
+    (the matching pool), its indices ``pool``, and ``fallback``: True when nothing
+    passed and ``empty_pool = "all_matched"`` admitted every match."""
 
     threshold: float
     eligible: np.ndarray
     admitted: np.ndarray
-    pool: np.ndarray | None
+    pool: np.ndarray
     fallback: bool
 
 
@@ -83,24 +97,24 @@ class Auction(NamedTuple):
     winner: int
 
 
-class Taxes(NamedTuple):
-    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule."""
+class Taxation(NamedTuple):
+    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule (in a
+    batch, (B, N) arrays: one row per run)."""
 
     rates: np.ndarray
     amounts: np.ndarray
 
 
-class Clearing(NamedTuple):
-    """Step 6: ``payer`` (the winner) paid ``amount`` to ``payee`` (-1: out of the system).
-    ``payer`` is -1 when there was no winner. In a batch the fields are arrays over the
-    runs that have a winner (``Winners.rows``)."""
+class Clearinghouse(NamedTuple):
+    """Step 6: ``payer`` (the winner) paid ``amount`` to ``payee`` (-1: out of the
+    system). ``payer`` is -1 when there was no winner."""
 
     payer: int
     payee: int
     amount: float
 
 
-class Effect(NamedTuple):
+class Effector(NamedTuple):
     """Step 7: the effector ``action`` as an integer (None: no winner, nothing to do)."""
 
     action: int | None
@@ -109,8 +123,7 @@ class Effect(NamedTuple):
 class Reinforcement(NamedTuple):
     """Step 8: was the move ``correct``, the strength ``change`` paid to the winner
     (reward > 0, punishment < 0) and the winner's ``strength`` afterwards (None: no
-    winner). In a batch ``change`` is over the runs that have a winner and ``strength``
-    is None."""
+    winner)."""
 
     correct: bool
     change: float
@@ -126,6 +139,7 @@ class Advance(NamedTuple):
     births: tuple[ga.Birth, ...]
 
 
+# -- the records of a batch of B runs ---------------------------------------------
 class Winners(NamedTuple):
     """A batch's winners: ``of_run[k]`` is run k's winner (-1: an empty pool); ``rows``
     are the runs that have one and ``rules`` their winners, as the steps index them."""
@@ -135,13 +149,44 @@ class Winners(NamedTuple):
     rules: np.ndarray
 
 
+class BatchAuction(NamedTuple):
+    """Step 4 of B runs: ``bids`` and ``effective_bids`` (B, N) and the ``winners``."""
+
+    bids: np.ndarray
+    effective_bids: np.ndarray
+    winners: Winners
+
+
+class BatchClearinghouse(NamedTuple):
+    """Step 6 of B runs, over the runs that have a winner (``Winners.rows``): their
+    ``payers`` (the winners), ``payees`` (-1: out of the system) and ``amounts``."""
+
+    payers: np.ndarray
+    payees: np.ndarray
+    amounts: np.ndarray
+
+
+class BatchEffector(NamedTuple):
+    """Step 7 of B runs: ``action[k]`` is run k's effector action (-1: no winner)."""
+
+    action: np.ndarray
+
+
+class BatchReinforcement(NamedTuple):
+    """Step 8 of B runs: ``correct`` (B,) and the ``change`` paid to each winner, over
+    the runs that have one (``Winners.rows``)."""
+
+    correct: np.ndarray
+    change: np.ndarray
+
+
 def winners(winner: np.ndarray) -> Winners:
     """The :class:`Winners` of a (B,) array of winners."""
     rows = np.flatnonzero(winner >= 0)
     return Winners(winner, rows, winner[rows])
 
 
-NO_CLEARING = Clearing(-1, -1, 0.0)
+NO_CLEARING = Clearinghouse(-1, -1, 0.0)
 _record = tuple.__new__
 """``_record(Auction, (bids, ebids, winner))`` is ``Auction(bids, ebids, winner)`` without
 the keyword-argument machinery: twice as fast, and these records are built every cycle."""
@@ -157,7 +202,7 @@ def compute_statistics(store: ClassifierStore, approach: Approach, p: Params) ->
     return Statistics(float(threshold), eligible, coefficient)
 
 
-def read_detectors(cycle: int, message: int) -> Detectors:
+def detectors(cycle: int, message: int) -> Detectors:
     """Step 1: place the detector message (already encoded, see
     :func:`~dhlcs_edu.engine.rules.encode_message`) on the message list."""
     return _record(Detectors, (cycle, message))
@@ -165,11 +210,11 @@ def read_detectors(cycle: int, message: int) -> Detectors:
 
 def match(store: ClassifierStore, message: int) -> Match:
     """Step 2: compare the message list with every condition."""
-    return Match(message, match_store(store.care, store.value, message))
+    return Match(message, match_rules(store.care, store.value, message))
 
 
-def admit(matched: np.ndarray, statistics: Statistics, empty_pool: str,
-          dynamic: np.ndarray | None = None) -> Admission:
+def admission(matched: np.ndarray, statistics: Statistics, empty_pool: str,
+              dynamic: np.ndarray | None = None) -> Admission:
     """Step 3: the matching rules whose σ passes the approach enter the matching pool.
 
     ``empty_pool`` says what happens when none does ("no_winner" or "all_matched").
@@ -177,17 +222,22 @@ def admit(matched: np.ndarray, statistics: Statistics, empty_pool: str,
     (:meth:`Approach.admit`), used instead of the σ threshold.
     """
     admitted = matched & statistics.eligible if dynamic is None else dynamic.copy()
-    fallback = False
+    fallback = empty_pool == "all_matched" and not admitted.any()
+    if fallback:
+        admitted = matched
+    return Admission(statistics.threshold, statistics.eligible, admitted,
+                     admitted.nonzero()[0], fallback)
+
+
+def admission_table(matched: np.ndarray, statistics: Statistics, empty_pool: str
+                    ) -> np.ndarray:
+    """Step 3 for M messages at once (``matched`` (M, N), one row per message): the
+    ``admitted`` mask of each, as :func:`admission` takes it for one message."""
+    admitted = matched & statistics.eligible
     if empty_pool == "all_matched":
-        if matched.ndim == 1:
-            if not admitted.any():
-                admitted, fallback = matched, True
-        else:
-            empty = ~admitted.any(axis=1)
-            admitted[empty] = matched[empty]
-            fallback = empty
-    pool = admitted.nonzero()[0] if admitted.ndim == 1 else None
-    return Admission(statistics.threshold, statistics.eligible, admitted, pool, fallback)
+        empty = ~admitted.any(axis=1)
+        admitted[empty] = matched[empty]
+    return admitted
 
 
 def cover(store: ClassifierStore, message: int, approach: Approach, p: Params,
@@ -203,16 +253,24 @@ def cover(store: ClassifierStore, message: int, approach: Approach, p: Params,
 
 
 def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
-            noise: np.ndarray | None, bid_noise: float, u) -> Auction:
+            noise: np.ndarray | None, bid_noise: float, u: float) -> Auction:
     """Step 4: ``bid = C_bid·(b1 + b2·σ)·strength``; ``ebid = bid + bid_noise·noise``;
     the highest effective bid in the pool wins, ties broken by the uniform ``u``."""
     bids = bidding.bids(coefficient, strength)
     ebids = bidding.effective_bids(bids, noise, bid_noise)
-    if admission.pool is not None:
-        winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
-    else:
-        winner = winners(bidding.select_winners(ebids, admission.admitted, u))
+    winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
     return _record(Auction, (bids, ebids, winner))
+
+
+def auction_batch(coefficient: np.ndarray, strength: np.ndarray, admitted: np.ndarray,
+                  noise: np.ndarray | None, bid_noise: float, u: np.ndarray
+                  ) -> BatchAuction:
+    """:func:`auction` for B runs: ``admitted`` (B, N) holds each run's matching pool,
+    ``u`` (B,) each run's tie-break."""
+    bids = bidding.bids(coefficient, strength)
+    ebids = bidding.effective_bids(bids, noise, bid_noise)
+    return _record(BatchAuction, (bids, ebids,
+                                  winners(bidding.select_winners(ebids, admitted, u))))
 
 
 def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params) -> np.ndarray:
@@ -223,69 +281,75 @@ def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params) -> np.ndarra
     return taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
 
 
-def collect_taxes(strength: np.ndarray, rates: np.ndarray, winner, scheme: str) -> Taxes:
+def taxation(strength: np.ndarray, rates: np.ndarray, winner: int, scheme: str) -> Taxation:
     """Step 5: take ``rate · strength`` from every rule. Under the paper's scheme the
     winner is exempt from Tax_bid (``rates`` come from :func:`tax_rates`)."""
     if scheme == "paper":
-        if isinstance(winner, int):
-            if winner >= 0:
-                rates = rates.copy()
-                rates[winner] = 0.0
-        else:
-            rates = rates.copy()
-            rates[winner.rows, winner.rules] = 0.0
-    return _record(Taxes, (rates, taxes.collect(strength, rates)))
+        rates = taxes.exempt_winner(rates, winner)
+    return _record(Taxation, (rates, taxes.collect(strength, rates)))
 
 
-def clear(strength: np.ndarray, bids: np.ndarray, winner, previous_winner,
-          bucket_brigade: bool) -> Clearing:
+def taxation_batch(strength: np.ndarray, rates: np.ndarray, winners: Winners,
+                   scheme: str) -> Taxation:
+    """:func:`taxation` for B runs: ``strength`` and ``rates`` (B, N)."""
+    if scheme == "paper":
+        rates = taxes.exempt_winners(rates, winners.rows, winners.rules)
+    return _record(Taxation, (rates, taxes.collect(strength, rates)))
+
+
+def clearinghouse(strength: np.ndarray, bids: np.ndarray, winner: int, previous_winner: int,
+                  bucket_brigade: bool) -> Clearinghouse:
     """Step 6: the winner pays the bid it made in step 4, to the previous cycle's
     winner under the bucket brigade, otherwise out of the system."""
-    if isinstance(winner, int):
-        if winner < 0:
-            return NO_CLEARING
-        amount = float(bids[winner])
-        payee = clearinghouse.clear(strength, winner, amount, previous_winner, bucket_brigade)
-        return _record(Clearing, (winner, payee, amount))
-    rows, w = winner.rows, winner.rules
-    amount = bids[rows, w]
-    strength[rows, w] -= amount
-    payee = -1
-    if bucket_brigade:
-        payee = previous_winner[rows]
-        has = payee >= 0
-        strength[rows[has], payee[has]] += amount[has]
-    return _record(Clearing, (w, payee, amount))
+    if winner < 0:
+        return NO_CLEARING
+    amount = float(bids[winner])
+    payee = house.clear(strength, winner, amount, previous_winner, bucket_brigade)
+    return _record(Clearinghouse, (winner, payee, amount))
 
 
-def effect(action_code, winner) -> Effect:
-    """Step 7: the winner's action goes to the effectors (None or -1: no winner).
+def clearinghouse_batch(strength: np.ndarray, bids: np.ndarray, winners: Winners,
+                        previous_winner: np.ndarray, bucket_brigade: bool
+                        ) -> BatchClearinghouse:
+    """:func:`clearinghouse` for B runs; ``previous_winner`` (B,) is each run's."""
+    rows, rules = winners.rows, winners.rules
+    amounts = bids[rows, rules]
+    payees = house.clear_batch(strength, rows, rules, amounts, previous_winner,
+                               bucket_brigade)
+    return _record(BatchClearinghouse, (rules, payees, amounts))
+
+
+def effector(action_code, winner: int) -> Effector:
+    """Step 7: the winner's action goes to the effectors (None: no winner).
 
     ``action_code`` holds each rule's action as an integer (a list or an array)."""
-    if isinstance(winner, int):
-        return _record(Effect, (int(action_code[winner]) if winner >= 0 else None,))
-    action = np.full(len(winner.of_run), -1, dtype=np.int64)
-    action[winner.rows] = action_code[winner.rows, winner.rules]
-    return _record(Effect, (action,))
+    return _record(Effector, (int(action_code[winner]) if winner >= 0 else None,))
 
 
-def reinforce(strength: np.ndarray, winner, correct, reward: float,
-              punishment: float) -> Reinforcement:
+def effector_batch(action_code: np.ndarray, winners: Winners) -> BatchEffector:
+    """:func:`effector` for B runs: ``action_code`` (B, N); -1 where a run has no winner."""
+    action = np.full(len(winners.of_run), -1, dtype=np.int64)
+    action[winners.rows] = action_code[winners.rows, winners.rules]
+    return _record(BatchEffector, (action,))
+
+
+def reinforcement(strength: np.ndarray, winner: int, correct: bool, reward: float,
+                  punishment: float) -> Reinforcement:
     """Step 8: pay ``reward`` to a correct winner; take ``punishment`` (at most its
     strength) from a wrong one."""
-    if isinstance(winner, int):
-        if winner < 0:
-            return _record(Reinforcement, (bool(correct), 0.0, None))
-        change = clearinghouse.reinforce(strength, winner, bool(correct), reward, punishment)
-        return _record(Reinforcement, (bool(correct), change, float(strength[winner])))
-    rows, w = winner.rows, winner.rules
-    right = correct[rows]
-    change = np.where(right, reward, 0.0)
-    if punishment:
-        wrong = ~right
-        change[wrong] = -np.minimum(punishment, strength[rows[wrong], w[wrong]])
-    strength[rows, w] += change
-    return _record(Reinforcement, (correct, change, None))
+    if winner < 0:
+        return _record(Reinforcement, (bool(correct), 0.0, None))
+    change = house.reinforce(strength, winner, bool(correct), reward, punishment)
+    return _record(Reinforcement, (bool(correct), change, float(strength[winner])))
+
+
+def reinforcement_batch(strength: np.ndarray, winners: Winners, correct: np.ndarray,
+                        reward, punishment: float) -> BatchReinforcement:
+    """:func:`reinforcement` for B runs: ``correct`` (B,) is every run's verdict,
+    ``reward`` one value or one per winning run (``Winners.rows``)."""
+    change = house.reinforce_batch(strength, winners.rows, winners.rules, correct, reward,
+                                   punishment)
+    return _record(BatchReinforcement, (correct, change))
 
 
 def ga_due(cycle: int, ga_period: int) -> bool:

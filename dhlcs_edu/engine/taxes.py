@@ -13,7 +13,9 @@ Two schemes, selected by ``tax_scheme``:
     winner included.
 
 Rates are fractions of the current strength. The functions return the rate
-per classifier; :func:`collect` takes the tax and returns the amounts.
+per classifier; :func:`collect` takes the tax and returns the amounts. Under the
+paper's scheme the winner, known only after the auction, is then exempted from
+Tax_bid (:func:`exempt_winner`, or :func:`exempt_winners` for a batch of runs).
 """
 
 from __future__ import annotations
@@ -33,6 +35,22 @@ def paper_rates(matched: np.ndarray, admitted: np.ndarray, winner_mask: np.ndarr
 def goldberg_rates(matched: np.ndarray, tax_bid: float, tax_life: float) -> np.ndarray:
     """Tax_life on everyone, plus Tax_bid on every matching classifier."""
     return np.where(matched, tax_life + tax_bid, tax_life)
+
+
+def exempt_winner(rates: np.ndarray, winner: int) -> np.ndarray:
+    """The paper's rates with the winner exempt (a copy; -1: no winner, no change)."""
+    if winner < 0:
+        return rates
+    rates = rates.copy()
+    rates[winner] = 0.0
+    return rates
+
+
+def exempt_winners(rates: np.ndarray, rows: np.ndarray, winners: np.ndarray) -> np.ndarray:
+    """:func:`exempt_winner` for a batch (B, N): run ``rows[j]``'s winner ``winners[j]``."""
+    rates = rates.copy()
+    rates[rows, winners] = 0.0
+    return rates
 
 
 def collect(strength: np.ndarray, rates: np.ndarray) -> np.ndarray:

@@ -95,7 +95,7 @@ class Trace:
         }
 
 
-def payments(clearing: steps.Clearing, reinforcement: steps.Reinforcement
+def payments(clearing: steps.Clearinghouse, reinforcement: steps.Reinforcement
              ) -> tuple[Payment, ...]:
     """The clearinghouse's payment and the reinforcement as :class:`Payment` records."""
     if clearing.payer < 0:
@@ -109,15 +109,16 @@ def payments(clearing: steps.Clearing, reinforcement: steps.Reinforcement
 
 def build_trace(detectors: steps.Detectors, lengths: tuple[int, ...], action_length: int,
                 match: steps.Match, admission: steps.Admission, cover: Cover | None,
-                auction: steps.Auction, taxes: steps.Taxes, clearing: steps.Clearing,
-                effect: steps.Effect, reinforcement: steps.Reinforcement,
+                auction: steps.Auction, taxation: steps.Taxation,
+                clearinghouse: steps.Clearinghouse, effector: steps.Effector,
+                reinforcement: steps.Reinforcement,
                 births: tuple[Birth, ...], winner_rule: str | None) -> Trace:
     """The :class:`Trace` of one cycle from its step records."""
-    action = effect.action
+    action = effector.action
     return Trace(
         detectors.cycle + 1, detectors.message, lengths, match.matched, admission.admitted,
         auction.bids, auction.winner, winner_rule, reinforcement.strength,
         bits_to_str(action, action_length) if action is not None else None,
-        taxes.amounts, payments(clearing, reinforcement), float(reinforcement.change),
+        taxation.amounts, payments(clearinghouse, reinforcement), float(reinforcement.change),
         reinforcement.correct, births, cover, admission.threshold, auction.effective_bids,
-        taxes.rates)
+        taxation.rates)

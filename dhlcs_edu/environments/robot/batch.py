@@ -19,7 +19,7 @@ different classifier systems' steps are interleaved, and they share nothing.
 So **run k of a batch is exactly** ``controllers[k].run(steps)``: the same
 per-step arrays, and afterwards the same state (rules, strengths, counters,
 random streams, world), so a controller may go on stepping alone (tests check
-all of it; the last cycle's step records, such as ``cs.bidding``, are not kept).
+all of it; the last cycle's step records, such as ``cs.last.auction``, are not kept).
 Rare events go through the single-run functions on that system's own store:
 covering (:func:`~dhlcs_edu.engine.cycle.cover`, and ZCS's φ test where the
 vectorised shortcut cannot decide) and the GA
@@ -232,12 +232,13 @@ class _Batch:
                 values[j] = self._inputs(self.nodes[j], message, outputs)
             self._decide(level, i, values, outputs)
         p, winner = self.params, cycle.winners(self.winner)         # steps 5-6
-        cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
-        cycle.clear(self.strength, self.bids, winner, self.previous, p.bucket_brigade)
+        cycle.taxation_batch(self.strength, self.rates, winner, p.tax_scheme)
+        cycle.clearinghouse_batch(self.strength, self.bids, winner, self.previous,
+                                  p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, values)
         ok = np.array(self.ok)                                       # steps 8-9
-        cycle.reinforce(self.strength, winner, ok, np.array(self.reward)[winner.rows],
-                        p.punishment)
+        cycle.reinforcement_batch(self.strength, winner, ok,
+                                  np.array(self.reward)[winner.rows], p.punishment)
         self.correct[:, t] = ok
         self.previous = self.winner.copy()
         if cycle.ga_due(t + 1, p.ga_period):
@@ -272,13 +273,13 @@ class _Batch:
         for j in level:
             node = self.nodes[j]
             self.rates[node.rows] = node.rates[robots, node.message]
-        admission = cycle.Admission(None, None, self.admitted[rows], None, False)
         noise = self.noise[rows, i] if self.noisy else None
-        bidding = cycle.auction(self.coefficient[rows], self.strength[rows], admission, noise,
-                                p.bid_noise, self.ties[rows, i])
-        self.bids[rows] = bidding.bids
-        self.winner[rows] = bidding.winner.of_run
-        action = cycle.effect(self.action_code[rows], bidding.winner).action
+        auction = cycle.auction_batch(self.coefficient[rows], self.strength[rows],
+                                      self.admitted[rows], noise, p.bid_noise,
+                                      self.ties[rows, i])
+        self.bids[rows] = auction.bids
+        self.winner[rows] = auction.winners.of_run
+        action = cycle.effector_batch(self.action_code[rows], auction.winners).action
         for j in level:
             node = self.nodes[j]
             start = node.rows.start - rows.start
