@@ -19,7 +19,7 @@ class ParameterError(ValueError):
 class StepOrderError(ParameterError):
     """A step of the execution cycle was called out of order.
 
-    Reads ``step = 'auction': call admit() first (the last step was read_detectors())``.
+    Reads ``step = 'auction': call admission() first (the last step was detectors())``.
     """
 
     def __init__(self, step: str, needed: str, last: str):

@@ -144,14 +144,14 @@ def test_cycle_stepper_shows_each_step_record_and_play_drives_it():
     from dhlcs_edu.teaching.widgets.cycle import STEPS, cycle_records, cycle_stepper
 
     box = cycle_stepper()
-    assert "read_detectors()" in box.html.value and "Detectors" in box.html.value
-    box.play.value = STEPS.index("clear")                  # Python sets Play: link follows
-    assert box.controls["phase"].value == STEPS.index("clear")
-    assert "Clearing" in box.html.value and "-22.5" in box.html.value
+    assert "step 1 of 9: detectors()" in box.html.value and "Detectors" in box.html.value
+    box.play.value = STEPS.index("clearinghouse")          # Python sets Play: link follows
+    assert box.controls["phase"].value == STEPS.index("clearinghouse")
+    assert "Clearinghouse" in box.html.value and "-22.5" in box.html.value
     box.controls["bucket_brigade"].value = True            # the bid now goes to rule 1
     assert "+22.5" in box.html.value
     box.controls["scheme"].value = "goldberg"
-    box.controls["phase"].value = STEPS.index("collect_taxes")
+    box.controls["phase"].value = STEPS.index("taxation")
     assert "0.11" in box.html.value                        # Tax_bid + Tax_life on matches
     phases = cycle_records()
     assert [p.step for p in phases] == list(STEPS)

@@ -139,7 +139,7 @@ async def test_phases_replay_the_cycle_and_step_past_the_last():
         assert app.session.cycle == 2 and app.phase == 0
         view = app.query_one(CycleView)
         text = "\n".join(line.plain for line in view.lines())
-        assert "phase 1/8: message" in text and "4 auction" not in text
+        assert "phase 1/8: detectors" in text and "4 auction" not in text
         assert "▶" not in text  # the winner is not told before the auction
         await pilot.press(*["full_stop"] * 3)
         text = "\n".join(line.plain for line in view.lines())

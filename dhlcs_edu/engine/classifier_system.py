@@ -105,7 +105,7 @@ class ClassifierSystem:
         self.record = True
         self._n_messages = 2 ** self.store.condition_length
         self.rules_changed()
-        self._stage = _ADVANCE  # ready for read_detectors
+        self._stage = _ADVANCE  # ready for detectors
         self.last = StepRecords()
         self._winner_rule: str | None = None
         self._hit: tuple[cycle.Match, cycle.Admission, np.ndarray] | None = None

@@ -157,7 +157,7 @@ def taxes(page: Page, panel: Locator) -> Locator:
 def bucket_brigade(page: Page, panel: Locator) -> Locator:
     # The cycle stepper: Play walks through the nine steps of one cycle.
     stepper = lab.output_of(panel, "cycle_stepper()")
-    expect(stepper).to_contain_text("step 1 of 9: read_detectors()")
+    expect(stepper).to_contain_text("step 1 of 9: detectors()")
     play = lab.play_button(stepper)
     play.click()
     expect(stepper).to_contain_text("step 2 of 9: match()", timeout=lab.CHANGE_TIMEOUT_MS)

@@ -1,9 +1,9 @@
 """One LCS's last cycle as rows a student can read: credit assignment on screen.
 
 :func:`cycle_report` draws the engine's step records of the cycle
-(:mod:`dhlcs_edu.engine.cycle`: Match, Admission with the approach's threshold,
-Auction with every bid and effective bid, Taxes per rule, Clearing, Reinforcement,
-Advance with the GA's births), falling back on the cycle's
+(:mod:`dhlcs_edu.engine.cycle`, kept by step name: Match, Admission with the
+approach's threshold, Auction with every bid and effective bid, Taxation per rule,
+Clearinghouse, Reinforcement, Advance with the GA's births), falling back on the cycle's
 :class:`~dhlcs_edu.engine.trace.Trace` for an engine without them, plus what the
 session kept from before the cycle (strengths, σ, texts), and returns a frozen
 :class:`CycleReport`. Nothing is recomputed from the engine's
@@ -20,19 +20,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.approaches import APPROACHES
 
 from .session import Session
 
-PHASES = ("message", "match", "admit", "auction", "taxes", "clearinghouse", "reinforce", "GA")
-"""The phases the cycle view steps through, in the engine's order (steps 1-10)."""
+PHASES = ("detectors", "match", "admission", "auction", "taxation", "clearinghouse",
+          "reinforcement", "advance")
+"""The phases the cycle view steps through: the engine's steps
+(:data:`~dhlcs_edu.engine.cycle.STEPS`) in its order, less covering and the effectors."""
 PHASE_STEPS = ("1", "2", "3", "4", "5", "6", "8", "9")
 """The engine's step number each phase shows (dhlcs_edu.engine.classifier_system); the
 view numbers its phases 1-8 and names the engine's step beside (its step 7, the
 effectors, is the robot's move, shown in the world panel)."""
-PHASE_RECORDS = ("Detectors", "Match", "Admission", "Auction", "Taxes", "Clearing",
-                 "Reinforcement", "Advance")
-"""The engine's record of each step (dhlcs_edu.engine.cycle)."""
+PHASE_RECORDS = tuple(getattr(cycle, name.capitalize()).__name__ for name in PHASES)
+"""The engine's record of each phase's step (dhlcs_edu.engine.cycle: the step's name)."""
 
 
 @dataclass(frozen=True)
@@ -107,15 +109,16 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
     admission = records.get("admission")
     threshold = (float(admission.threshold) if admission is not None else
                  float(approach.threshold(before.specificity, before.has_hash, params.x)))
-    matched_mask = records["matching"].matched if "matching" in records else trace.matched_mask
+    matched_mask = records["match"].matched if "match" in records else trace.matched_mask
     admitted_mask = admission.admitted if admission is not None else trace.admitted_mask
-    bidding = records.get("bidding")
-    bids = bidding.bids if bidding is not None else trace.all_bids
-    ebids = bidding.effective_bids if bidding is not None else session.effective_bids.get(
-        name, bids)
-    winner = bidding.winner if bidding is not None else trace.winner
+    auction = records.get("auction")
+    bids = auction.bids if auction is not None else trace.all_bids
+    ebids = auction.effective_bids if auction is not None else trace.all_effective_bids
+    if ebids is None:
+        ebids = bids
+    winner = auction.winner if auction is not None else trace.winner
     taxes = records["taxation"].amounts if "taxation" in records else trace.taxes
-    clearing = records.get("clearing")
+    clearing = records.get("clearinghouse")
     if clearing is not None:
         payee, payment = (clearing.payee, float(clearing.amount)) if clearing.payer >= 0 \
             else (-1, 0.0)
@@ -127,9 +130,9 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
     reinforcement = records.get("reinforcement")
     reward_change = float(reinforcement.change) if reinforcement is not None else float(
         trace.reward)
-    births = tuple(records["advanced"].births) if "advanced" in records else tuple(trace.ga)
+    births = tuple(records["advance"].births) if "advance" in records else tuple(trace.ga)
     replaced = {b.replaced for b in births}
-    cover = records.get("covered", getattr(trace, "cover", None))
+    cover = records.get("cover", trace.cover)
     if cover is not None and cover.replaced < 0:
         cover = None
     indices = list(np.flatnonzero(matched_mask))

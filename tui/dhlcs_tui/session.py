@@ -9,7 +9,7 @@ Every step is watched for events (a GA event, a catch, the object reaching the
 goal), also the steps of a fast tick that are not fully recorded, so nothing
 happens between two pictures unannounced. For the cycle view the last step of
 each tick also keeps what the records alone do not hold: every rule's strength
-and text before the cycle, and the effective bids.
+and text before the cycle.
 """
 
 from __future__ import annotations
@@ -94,34 +94,6 @@ class Before:
     previous_winner: int
 
 
-STEP_RECORDS = ("matching", "admission", "covered", "bidding", "taxation", "clearing",
-                "reinforcement", "advanced")
-"""The steppable engine's frozen records of one cycle (ClassifierSystem attributes)."""
-
-
-def step_records(cs) -> dict:
-    """The last cycle's step records by name (empty for an engine without them)."""
-    return {name: record for name in STEP_RECORDS
-            if (record := getattr(cs, name, None)) is not None}
-
-
-def effective_bids(cs) -> np.ndarray | None:
-    """The last auction's effective bids: the steppable engine's ``Auction`` record
-    (``cs.bidding``) when there is one, else the running system's ``ebids``."""
-    bidding = getattr(cs, "bidding", None)
-    if bidding is not None:
-        return bidding.effective_bids
-    return getattr(cs, "ebids", None)
-
-
-def births(cs) -> tuple:
-    """The GA's births of the last cycle (``cs.advanced.births``, else ``cs.births``)."""
-    advanced = getattr(cs, "advanced", None)
-    if advanced is not None:
-        return tuple(advanced.births)
-    return tuple(getattr(cs, "births", ()) or ())
-
-
 def random_policy_floor(tolerance: int) -> float:
     """The share of correct moves of a uniformly random 4-bit output, computed.
 
@@ -155,10 +127,9 @@ class Session:
         self.history = History()
         self.events: deque[Event] = deque(maxlen=EVENTS)
         self.before: dict[str, Before] = {}
-        self.effective_bids: dict[str, np.ndarray] = {}
         self.step_records: dict[str, dict] = {}
-        """Per LCS, the engine's records of the last recorded cycle (Match, Admission,
-        Auction, Taxes, Clearing, Reinforcement, Advance), when the engine has them."""
+        """Per LCS, the engine's records of the last recorded cycle by step name
+        (``cs.last``: "match" -> Match, "admission" -> Admission, ... "advance")."""
         self.situation: str | None = None
 
     def next_approach(self) -> str:
@@ -196,10 +167,8 @@ class Session:
             record = controller.step(record=last)
             self.history.record(perf.proportion, perf.recent)
             self._watch(world, catches, goals)
-        self.effective_bids = {name: np.array(bids, copy=True)
-                               for name, cs in controller.systems.items()
-                               if (bids := effective_bids(cs)) is not None}
-        self.step_records = {name: step_records(cs) for name, cs in controller.systems.items()}
+        self.step_records = {name: dict(cs.last.items())
+                             for name, cs in controller.systems.items()}
         self.record = record
         return record
 
@@ -209,7 +178,7 @@ class Session:
             name: Before(cs.store.strength.copy(), cs.store.specificity.copy(),
                          cs.store.has_hash.copy(),
                          tuple(cs.rule_text(i) for i in range(cs.store.n)) if ga_due else None,
-                         getattr(cs, "previous_winner", -1))
+                         cs.previous_winner)
             for name, cs in self.controller.systems.items()}
 
     def _watch(self, world, catches: int, goals: int) -> None:
@@ -222,7 +191,8 @@ class Session:
             self.events.append(Event(cycle, "goal", "LOST: the object reached the goal first "
                                      f"(loss {world.goals_reached})",
                                      f"LOST: goal first ({world.goals_reached})"))
-        ga = {name: bs for name, cs in self.controller.systems.items() if (bs := births(cs))}
+        ga = {name: cs.last.advance.births for name, cs in self.controller.systems.items()
+              if cs.last.advance is not None and cs.last.advance.births}
         if ga:
             replaced = sum(len({b.replaced for b in bs}) for bs in ga.values())
             self.events.append(Event(cycle, "ga", f"GA event: {replaced} rules replaced in "

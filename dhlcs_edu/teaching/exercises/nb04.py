@@ -16,17 +16,19 @@ from dhlcs_edu.teaching.widgets.cycle import cycle_records
 EXERCISES = [
     ChoiceExercise(
         id="04.1", title="predict: where the winner first loses strength", var="step",
-        starter='step = ...  # "auction", "collect_taxes", "clear" or "reinforce"',
-        options=("auction", "collect_taxes", "clear", "reinforce"), answer="clear",
+        starter='step = ...  # "auction", "taxation", "clearinghouse" or "reinforcement"',
+        options=("auction", "taxation", "clearinghouse", "reinforcement"),
+        answer="clearinghouse",
         feedback={"auction": "the auction computes bids and picks the winner: does it "
                              "change any strength?",
-                  "collect_taxes": "under the paper's scheme, which tax does the winner pay?",
-                  "reinforce": "reinforcement adds the reward; the strength fell before that"},
+                  "taxation": "under the paper's scheme, which tax does the winner pay?",
+                  "reinforcement": "reinforcement adds the reward; the strength fell before "
+                                   "that"},
         hints=["The paper: the clearinghouse is used \"to decrease the strength of current "
                "winner by amount of its bid value\".",
                "The paper's Tax_bid spares the winner, and a winner matched, so no Tax_life."],
-        solution_code='step = "clear"',
-        wrong_answers=['step = "auction"', 'step = "collect_taxes"', 'step = "bid"'],
+        solution_code='step = "clearinghouse"',
+        wrong_answers=['step = "auction"', 'step = "taxation"', 'step = "bid"'],
         explanation="The auction only decides; the paper's taxes spare the winner; the "
                     "clearinghouse takes its bid; reinforcement pays the reward."),
     ValueExercise(
@@ -38,8 +40,8 @@ EXERCISES = [
                   (lambda e: 27.5 + 22.5, "no reward for a wrong move (the kit's punishment "
                    "is 0, so nothing else is taken either)"),
                   (lambda e: 27.5 - 5.0, "the paper exempts the winner from Tax_bid")],
-        hints=["Go through the steps: taxes (none for the winner), clear (its bid), "
-               "reinforce (nothing for a wrong move).", "50 − 0.45 · 50."],
+        hints=["Go through the steps: taxation (none for the winner), clearinghouse (its "
+               "bid), reinforcement (nothing for a wrong move).", "50 − 0.45 · 50."],
         solution_code="after_wrong = 50 - 0.45 * 50",
         wrong_answers=["after_wrong = 50", "after_wrong = 50 - 0.45 * 50 - 0.1 * 50",
                        "after_wrong = 'lower'"],

@@ -2,7 +2,7 @@
 
 :func:`cycle_records` calls the engine's steps one by one
 (:class:`~dhlcs_edu.engine.classifier_system.ClassifierSystem`'s
-``read_detectors`` ... ``advance``, each returning a frozen record of
+``detectors`` ... ``advance``, each returning a frozen record of
 :mod:`dhlcs_edu.engine.cycle`) and keeps each record with the strengths right
 after it, so a widget can show the cycle phase by phase as a pure lookup.
 """
@@ -16,22 +16,22 @@ import ipywidgets as widgets
 import numpy as np
 
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
+from dhlcs_edu.engine.cycle import STEPS as ENGINE_STEPS
 from dhlcs_edu.engine.params import Params
 from dhlcs_edu.teaching.widgets import demo, error_html, table_html
 
-STEPS = ("read_detectors", "match", "admit", "auction", "collect_taxes", "clear", "effect",
-         "reinforce", "advance")
+STEPS = tuple(step for step in ENGINE_STEPS if step != "cover")
 """The engine's steps in the paper's order (covering, step 3b, is off here)."""
 EXPLAIN = {
-    "read_detectors": "the detector message goes on the message list",
+    "detectors": "the detector message goes on the message list",
     "match": "every condition is compared with the message",
-    "admit": "the approach decides which matching rules enter the matching pool",
+    "admission": "the approach decides which matching rules enter the matching pool",
     "auction": "every pool member bids C_bid·(b1 + b2·σ)·S; the highest bid wins",
-    "collect_taxes": "Tax_bid and Tax_life are taken from the strengths",
-    "clear": "clearinghouse: the winner pays its bid (to the previous winner under the "
-             "bucket brigade, else out of the system)",
-    "effect": "the winner's action goes to the effectors",
-    "reinforce": "the environment rewards a correct move (or punishes a wrong one)",
+    "taxation": "Tax_bid and Tax_life are taken from the strengths",
+    "clearinghouse": "the winner pays its bid (to the previous winner under the "
+                     "bucket brigade, else out of the system)",
+    "effector": "the winner's action goes to the effectors",
+    "reinforcement": "the environment rewards a correct move (or punishes a wrong one)",
     "advance": "the cycle is counted; the winner becomes the next cycle's previous winner; "
                "the GA runs when due",
 }
@@ -65,11 +65,11 @@ def cycle_records(rules=WORKED_RULES, strengths=WORKED_STRENGTHS, message: str =
     cs.store.strength[:] = strengths
     phases = []
     for step in STEPS:
-        if step == "read_detectors":
-            record = cs.read_detectors(message)
-        elif step == "reinforce":
-            action = cs.effector.action
-            record = cs.reinforce(action is not None and action == correct_action)
+        if step == "detectors":
+            record = cs.detectors(message)
+        elif step == "reinforcement":
+            action = cs.last.effector.action
+            record = cs.reinforcement(action is not None and action == correct_action)
         else:
             record = getattr(cs, step)()
         phases.append(Phase(step, record, cs.store.strength.copy()))
@@ -106,9 +106,9 @@ def record_html(record: tuple, message_bits: int = 0, pool: np.ndarray | None = 
 
 
 def _pool(phases: list[Phase]) -> np.ndarray | None:
-    """The matching pool's mask of the cycle (from its ``admit`` phase)."""
+    """The matching pool's mask of the cycle (from its ``admission`` phase)."""
     for p in phases:
-        if p.step == "admit":
+        if p.step == "admission":
             return np.asarray(p.record.admitted, dtype=bool)
     return None
 

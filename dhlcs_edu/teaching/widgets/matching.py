@@ -107,10 +107,10 @@ def rule_shares(rules: list[str], messages, params: Params) -> dict[int, float]:
         raise ValueError(f"bid_noise = {params.bid_noise}: rule_shares needs 0 (with noise "
                          "every pool member can win; use auction.win_probabilities)")
     cs = ClassifierSystem(params, rules=rules, seed=0)
-    cs.read_detectors(messages)
+    cs.detectors(messages)
     cs.match()
-    pool = cs.admit().pool
-    if pool is None or len(pool) == 0:
+    pool = cs.admission().pool
+    if len(pool) == 0:
         return {}
     bids = cs.auction().bids
     best = max(float(bids[i]) for i in pool)

@@ -69,20 +69,20 @@ def row_line(row: Row, phase: int, noise: bool, rule_width: int, exact: bool = F
     show = {name: phase >= PHASES.index(name) for name in PHASES}
     tax_v, bucket_v, reward_v, before_v, after_v = shown_numbers(row)
     mark = "▶" if row.winner and show["auction"] else " "
-    pool = ("yes" if row.admitted else "no") if show["admit"] else "·"
+    pool = ("yes" if row.admitted else "no") if show["admission"] else "·"
     if not row.matched:
         pool = "—"
     bid = _num(row.bid if show["auction"] else None, 6)
     ebid = (" " + _num(row.effective_bid if show["auction"] else None)) if noise else ""
-    tax = _num(tax_v if show["taxes"] else None, 6)
+    tax = _num(tax_v if show["taxation"] else None, 6)
     bucket = _num(bucket_v if show["clearinghouse"] else None, 7, signed=True)
-    reward = _num(reward_v if show["reinforce"] else None, 7, signed=True)
-    after = f"{after_v:6.2f}" if show["reinforce"] else "     ·"
-    gone = "†GA" if row.replaced and show["GA"] else ""
+    reward = _num(reward_v if show["reinforcement"] else None, 7, signed=True)
+    after = f"{after_v:6.2f}" if show["reinforcement"] else "     ·"
+    gone = "†GA" if row.replaced and show["advance"] else ""
     rule = row.rule.replace(":", "→")
     full = ""
     if exact:
-        full = f"  {row.before:.6f} → " + (f"{row.after:.6f}" if show["reinforce"] else "·")
+        full = f"  {row.before:.6f} → " + (f"{row.after:.6f}" if show["reinforcement"] else "·")
     return (f"{mark} {row.index:>3} {rule:<{rule_width}}{row.sigma:5.2f} {pool:<4}"
             f"{bid}{ebid}{tax}{bucket}{reward} {before_v:6.2f} → {after}{gone}{full}")
 
@@ -95,7 +95,7 @@ def ordered(rows, phase: int) -> list[Row]:
     return sorted(rows, key=lambda r: (
         not (show["clearinghouse"] and r.received > 0),
         not (show["auction"] and r.winner),
-        not (show["admit"] and r.admitted),
+        not (show["admission"] and r.admitted),
         not r.matched,
         -(r.effective_bid or 0.0) if show["auction"] else 0.0,
         r.index))

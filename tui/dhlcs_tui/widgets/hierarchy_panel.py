@@ -94,7 +94,7 @@ def strength_before(session: Session, name: str) -> float | None:
     winner = record.traces[name].winner
     if winner < 0:
         return None
-    cover = session.step_records.get(name, {}).get("covered")
+    cover = session.step_records.get(name, {}).get("cover")
     if cover is not None and cover.replaced == winner:
         return float(cover.strength)
     return float(before.strength[winner])
