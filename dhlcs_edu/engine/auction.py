@@ -28,7 +28,11 @@ def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
 
 def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float) -> np.ndarray:
     """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws."""
-    return bid if noise is None or sigma == 0 else bid + sigma * noise
+    if noise is None or sigma == 0:
+        return bid
+    ebid = sigma * noise
+    ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
+    return ebid
 
 
 def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
@@ -43,7 +47,7 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
         pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
-    pool_bids = ebid[pool].tolist()  # a pool is small: plain lists beat numpy here
+    pool_bids = ebid.take(pool).tolist()  # a pool is small: plain lists beat numpy here
     best = max(pool_bids)
     k = pool_bids.count(best)
     if k == 1:

@@ -104,6 +104,7 @@ class ClassifierSystem:
         self.previous_winner = -1
         self.record = True
         self._n_messages = 2 ** self.store.condition_length
+        self._action_length = self.store.action_length
         self.rules_changed()
         self._stage = _ADVANCE  # ready for detectors
         self.last = StepRecords()
@@ -295,7 +296,7 @@ class ClassifierSystem:
         winner = last.auction.winner
         rule = self._winner_rule or (self.rule_text(winner) if winner >= 0 else None)
         births = last.advance.births if self._stage == _ADVANCE else ()
-        return build_trace(last.detectors, self.store.split, self.store.action_length,
+        return build_trace(last.detectors, self.store.split, self._action_length,
                            last.match, last.admission, last.cover, last.auction,
                            last.taxation, last.clearinghouse, last.effector,
                            last.reinforcement, births, rule)
@@ -356,11 +357,11 @@ class ClassifierSystem:
         if cycle.ga_due(self.cycle + 1, p.ga_period):
             self._stage = _REINFORCE
             self.advance()  # the method: it keeps the winner's text before the GA
-        else:
-            self._stage = _ADVANCE
-            last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
-                                                    self.rngs["ga"], p)
-            self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
+            return self.trace() if self.record else None
+        self._stage = _ADVANCE
+        last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
+                                                self.rngs["ga"], p)
+        self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
         return self.trace() if self.record else None
 
     def step(self, messages: int | str | Sequence[str],

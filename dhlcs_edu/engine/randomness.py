@@ -60,11 +60,12 @@ class BlockStream:
 
     def next(self):
         """This cycle's draw."""
-        if self.position == BLOCK:
+        position = self.position
+        if position == BLOCK:
             self.refill()
-        value = self.block[self.position]
-        self.position += 1
-        return value
+            position = 0
+        self.position = position + 1
+        return self.block[position]
 
     def state(self) -> dict:
         """JSON-able state: the generator state at the block start and the position."""

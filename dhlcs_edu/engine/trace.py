@@ -7,8 +7,6 @@ classifier system to show what a cycle did.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -28,64 +26,121 @@ class Payment(NamedTuple):
     kind: str  # "bid", "reward" or "punishment"
 
 
-@dataclass
-class Trace:
+class Trace(NamedTuple):
     """Everything one cycle did; plain data for notebooks and the TUI.
 
-    ``cycle`` counts cycles from 1 (this was the cycle-th). ``matched`` and
-    ``admitted`` are rule indices; ``bids`` are the bids of the admitted rules in
-    the same order (``all_bids`` and ``all_effective_bids`` hold every rule's);
-    ``threshold`` is the approach's threshold on σ; ``taxes`` (and ``tax_rates``)
-    have one entry per rule. ``winner_rule`` and ``winner_strength`` are taken at
-    the end of the cycle but before a GA event, which may replace the winner (then
-    ``ga`` says so). ``cover`` says what covering did (None: it was not needed or
-    is off). The record keeps the cycle's masks and derives the index lists on
-    first use, so recording every cycle stays cheap.
+    A trace holds the cycle's step records under the steps' names (``trace.auction``
+    is the :class:`~dhlcs_edu.engine.cycle.Auction`, ``trace.cover`` the
+    :class:`~dhlcs_edu.engine.covering.Cover` or None, ``trace.ga`` the GA's births),
+    and reads the usual facts from them on demand, so recording every cycle costs one
+    tuple: ``cycle`` counts cycles from 1 (this was the cycle-th); ``matched`` and
+    ``admitted`` are rule indices (``matched_mask`` and ``admitted_mask`` the masks);
+    ``bids`` are the bids of the admitted rules in the same order (``all_bids`` and
+    ``all_effective_bids`` hold every rule's); ``threshold`` is the approach's
+    threshold on σ; ``taxes`` (and ``tax_rates``) have one entry per rule.
+    ``winner_rule`` and ``winner_strength`` are taken at the end of the cycle but
+    before a GA event, which may replace the winner (then ``ga`` says so).
     """
 
-    cycle: int
-    message: int
+    detectors: steps.Detectors
     condition_lengths: tuple[int, ...]
-    matched_mask: np.ndarray
-    admitted_mask: np.ndarray
-    all_bids: np.ndarray
-    winner: int
+    action_length: int
+    match: steps.Match
+    admission: steps.Admission
+    cover: Cover | None
+    auction: steps.Auction
+    taxation: steps.Taxation
+    clearinghouse: steps.Clearinghouse
+    effector: steps.Effector
+    reinforcement: steps.Reinforcement
+    ga: tuple[Birth, ...]
     winner_rule: str | None
-    winner_strength: float | None
-    action: str | None
-    taxes: np.ndarray
-    payments: tuple[Payment, ...]
-    reward: float
-    correct: bool | None
-    ga: tuple[Birth, ...] = field(default=())
-    cover: Cover | None = None
-    threshold: float = float("inf")
-    all_effective_bids: np.ndarray | None = None
-    tax_rates: np.ndarray | None = None
 
-    @cached_property
+    @property
+    def cycle(self) -> int:
+        return self.detectors.cycle + 1
+
+    @property
+    def message(self) -> int:
+        return self.detectors.message
+
+    @property
     def messages(self) -> tuple[str, ...]:
         """The message list, one bit string per condition."""
-        return decode_message(self.message, self.condition_lengths)
+        return decode_message(self.detectors.message, self.condition_lengths)
 
-    @cached_property
+    @property
+    def matched_mask(self) -> np.ndarray:
+        return self.match.matched
+
+    @property
+    def admitted_mask(self) -> np.ndarray:
+        return self.admission.admitted
+
+    @property
     def matched(self) -> np.ndarray:
-        return np.flatnonzero(self.matched_mask)
+        return np.flatnonzero(self.match.matched)
 
-    @cached_property
+    @property
     def admitted(self) -> np.ndarray:
-        return np.flatnonzero(self.admitted_mask)
+        return np.flatnonzero(self.admission.admitted)
 
-    @cached_property
+    @property
+    def threshold(self) -> float:
+        return self.admission.threshold
+
+    @property
+    def all_bids(self) -> np.ndarray:
+        return self.auction.bids
+
+    @property
+    def all_effective_bids(self) -> np.ndarray:
+        return self.auction.effective_bids
+
+    @property
     def bids(self) -> np.ndarray:
-        return self.all_bids[self.admitted]
+        return self.auction.bids[self.admitted]
+
+    @property
+    def winner(self) -> int:
+        return self.auction.winner
+
+    @property
+    def winner_strength(self) -> float | None:
+        return self.reinforcement.strength
+
+    @property
+    def action(self) -> str | None:
+        action = self.effector.action
+        return bits_to_str(action, self.action_length) if action is not None else None
+
+    @property
+    def taxes(self) -> np.ndarray:
+        return self.taxation.amounts
+
+    @property
+    def tax_rates(self) -> np.ndarray:
+        return self.taxation.rates
+
+    @property
+    def payments(self) -> tuple[Payment, ...]:
+        return payments(self.clearinghouse, self.reinforcement)
+
+    @property
+    def reward(self) -> float:
+        return float(self.reinforcement.change)
+
+    @property
+    def correct(self) -> bool:
+        return self.reinforcement.correct
 
     def to_dict(self) -> dict:
         """A JSON-able dict."""
+        threshold = self.threshold
         return {
             "cycle": self.cycle, "messages": list(self.messages),
             "matched": self.matched.tolist(), "admitted": self.admitted.tolist(),
-            "threshold": self.threshold if np.isfinite(self.threshold) else str(self.threshold),
+            "threshold": threshold if np.isfinite(threshold) else str(threshold),
             "bids": self.bids.tolist(), "winner": self.winner, "winner_rule": self.winner_rule,
             "winner_strength": self.winner_strength,
             "action": self.action, "taxes": self.taxes.tolist(),
@@ -114,11 +169,6 @@ def build_trace(detectors: steps.Detectors, lengths: tuple[int, ...], action_len
                 reinforcement: steps.Reinforcement,
                 births: tuple[Birth, ...], winner_rule: str | None) -> Trace:
     """The :class:`Trace` of one cycle from its step records."""
-    action = effector.action
-    return Trace(
-        detectors.cycle + 1, detectors.message, lengths, match.matched, admission.admitted,
-        auction.bids, auction.winner, winner_rule, reinforcement.strength,
-        bits_to_str(action, action_length) if action is not None else None,
-        taxation.amounts, payments(clearinghouse, reinforcement), float(reinforcement.change),
-        reinforcement.correct, births, cover, admission.threshold, auction.effective_bids,
-        taxation.rates)
+    return tuple.__new__(Trace, (detectors, lengths, action_length, match, admission, cover,
+                                 auction, taxation, clearinghouse, effector, reinforcement,
+                                 births, winner_rule))
