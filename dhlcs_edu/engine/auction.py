@@ -60,14 +60,17 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
     masked = np.where(admitted, ebid, -np.inf)
-    winner = masked.argmax(axis=1)
+    winner = masked.argmax(axis=1)  # the first highest bid
     rows = np.arange(len(winner))
     best = masked[rows, winner]
-    tied = masked == best[:, None]
-    k = tied.sum(axis=1)
+    masked[rows, winner] = -np.inf  # is the highest bid tied? (another one as high)
+    tie = masked.max(axis=1) == best
     winner[best == -np.inf] = -1
-    ties = np.flatnonzero((k > 1) & (best > -np.inf))
-    if len(ties):  # the floor(u·k)-th tied rule: the first whose running count exceeds it
-        nth = (u[ties] * k[ties]).astype(np.int64)
-        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+    ties = np.flatnonzero(tie & (best > -np.inf))
+    if len(ties):  # the floor(u·k)-th of the k tied rules: the first whose running count
+        masked[ties, winner[ties]] = best[ties]  # exceeds it
+        tied = masked[ties] == best[ties, None]
+        k = tied.sum(axis=1)
+        nth = (u[ties] * k).astype(np.int64)
+        winner[ties] = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
     return winner

@@ -21,7 +21,8 @@ does, so its signals are drawn a block at a time.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,6 +95,29 @@ def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
             cs.noise.refill(out=noise[k])
 
 
+def prefetched_blocks(systems: Sequence[ClassifierSystem], steps: int, noisy: bool
+                      ) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
+    """Every block of tie-breaks (B, BLOCK) and bid noise (B, BLOCK, N) that ``steps``
+    cycles need, each drawn by :func:`draw_blocks` (each run from its own streams, in
+    order): the next block is drawn in a second thread while the batch runs on the
+    current one (numpy draws without holding the GIL), into a second pair of arrays. No
+    block beyond the last one needed is drawn, so every stream ends where a single run
+    leaves it."""
+    b, n = len(systems), systems[0].store.n
+    pairs = [(np.empty((b, BLOCK)), np.empty((b, BLOCK, n)) if noisy else None)
+             for _ in range(2)]
+    count = -(-steps // BLOCK)
+    if count == 0:
+        return
+    with ThreadPoolExecutor(1, thread_name_prefix="dhlcs-draw") as pool:
+        pending = pool.submit(draw_blocks, systems, *pairs[0])
+        for j in range(count):
+            pending.result()
+            if j + 1 < count:
+                pending = pool.submit(draw_blocks, systems, *pairs[(j + 1) % 2])
+            yield pairs[j % 2]
+
+
 def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
                     correct: np.ndarray) -> None:
     """Leave system ``cs`` of a batch as ``steps`` single cycles would: its counter, the
@@ -162,35 +186,38 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     previous = np.full(len(systems), -1)
     correct = np.zeros((len(systems), steps), dtype=bool)
     noisy = p.bid_noise > 0
-    ties = np.empty((len(systems), BLOCK))
-    noise = np.empty((len(systems), BLOCK, systems[0].store.n) if noisy else 0)
-    for t in range(steps):
-        i = t % BLOCK
-        if i == 0:  # each run draws its next block into its row
-            draw_blocks(systems, ties, noise if noisy else None)
-        msg = world.messages(t)                                        # step 1
-        admitted = rules.admitted[every_run, msg]                      # steps 2-3 (memo)
-        if p.covering:                                                 # step 3b
-            admitted = _cover(systems, rules, strength, msg, previous, admitted)
-        auction = cycle.auction_batch(rules.coefficient, strength, admitted,  # step 4
-                                      noise[:, i] if noisy else None, p.bid_noise, ties[:, i])
-        winners = auction.winners
-        cycle.taxation_batch(strength, rules.rates[every_run, msg], winners,  # step 5
-                             p.tax_scheme)
-        cycle.clearinghouse_batch(strength, auction.bids, winners, previous,  # step 6
-                                  p.bucket_brigade)
-        ok = world.judge(cycle.effector_batch(rules.action_code, winners).action)  # step 7
-        correct[:, t] = ok
-        cycle.reinforcement_batch(strength, winners, ok, p.reward, p.punishment)  # step 8
-        previous = winners.of_run                                            # step 9
-        if cycle.ga_due(t + 1, p.ga_period):
-            for k, cs in enumerate(systems):
-                cs.store.strength[:] = strength[k]
-                advanced = cycle.advance(t, int(previous[k]), cs.store, cs.rngs["ga"], p)
-                previous[k] = advanced.previous_winner
-                cs.rules_changed()
-                rules.load(k)
-                strength[k] = cs.store.strength
+    blocks = prefetched_blocks(systems, steps, noisy)  # each run's draws, a block ahead
+    try:
+        for t in range(steps):
+            i = t % BLOCK
+            if i == 0:
+                ties, noise = next(blocks)
+            msg = world.messages(t)                                        # step 1
+            admitted = rules.admitted[every_run, msg]                      # steps 2-3 (memo)
+            if p.covering:                                                 # step 3b
+                admitted = _cover(systems, rules, strength, msg, previous, admitted)
+            auction = cycle.auction_batch(rules.coefficient, strength, admitted,  # step 4
+                                          noise[:, i] if noisy else None, p.bid_noise,
+                                          ties[:, i])
+            winners = auction.winners
+            cycle.taxation_batch(strength, rules.rates[every_run, msg], winners,  # step 5
+                                 p.tax_scheme)
+            cycle.clearinghouse_batch(strength, auction.bids, winners, previous,  # step 6
+                                      p.bucket_brigade)
+            ok = world.judge(cycle.effector_batch(rules.action_code, winners).action)  # 7
+            correct[:, t] = ok
+            cycle.reinforcement_batch(strength, winners, ok, p.reward, p.punishment)  # 8
+            previous = winners.of_run                                            # step 9
+            if cycle.ga_due(t + 1, p.ga_period):
+                for k, cs in enumerate(systems):
+                    cs.store.strength[:] = strength[k]
+                    advanced = cycle.advance(t, int(previous[k]), cs.store, cs.rngs["ga"], p)
+                    previous[k] = advanced.previous_winner
+                    cs.rules_changed()
+                    rules.load(k)
+                    strength[k] = cs.store.strength
+    finally:
+        blocks.close()  # the drawing thread ends with the batch
     _write_back(systems, strength, correct, previous, steps)
     world.finish(steps)
     return BatchResult(correct, list(systems), list(environments))

@@ -30,18 +30,28 @@ def clear(strength: np.ndarray, winner: int, payment: float, previous_winner: in
     return -1
 
 
+def _entries(strength: np.ndarray) -> np.ndarray:
+    """A (B, N) strength array as a flat view of its B·N entries (one index per entry is
+    faster than two); an array that has no such view is refused, never copied."""
+    flat = strength.view()
+    flat.shape = (-1,)  # AttributeError rather than a silent copy
+    return flat
+
+
 def clear_batch(strength: np.ndarray, rows: np.ndarray, winners: np.ndarray,
                 payments: np.ndarray, previous_winner: np.ndarray,
                 bucket_brigade: bool) -> np.ndarray:
     """:func:`clear` for the runs ``rows`` of a batch at once: run ``rows[j]``'s winner
     ``winners[j]`` pays ``payments[j]``; ``previous_winner`` holds every run's previous
     winner (B,). Returns who received each payment (-1: nobody)."""
-    strength[rows, winners] -= payments
+    flat, n = _entries(strength), strength.shape[1]
+    paid = rows * n + winners
+    flat[paid] -= payments
     if not bucket_brigade:
         return np.full(len(rows), -1)
     payees = previous_winner[rows]
     has = payees >= 0
-    strength[rows[has], payees[has]] += payments[has]
+    flat[rows[has] * n + payees[has]] += payments[has]
     return payees
 
 
@@ -68,10 +78,11 @@ def reinforce_batch(strength: np.ndarray, rows: np.ndarray, winners: np.ndarray,
     """:func:`reinforce` for the runs ``rows`` of a batch at once: ``correct`` (B,) is
     every run's verdict, ``reward`` one value or one per winning run. Returns the
     changes applied, one per winning run."""
+    flat, paid = _entries(strength), rows * strength.shape[1] + winners
     right = correct[rows]
     change = np.where(right, reward, 0.0)
     if punishment:
         wrong = ~right
-        change[wrong] = -np.minimum(punishment, strength[rows[wrong], winners[wrong]])
-    strength[rows, winners] += change
+        change[wrong] = -np.minimum(punishment, flat[paid[wrong]])
+    flat[paid] += change
     return change
