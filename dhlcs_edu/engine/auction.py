@@ -51,7 +51,7 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
     best = max(pool_bids)
     k = pool_bids.count(best)
     if k == 1:
-        return int(pool[pool_bids.index(best)])
+        return pool.item(pool_bids.index(best))
     tied = [i for i, b in zip(pool.tolist(), pool_bids, strict=True) if b == best]
     return tied[int(u * k)]
 

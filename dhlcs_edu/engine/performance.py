@@ -42,9 +42,11 @@ class Performance:
         self._recent = np.zeros(window, dtype=bool)
 
     def record(self, correct: bool) -> None:
-        self._recent[self.moves % self.window] = correct
-        self.moves += 1
-        self.correct += bool(correct)
+        moves = self.moves
+        self._recent[moves % self.window] = correct
+        self.moves = moves + 1
+        if correct:
+            self.correct += 1
 
     def record_many(self, flags) -> None:
         """:meth:`record` of every flag in order, at once (a batch's write-back)."""
