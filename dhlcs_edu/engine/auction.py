@@ -61,16 +61,15 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
     masked = np.where(admitted, ebid, -np.inf)
     winner = masked.argmax(axis=1)  # the first highest bid
+    last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # and the last one
     rows = np.arange(len(winner))
     best = masked[rows, winner]
-    masked[rows, winner] = -np.inf  # is the highest bid tied? (another one as high)
-    tie = masked.max(axis=1) == best
+    ties = np.flatnonzero((last != winner) & (best > -np.inf))
     winner[best == -np.inf] = -1
-    ties = np.flatnonzero(tie & (best > -np.inf))
     if len(ties):  # the floor(u·k)-th of the k tied rules: the first whose running count
-        masked[ties, winner[ties]] = best[ties]  # exceeds it
-        tied = masked[ties] == best[ties, None]
+        tied = masked[ties] == best[ties, None]  # exceeds it
         k = tied.sum(axis=1)
         nth = (u[ties] * k).astype(np.int64)
-        winner[ties] = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+        chosen = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+        winner[ties] = np.where(k > 1, chosen, winner[ties])
     return winner

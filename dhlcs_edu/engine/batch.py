@@ -97,25 +97,33 @@ def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
 
 def prefetched_blocks(systems: Sequence[ClassifierSystem], steps: int, noisy: bool
                       ) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
-    """Every block of tie-breaks (B, BLOCK) and bid noise (B, BLOCK, N) that ``steps``
-    cycles need, each drawn by :func:`draw_blocks` (each run from its own streams, in
-    order): the next block is drawn in a second thread while the batch runs on the
-    current one (numpy draws without holding the GIL), into a second pair of arrays. No
-    block beyond the last one needed is drawn, so every stream ends where a single run
-    leaves it."""
+    """Every block of tie-breaks and bid noise that ``steps`` cycles need, cycle by
+    cycle: ``ties[i]`` (B,) and ``noise[i]`` (B, N) are every run's draws for cycle i of
+    the block. Each block is drawn by :func:`draw_blocks` (each run from its own
+    streams, in order); the next one is drawn in a second thread while the batch runs
+    on the current one (numpy draws without holding the GIL), into a second set of
+    arrays. No block beyond the last one needed is drawn, so every stream ends where a
+    single run leaves it."""
     b, n = len(systems), systems[0].store.n
-    pairs = [(np.empty((b, BLOCK)), np.empty((b, BLOCK, n)) if noisy else None)
-             for _ in range(2)]
+    sets = [(np.empty((b, BLOCK)), np.empty((b, BLOCK, n)) if noisy else None)
+            for _ in range(2)]
+
+    def draw(j: int) -> tuple[np.ndarray, np.ndarray | None]:
+        ties, noise = sets[j % 2]
+        draw_blocks(systems, ties, noise)
+        by_cycle = None if noise is None else np.ascontiguousarray(noise.transpose(1, 0, 2))
+        return ties.T.copy(), by_cycle
+
     count = -(-steps // BLOCK)
     if count == 0:
         return
     with ThreadPoolExecutor(1, thread_name_prefix="dhlcs-draw") as pool:
-        pending = pool.submit(draw_blocks, systems, *pairs[0])
+        pending = pool.submit(draw, 0)
         for j in range(count):
-            pending.result()
+            block = pending.result()
             if j + 1 < count:
-                pending = pool.submit(draw_blocks, systems, *pairs[(j + 1) % 2])
-            yield pairs[j % 2]
+                pending = pool.submit(draw, j + 1)
+            yield block
 
 
 def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
@@ -143,6 +151,8 @@ class _Rules:
         self.rates = np.empty((b, messages, n))
         self.coefficient = np.empty((b, n))
         self.action_code = np.empty((b, n), dtype=np.uint64)
+        self.admitted_rows = self.admitted.reshape(b * messages, n)  # views: row k·M + m
+        self.rates_rows = self.rates.reshape(b * messages, n)        # is run k's message m
         for k in range(b):
             self.load(k)
 
@@ -182,7 +192,7 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     world = batched(environments) if batched else _EachRun(environments, systems)
     rules = _Rules(systems)
     strength = np.stack([cs.store.strength for cs in systems])
-    every_run = np.arange(len(systems))
+    row_start = np.arange(len(systems)) * rules.admitted.shape[1]
     previous = np.full(len(systems), -1)
     correct = np.zeros((len(systems), steps), dtype=bool)
     noisy = p.bid_noise > 0
@@ -193,15 +203,15 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
             if i == 0:
                 ties, noise = next(blocks)
             msg = world.messages(t)                                        # step 1
-            admitted = rules.admitted[every_run, msg]                      # steps 2-3 (memo)
+            at = row_start + msg  # run k's table row for its message
+            admitted = rules.admitted_rows.take(at, axis=0)                # steps 2-3 (memo)
             if p.covering:                                                 # step 3b
                 admitted = _cover(systems, rules, strength, msg, previous, admitted)
             auction = cycle.auction_batch(rules.coefficient, strength, admitted,  # step 4
-                                          noise[:, i] if noisy else None, p.bid_noise,
-                                          ties[:, i])
+                                          noise[i] if noisy else None, p.bid_noise, ties[i])
             winners = auction.winners
-            cycle.taxation_batch(strength, rules.rates[every_run, msg], winners,  # step 5
-                                 p.tax_scheme)
+            cycle.taxation_batch(strength, rules.rates_rows.take(at, axis=0),  # step 5
+                                 winners, p.tax_scheme)
             cycle.clearinghouse_batch(strength, auction.bids, winners, previous,  # step 6
                                       p.bucket_brigade)
             ok = world.judge(cycle.effector_batch(rules.action_code, winners).action)  # 7
