@@ -25,9 +25,10 @@ Every function takes what it needs as arguments: nothing comes from a hidden
 earlier call. Steps 5-8 change ``strength`` in place (that is what they do in
 the paper) and return what they did. Steps 4-8 also have a batch form for B runs
 at once (strengths of shape (B, N)), ``auction_batch`` and so on, returning batch
-records whose fields say what they hold; both forms call the same mechanism
-functions (:mod:`~dhlcs_edu.engine.auction`, :mod:`~dhlcs_edu.engine.taxes`,
-:mod:`~dhlcs_edu.engine.clearinghouse`). See :mod:`~dhlcs_edu.engine.batch`.
+records whose fields say what they hold. Each form calls the mechanism's own form,
+and the two sit side by side in the mechanism's module (:mod:`~dhlcs_edu.engine.auction`,
+:mod:`~dhlcs_edu.engine.taxes`, :mod:`~dhlcs_edu.engine.clearinghouse`), so a change to a
+mechanism is made in one place. See :mod:`~dhlcs_edu.engine.batch`.
 """
 
 from __future__ import annotations
