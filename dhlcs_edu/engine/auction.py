@@ -28,7 +28,11 @@ def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
 
 def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float) -> np.ndarray:
     """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws."""
-    return bid if noise is None or sigma == 0 else bid + sigma * noise
+    if noise is None or sigma == 0:
+        return bid
+    ebid = sigma * noise
+    ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
+    return ebid
 
 
 def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
@@ -43,11 +47,11 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
         pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
-    pool_bids = ebid[pool].tolist()  # a pool is small: plain lists beat numpy here
+    pool_bids = ebid.take(pool).tolist()  # a pool is small: plain lists beat numpy here
     best = max(pool_bids)
     k = pool_bids.count(best)
     if k == 1:
-        return int(pool[pool_bids.index(best)])
+        return pool.item(pool_bids.index(best))
     tied = [i for i, b in zip(pool.tolist(), pool_bids, strict=True) if b == best]
     return tied[int(u * k)]
 
@@ -56,14 +60,16 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
     masked = np.where(admitted, ebid, -np.inf)
-    winner = masked.argmax(axis=1)
+    winner = masked.argmax(axis=1)  # the first highest bid
+    last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # and the last one
     rows = np.arange(len(winner))
     best = masked[rows, winner]
-    tied = masked == best[:, None]
-    k = tied.sum(axis=1)
+    ties = np.flatnonzero((last != winner) & (best > -np.inf))
     winner[best == -np.inf] = -1
-    ties = np.flatnonzero((k > 1) & (best > -np.inf))
-    if len(ties):  # the floor(u·k)-th tied rule: the first whose running count exceeds it
-        nth = (u[ties] * k[ties]).astype(np.int64)
-        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+    if len(ties):  # the floor(u·k)-th of the k tied rules: the first whose running count
+        tied = masked[ties] == best[ties, None]  # exceeds it
+        k = tied.sum(axis=1)
+        nth = (u[ties] * k).astype(np.int64)
+        chosen = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+        winner[ties] = np.where(k > 1, chosen, winner[ties])
     return winner

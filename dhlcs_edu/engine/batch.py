@@ -3,7 +3,8 @@
 Classroom sweeps run dozens of seeds. Here the strengths of B classifier
 systems are stacked into a (B, N) array and every step of
 :mod:`~dhlcs_edu.engine.cycle` runs once for all of them: the same functions a
-single run calls, given (B, N) arrays and a (B,) array of winners. As in a
+single run calls, in their batch forms (``cycle.auction_batch`` and so on: (B, N)
+arrays, the batch's :class:`~dhlcs_edu.engine.cycle.Winners`). As in a
 single run, the match, the admission and the pre-winner tax rates depend only
 on the message and the rules, so they are tabulated per message (a memo,
 refreshed after each GA event). The random draws come from each run's own
@@ -94,35 +95,33 @@ def _check(systems: Sequence[ClassifierSystem]) -> Params:
 def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, steps: int
                 ) -> BatchResult:
     """``steps`` cycles of fresh systems, run k against ``environments[k]``: row k of a
-    :class:`~dhlcs_edu.engine.stack.Stack` (the batch core the robot's lockstep shares)."""
+    :class:`~dhlcs_edu.engine.stack.Stack` (the batch core the robot's lockstep shares),
+    its random blocks drawn a block ahead by a second thread."""
     p = _check(systems)
     batched = getattr(type(environments[0]), "batched", None)
     world = batched(environments) if batched else _EachRun(environments, systems)
-    stack = Stack([systems])
-    rules, strength, every_run = stack.groups[0], stack.strength, np.arange(len(systems))
+    stack = Stack([systems], steps, prefetch=True)
+    rules, strength = stack.groups[0], stack.strength
+    admitted, rates = np.empty_like(strength, dtype=bool), np.empty_like(strength)
     correct = np.zeros((len(systems), steps), dtype=bool)
     everything = slice(0, len(systems))
     try:
         for t in range(steps):
-            i = stack.draw(t)
+            ties, noise = stack.draw(t)
             msg = world.messages(t)                                        # step 1
-            admitted = rules.admitted[every_run, msg]                      # steps 2-3 (memo)
+            rules.take(msg, admitted, rates)                               # steps 2-3 (memo)
             if p.covering:                                                 # step 3b
-                stack.cover(everything, msg, admitted)
-            admission = cycle.Admission(rules.threshold, rules.eligible, admitted, None,
-                                        False)
-            bidding = cycle.auction(stack.coefficient, strength, admission,  # step 4
-                                    stack.noise[:, i] if stack.noisy else None, p.bid_noise,
-                                    stack.ties[:, i])
-            winner = bidding.winner
-            cycle.collect_taxes(strength, rules.rates[every_run, msg], winner,  # step 5
-                                p.tax_scheme)
-            cycle.clear(strength, bidding.bids, winner, stack.previous,       # step 6
-                        p.bucket_brigade)
-            ok = world.judge(cycle.effect(stack.action_code, winner).action)  # step 7
+                stack.cover(everything, msg, admitted, rates)
+            auction = cycle.auction_batch(stack.coefficient, strength, admitted,  # step 4
+                                          noise, p.bid_noise, ties)
+            winners = auction.winners
+            cycle.taxation_batch(strength, rates, winners, p.tax_scheme)   # step 5
+            cycle.clearinghouse_batch(strength, auction.bids, winners,     # step 6
+                                      stack.previous, p.bucket_brigade)
+            ok = world.judge(cycle.effector_batch(stack.action_code, winners).action)  # 7
             correct[:, t] = ok
-            cycle.reinforce(strength, winner, ok, p.reward, p.punishment)     # step 8
-            stack.advance(t, winner.of_run)                                   # step 9
+            cycle.reinforcement_batch(strength, winners, ok, p.reward, p.punishment)  # 8
+            stack.advance(t, winners.of_run)                               # step 9
     finally:
         stack.release()
     stack.leave_as_single(steps, correct)

@@ -13,7 +13,8 @@ holds, one row per system, what the batch calls the step functions of
   per :class:`Group` of systems reading messages of one length, the tables of steps
   2, 3 and 5's rates for every message (a memo of the pure steps, refreshed for a row
   after its rules change);
-* each row's blocks of tie-breaks and bid noise, drawn from its own system's streams;
+* each row's blocks of tie-breaks and bid noise, drawn from its own system's streams
+  (by a second thread, a block ahead, when the stack is told its ``steps``);
 * the previous winners (R,).
 
 The rare events go through the single-run step functions, row by row:
@@ -25,7 +26,8 @@ system as ``steps`` single cycles would, so row r of a stack is exactly a single
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -40,9 +42,9 @@ def tables(cs: ClassifierSystem, messages: np.ndarray
     """Steps 2, 3 and 5's rates of system ``cs`` for every message in ``messages`` at
     once: the ``matched`` and ``admitted`` masks and the pre-winner tax ``rates``, each
     (M, N), the same step functions a single run calls per message."""
-    p = cs.params
-    matched = cycle.match(cs.store, messages).matched  # one row per message
-    admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool).admitted
+    p, store = cs.params, cs.store
+    matched = match(store.care, store.value, messages)  # one row per message
+    admitted = cycle.admission_table(matched, cs.compute_statistics(), p.empty_pool)
     return matched, admitted, cycle.tax_rates(matched, admitted, p)
 
 
@@ -54,6 +56,37 @@ def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
         cs.tie.refill(out=ties[k])
         if noise is not None:
             cs.noise.refill(out=noise[k])
+
+
+def prefetched_blocks(systems: Sequence[ClassifierSystem], steps: int, noisy: bool
+                      ) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
+    """Every block of tie-breaks and bid noise that ``steps`` cycles need, laid out
+    cycle by cycle: ``ties[i]`` (R,) and ``noise[i]`` (R, N) are every system's draws
+    for cycle i of the block. Each block is drawn by :func:`draw_blocks` (each system
+    from its own streams, in order); the next one is drawn in a second thread while the
+    batch runs on the current one (numpy draws without holding the GIL), into a second
+    set of arrays. No block beyond the last one needed is drawn, so every stream ends
+    where a single run leaves it."""
+    b, n = len(systems), systems[0].store.n
+    sets = [(np.empty((b, BLOCK)), np.empty((b, BLOCK, n)) if noisy else None)
+            for _ in range(2)]
+
+    def draw(j: int) -> tuple[np.ndarray, np.ndarray | None]:
+        ties, noise = sets[j % 2]
+        draw_blocks(systems, ties, noise)
+        by_cycle = None if noise is None else np.ascontiguousarray(noise.transpose(1, 0, 2))
+        return ties.T.copy(), by_cycle
+
+    count = -(-steps // BLOCK)
+    if count == 0:
+        return
+    with ThreadPoolExecutor(1, thread_name_prefix="dhlcs-draw") as pool:
+        pending = pool.submit(draw, 0)
+        for j in range(count):
+            block = pending.result()
+            if j + 1 < count:
+                pending = pool.submit(draw, j + 1)
+            yield block
 
 
 def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
@@ -84,6 +117,9 @@ class Group:
         self.threshold = np.zeros(b)
         self.eligible = np.zeros((b, n), dtype=bool)
         self.members = np.arange(b)  # row k of a per-group array is member k
+        self.admitted_rows = self.admitted.reshape(b * m, n)  # views: row k·M + message
+        self.rates_rows = self.rates.reshape(b * m, n)        # is member k's message
+        self.row_start = self.members * m
         self.dynamic = [k for k, cs in enumerate(self.systems) if cs.approach.admission]
         """The members whose approach has an admission function (a student's, which
         reads the strengths): their pools are taken every cycle, not from the tables."""
@@ -106,7 +142,7 @@ class Group:
         columns = flipped.nonzero()[0]
         store = cs.store
         matched = match(store.care[columns], store.value[columns], self.every_message)
-        admitted = matched & stats.eligible[columns]
+        admitted = matched & stats.eligible[columns]  # admission_table's "no_winner"
         self.matched[k][:, columns] = matched
         self.admitted[k][:, columns] = admitted
         self.rates[k][:, columns] = cycle.tax_rates(matched, admitted, p)
@@ -125,16 +161,17 @@ class Group:
         matched = self.matched[k, message]
         dynamic = cs.approach.admit(store.specificity, store.has_hash, matched,
                                     store.strength.copy())
-        admitted = cycle.admit(matched, cs.compute_statistics(), p.empty_pool,
-                               dynamic).admitted
+        admitted = cycle.admission(matched, cs.compute_statistics(), p.empty_pool,
+                                   dynamic).admitted
         return admitted, cycle.tax_rates(matched, admitted, p)
 
     def take(self, messages: np.ndarray, admitted: np.ndarray, rates: np.ndarray) -> None:
         """Every member's pool and pre-winner tax rates for its message (``messages``:
         (b,)), into ``admitted`` and ``rates`` (b, N): one table look-up for all, then
         :meth:`pool` for the dynamic members."""
-        admitted[:] = self.admitted[self.members, messages]
-        rates[:] = self.rates[self.members, messages]
+        at = self.row_start + messages
+        self.admitted_rows.take(at, axis=0, out=admitted)
+        self.rates_rows.take(at, axis=0, out=rates)
         for k in self.dynamic:
             admitted[k], rates[k] = self.pool(k, int(messages[k]))
 
@@ -145,7 +182,8 @@ class Stack:
     must be fresh and share their parameters but for the approach, and their rule
     count; see the module docstring for what the stack holds."""
 
-    def __init__(self, groups: Sequence[Sequence[ClassifierSystem]]):
+    def __init__(self, groups: Sequence[Sequence[ClassifierSystem]], steps: int = 0,
+                 prefetch: bool = False):
         self.groups: list[Group] = []
         self.systems: list[ClassifierSystem] = []
         self.place: list[tuple[Group, int]] = []  # row r is member k of its group
@@ -165,8 +203,11 @@ class Stack:
             self.refresh(r)
         self.previous = np.array([cs.previous_winner for cs in self.systems])
         self.noisy = p.bid_noise > 0
-        self.ties = np.empty((rows, BLOCK))
-        self.noise = np.empty((rows, BLOCK, n)) if self.noisy else None
+        self.blocks = prefetched_blocks(self.systems, steps, self.noisy) if prefetch else None
+        self.ties = np.empty((BLOCK, rows))
+        self.noise = np.empty((BLOCK, rows, n)) if self.noisy else None
+        self._by_row = (np.empty((rows, BLOCK)), np.empty((rows, BLOCK, n)) if self.noisy
+                        else None)
 
     def refresh(self, r: int, changed: int | None = None) -> None:
         """Row r's rules changed (or are new; ``changed``: only that rule, after a
@@ -177,13 +218,22 @@ class Stack:
         self.coefficient[r] = cs.compute_statistics().coefficient
         self.action_code[r] = cs.store.action_code
 
-    def draw(self, t: int) -> int:
-        """The position of cycle ``t`` in the random blocks; at a block boundary every
-        row first draws its next block."""
+    def draw(self, t: int) -> tuple[np.ndarray, np.ndarray | None]:
+        """Cycle ``t``'s tie-breaks (R,) and bid noise (R, N; None without noise), each
+        row its own system's draws. At a block boundary every row first draws its next
+        block: here, or (``prefetch``, for a batch of known ``steps``) the block a second
+        thread drew while the batch ran on the last one (:func:`prefetched_blocks`)."""
         i = t % BLOCK
         if i == 0:
-            draw_blocks(self.systems, self.ties, self.noise)
-        return i
+            if self.blocks is not None:
+                self.ties, self.noise = next(self.blocks)
+            else:
+                ties, noise = self._by_row
+                draw_blocks(self.systems, ties, noise)
+                self.ties[:] = ties.T
+                if noise is not None:
+                    self.noise[:] = noise.transpose(1, 0, 2)
+        return self.ties[i], None if self.noise is None else self.noise[i]
 
     def cover(self, rows: slice, messages: np.ndarray, admitted: np.ndarray,
               rates: np.ndarray | None = None) -> bool:
@@ -230,7 +280,10 @@ class Stack:
             self.refresh(r)
 
     def release(self) -> None:
-        """Give each store its own strength array again (a batch ends, or stops)."""
+        """Give each store its own strength array again (a batch ends, or stops), and end
+        the drawing thread."""
+        if self.blocks is not None:
+            self.blocks.close()
         for r, cs in enumerate(self.systems):
             cs.store.strength = self.strength[r].copy()
 

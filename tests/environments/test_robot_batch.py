@@ -106,6 +106,7 @@ def test_the_tables_after_covering_and_the_ga_are_the_whole_tables(variant):
     """After every cover the batch takes only the changed columns of a system's tables
     again; they must equal the tables taken whole (checked every step for 400 steps)."""
     from dhlcs_edu.engine import cycle
+    from dhlcs_edu.engine.rules import match
     from dhlcs_edu.environments.robot.batch import _Batch
 
     exp = RobotExperiment()
@@ -121,9 +122,9 @@ def test_the_tables_after_covering_and_the_ga_are_the_whole_tables(variant):
                           for b, cs in zip(before, batch.systems, strict=True))
             for node in batch.nodes:
                 for k, cs in enumerate(node.systems):
-                    matched = cycle.match(cs.store, node.group.every_message).matched
-                    admitted = cycle.admit(matched, cs.compute_statistics(),
-                                           cs.params.empty_pool).admitted
+                    matched = match(cs.store.care, cs.store.value, node.group.every_message)
+                    admitted = cycle.admission_table(matched, cs.compute_statistics(),
+                                                     cs.params.empty_pool)
                     assert np.array_equal(node.group.matched[k], matched)
                     assert np.array_equal(node.group.admitted[k], admitted)
                     assert np.array_equal(node.group.rates[k],
@@ -290,6 +291,7 @@ def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
     rule made fully specific raises the mean, and every other rule becomes eligible.
     The columns the stack takes again must then be all of them, not only the new rule's."""
     from dhlcs_edu.engine import cycle
+    from dhlcs_edu.engine.rules import match
     from dhlcs_edu.engine.stack import Stack
 
     exp = RobotExperiment()
@@ -306,8 +308,8 @@ def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
         cs.rules_changed()
         stack.refresh(0, 7)
         assert cs.compute_statistics().eligible.sum() == cs.store.n - 1
-        matched = cycle.match(cs.store, group.every_message).matched
-        admitted = cycle.admit(matched, cs.compute_statistics(), "no_winner").admitted
+        matched = match(cs.store.care, cs.store.value, group.every_message)
+        admitted = cycle.admission_table(matched, cs.compute_statistics(), "no_winner")
         assert np.array_equal(group.matched[0], matched)
         assert np.array_equal(group.admitted[0], admitted)
         assert np.array_equal(group.rates[0], cycle.tax_rates(matched, admitted, cs.params))

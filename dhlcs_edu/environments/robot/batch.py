@@ -27,7 +27,7 @@ different classifier systems' steps are interleaved, and they share nothing.
 So **run k of a batch is exactly** ``controllers[k].run(steps)``: the same
 per-step arrays, and afterwards the same state (rules, strengths, counters,
 random streams, world), so a controller may go on stepping alone (tests check
-all of it; the last cycle's step records, such as ``cs.bidding``, are not kept).
+all of it; the last cycle's step records, such as ``cs.last.auction``, are not kept).
 Rare events go through the single-run functions on that system's own store:
 covering (:func:`~dhlcs_edu.engine.cycle.cover`, and ZCS's φ test where the
 vectorised shortcut cannot decide) and the GA
@@ -184,7 +184,7 @@ class _Batch:
     # -- one step of every robot ------------------------------------------------------
     def step(self, t: int) -> None:
         stack = self.stack
-        i = stack.draw(t)
+        draws = stack.draw(t)
         percepts = [w.percept() for w in self.worlds]
         message = np.array([encode(p, self.encoding) for p in percepts], dtype=np.int64)
         outputs: dict[str, np.ndarray] = {}
@@ -194,17 +194,19 @@ class _Batch:
             for j in level:
                 node = self.nodes[j]
                 values[j], node.message = node_input(node.plan, message, outputs)
-            self._decide(level, i, values, outputs, choices)
-        p, winner = self.params, cycle.winners(self.winner)         # steps 5-6
-        cycle.collect_taxes(self.strength, self.rates, winner, p.tax_scheme)
-        cycle.clear(self.strength, self.bids, winner, stack.previous, p.bucket_brigade)
+            self._decide(level, draws, values, outputs, choices)
+        p, winners = self.params, cycle.winners(self.winner)        # steps 5-6
+        cycle.taxation_batch(self.strength, self.rates, winners, p.tax_scheme)
+        cycle.clearinghouse_batch(self.strength, self.bids, winners, stack.previous,
+                                  p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, choices, values)
         ok = self.ok                                                 # steps 8-9
-        cycle.reinforce(self.strength, winner, ok, self.reward[winner.rows], p.punishment)
+        cycle.reinforcement_batch(self.strength, winners, ok, self.reward[winners.rows],
+                                  p.punishment)
         self.correct[:, t] = ok
         stack.advance(t, self.winner)
 
-    def _decide(self, level: list[int], i: int, values, outputs, choices) -> None:
+    def _decide(self, level: list[int], draws, values, outputs, choices) -> None:
         """Steps 1-4 and 7 for the systems of one level, of every robot at once."""
         p, stack = self.params, self.stack
         for j in level:
@@ -214,13 +216,13 @@ class _Batch:
         if p.covering:  # step 3b, each row as a single run decides
             messages = np.concatenate([self.nodes[j].message for j in level])
             stack.cover(rows, messages, self.admitted[rows], self.rates[rows])
-        admission = cycle.Admission(None, None, self.admitted[rows], None, False)
-        noise = stack.noise[rows, i] if stack.noisy else None
-        bidding = cycle.auction(stack.coefficient[rows], self.strength[rows], admission, noise,
-                                p.bid_noise, stack.ties[rows, i])
-        self.bids[rows] = bidding.bids
-        self.winner[rows] = bidding.winner.of_run
-        action = cycle.effect(stack.action_code[rows], bidding.winner).action
+        ties, noise = draws
+        auction = cycle.auction_batch(stack.coefficient[rows], self.strength[rows],
+                                      self.admitted[rows], None if noise is None else
+                                      noise[rows], p.bid_noise, ties[rows])
+        self.bids[rows] = auction.bids
+        self.winner[rows] = auction.winners.of_run
+        action = cycle.effector_batch(stack.action_code[rows], auction.winners).action
         for j in level:
             node = self.nodes[j]
             start = node.rows.start - rows.start
