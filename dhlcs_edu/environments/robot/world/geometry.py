@@ -18,6 +18,9 @@ Polygon = tuple[Point, ...]
 OCTANT_COUNT = 8
 OCTANT_WIDTH_DEGREES = 45.0
 _HALF_OCTANT = OCTANT_WIDTH_DEGREES / 2
+_RADIANS_TO_DEGREES = 180.0 / math.pi
+_atan2 = math.atan2
+_floor = math.floor
 
 _DIAGONAL = math.sqrt(0.5)
 HEADING_VECTORS: tuple[Point, ...] = (
@@ -59,7 +62,11 @@ def octant(dx: float, dy: float) -> int:
     """
     if dx == 0 and dy == 0:
         return 0
-    return octant_from_degrees(math.degrees(math.atan2(dy, dx)))
+    # octant_from_degrees(math.degrees(math.atan2(dy, dx))), written out because
+    # the world calls it four times per tick; math.degrees(a) is a * (180 / pi)
+    # (CPython's definition), so the floats are the same (tested).
+    return _floor((_atan2(dy, dx) * _RADIANS_TO_DEGREES + _HALF_OCTANT)
+                  / OCTANT_WIDTH_DEGREES) % OCTANT_COUNT
 
 
 def distance(a: Point, b: Point) -> float:

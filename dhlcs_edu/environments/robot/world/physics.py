@@ -15,6 +15,18 @@ near the wall's inner face, let alone past it.
 
 The moving object, the goal and the lair are sensor shapes that collide with
 nothing; queries skip them through :data:`BLOCKERS`.
+
+The world calls pymunk some ten times per tick, so the hot calls here
+(:func:`step_space`, :func:`position`, :func:`set_position`,
+:func:`set_velocity`, :func:`nearest_blocker`, :func:`line_blocked`) go
+straight to Chipmunk's C functions through ``pymunk.cp`` (pymunk's cffi
+library, exported at its top level) with the C handles pymunk keeps on its
+objects. They make exactly the C calls pymunk's own methods make, with the same
+arguments, minus the Python wrapping (a ``Vec2d`` per position read, a
+``PointQueryInfo`` per query, the lock and callback bookkeeping of
+``Space.step``, none of which the world uses), so the results are the same
+floats (tested against pymunk's methods). They cut the world's cost per tick
+by about half.
 """
 
 from __future__ import annotations
@@ -22,6 +34,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import pymunk
+from pymunk import cp, ffi
 
 from dhlcs_edu.environments.robot.world.layout import Layout
 
@@ -32,6 +45,9 @@ CAT_SENSOR = 0b1000
 
 BLOCKERS = pymunk.ShapeFilter(mask=CAT_WALL | CAT_OBSTACLE)
 """Query filter that sees only walls and obstacles (not the robot, not sensors)."""
+_C_BLOCKERS_MEMORY = ffi.new("cpShapeFilter *", tuple(BLOCKERS))  # owns the struct
+_C_BLOCKERS = _C_BLOCKERS_MEMORY[0]
+""":data:`BLOCKERS` as a C struct, built once (cffi would convert the tuple per call)."""
 
 WALL_RADIUS = 1.0
 """Half-thickness of the wall segments, which lie just outside the arena so
@@ -56,12 +72,73 @@ are frictionless and never push it to spin."""
 
 @dataclass
 class Bodies:
-    """The pymunk objects the world touches every tick."""
+    """The pymunk objects the world touches every tick, and their C handles
+    (``c_space``, ``c_robot``, ``c_control``, ``c_object``) for the fast calls below."""
 
     space: pymunk.Space
     robot: pymunk.Body
     control: pymunk.Body
     object: pymunk.Body
+
+    def __post_init__(self) -> None:
+        # pymunk keeps each object's Chipmunk handle in ``_space`` / ``_body``
+        # (pymunk 7.x, pinned in pyproject); read once here, nowhere else.
+        self.c_space = self.space._space
+        self.c_robot = self.robot._body
+        self.c_control = self.control._body
+        self.c_object = self.object._body
+        self.point_info = ffi.new("cpPointQueryInfo *")
+        self.segment_info = ffi.new("cpSegmentQueryInfo *")
+
+
+def step_space(bodies: Bodies, dt: float, substeps: int) -> None:
+    """``substeps`` calls of ``space.step(dt)`` (the world adds and removes nothing
+    while stepping, has no callbacks and checks its bodies' masses when it builds them)."""
+    space = bodies.c_space
+    for _ in range(substeps):
+        _cp_step(space, dt)
+
+
+def position(handle) -> tuple[float, float]:
+    """``body.position`` as a plain tuple, for a C body handle (``bodies.c_robot`` ...)."""
+    v = _cp_get_position(handle)
+    return (v.x, v.y)
+
+
+def set_position(handle, xy: tuple[float, float]) -> None:
+    """``body.position = xy`` for a C body handle."""
+    _cp_set_position(handle, xy)
+
+
+def set_velocity(handle, velocity: tuple[float, float]) -> None:
+    """``body.velocity = velocity`` for a C body handle."""
+    _cp_set_velocity(handle, velocity)
+
+
+def nearest_blocker(bodies: Bodies, point: tuple[float, float],
+                    max_distance: float) -> tuple[float, float, float] | None:
+    """``space.point_query_nearest(point, max_distance, BLOCKERS)`` as ``(x, y,
+    distance)`` of the hit (its ``point`` and ``distance``), or None for no hit."""
+    info = bodies.point_info
+    if not _cp_point_query(bodies.c_space, point, max_distance, _C_BLOCKERS, info):
+        return None
+    hit = info.point
+    return (hit.x, hit.y, info.distance)
+
+
+def line_blocked(bodies: Bodies, start: tuple[float, float], end: tuple[float, float],
+                 radius: float) -> bool:
+    """``space.segment_query_first(start, end, radius, BLOCKERS) is not None``."""
+    return bool(_cp_segment_query(bodies.c_space, start, end, radius, _C_BLOCKERS,
+                                  bodies.segment_info))
+
+
+_cp_step = cp.cpSpaceStep
+_cp_get_position = cp.cpBodyGetPosition
+_cp_set_position = cp.cpBodySetPosition
+_cp_set_velocity = cp.cpBodySetVelocity
+_cp_point_query = cp.cpSpacePointQueryNearest
+_cp_segment_query = cp.cpSpaceSegmentQueryFirst
 
 
 def build_space(layout: Layout) -> Bodies:

@@ -7,7 +7,7 @@ notebook or a TUI without dragging the physics engine along.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from dhlcs_edu.environments.robot.world.geometry import Polygon
@@ -55,6 +55,24 @@ class Percept:
     def to_dict(self) -> dict[str, Any]:
         """The fields as a plain dict."""
         return asdict(self)
+
+
+PERCEPT_FIELDS = tuple(f.name for f in fields(Percept))
+"""The names of :class:`Percept`'s fields, in order."""
+
+
+def make_percept(values: dict[str, Any]) -> Percept:
+    """``Percept(**values)`` for a dict holding exactly :data:`PERCEPT_FIELDS`, built
+    without the frozen dataclass's field-by-field ``object.__setattr__`` (the world
+    builds one record per robot per tick); the record is equal to, and behaves as,
+    ``Percept(**values)`` (tested). The dict becomes the record's: do not reuse it."""
+    record = _new(Percept)
+    _set(record, "__dict__", values)
+    return record
+
+
+_new = object.__new__
+_set = object.__setattr__
 
 
 @dataclass(frozen=True)

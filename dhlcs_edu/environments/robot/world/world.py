@@ -27,13 +27,23 @@ from dhlcs_edu.environments.robot.world.geometry import (
     octant,
 )
 from dhlcs_edu.environments.robot.world.layout import Layout, load_layout
-from dhlcs_edu.environments.robot.world.physics import BLOCKERS, build_space
+from dhlcs_edu.environments.robot.world.physics import (
+    BLOCKERS,
+    build_space,
+    line_blocked,
+    nearest_blocker,
+    position,
+    set_position,
+    set_velocity,
+    step_space,
+)
 from dhlcs_edu.environments.robot.world.records import (
     EVENT_CAUGHT,
     EVENT_GOAL,
     EVENT_NONE,
     Percept,
     Snapshot,
+    make_percept,
 )
 
 DEFAULT_SUBSTEPS = 2
@@ -43,6 +53,9 @@ quarter of its radius per substep, far from tunnelling, at half the cost of 4.""
 
 MAX_START_TRIES = 10_000
 """Random object starts tried before giving up (a layout with no room left)."""
+
+_AT_REST: Point = (0.0, 0.0)
+_hypot = math.hypot
 
 
 def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
@@ -96,7 +109,8 @@ class World:
         self._query_range = math.hypot(self.layout.arena_width, self.layout.arena_height)
         speed = self.layout.robot_speed
         self._velocities = tuple((speed * ux, speed * uy) for ux, uy in HEADING_VECTORS)
-        self._command: Point = (0.0, 0.0)
+        self._remember_layout(self.layout)
+        self._command: Point = _AT_REST
         self._robot_xy: Point = self.layout.robot_start
         self._heading = 0
         self.cycle = 0
@@ -106,6 +120,19 @@ class World:
         self._version = 0  # bumped on every change; keys the percept cache
         self._percept: tuple[int, Percept] | None = None
         self._start_episode()
+
+    def _remember_layout(self, layout: Layout) -> None:
+        """Keep the layout's numbers the hot path reads, so that a tick looks each
+        up once (the layout is frozen, so they never go stale)."""
+        self._goal_xy = layout.goal.centre
+        self._lair_xy = layout.lair.centre
+        self._goal_radius = layout.goal.radius
+        self._catch_distance = layout.robot_radius + layout.object_radius
+        self._robot_radius = layout.robot_radius
+        self._object_speed = layout.object_speed
+        self._sight_range = layout.sight_range
+        self._too_close_distance = layout.too_close_distance
+        self._emergency_distance = layout.emergency_distance
 
     # ----- reading the state -------------------------------------------------
 
@@ -153,18 +180,16 @@ class World:
         heading = check_heading(heading)
         if heading is not None:
             self._heading = heading
-        velocity = self._velocities[heading] if move and heading is not None else (0.0, 0.0)
+        velocity = self._velocities[heading] if move and heading is not None else _AT_REST
         bodies = self._bodies
         if velocity != self._command:
             # pymunk moves bodies before it solves joints, so without this the
             # robot would lag one substep behind each new command.
-            bodies.control.velocity = velocity
-            bodies.robot.velocity = velocity
+            set_velocity(bodies.c_control, velocity)
+            set_velocity(bodies.c_robot, velocity)
             self._command = velocity
-        for _ in range(self.substeps):
-            bodies.space.step(self._dt)
-        position = bodies.robot.position
-        self._robot_xy = (position.x, position.y)
+        step_space(bodies, self._dt, self.substeps)
+        self._robot_xy = position(bodies.c_robot)
         self._advance_object()
         self.cycle += 1
         self._version += 1
@@ -199,29 +224,29 @@ class World:
 
     def percept(self) -> Percept:
         """What the robot senses now (computed once per state, then cached)."""
-        if self._percept is not None and self._percept[0] == self._version:
-            return self._percept[1]
-        layout = self.layout
-        robot = self._robot_xy
-        rx, ry = robot
+        cached = self._percept
+        if cached is not None and cached[0] == self._version:
+            return cached[1]
+        rx, ry = self._robot_xy
         ox, oy = self._object_xy
-        gx, gy = layout.goal.centre
-        lx, ly = layout.lair.centre
+        gx, gy = self._goal_xy
+        lx, ly = self._lair_xy
         obstacle_octant, obstacle_gap = self._nearest_obstacle()
-        object_distance = math.hypot(ox - rx, oy - ry)
-        result = Percept(
-            object_octant=octant(ox - rx, oy - ry),
-            object_distance=object_distance,
-            object_visible=self._can_see(object_distance),
-            goal_octant=octant(gx - rx, gy - ry),
-            goal_distance=math.hypot(gx - rx, gy - ry),
-            nearest_obstacle_octant=obstacle_octant,
-            obstacle_distance=obstacle_gap,
-            too_close=obstacle_gap <= layout.too_close_distance,
-            lair_octant=octant(lx - rx, ly - ry),
-            lair_distance=math.hypot(lx - rx, ly - ry),
-            emergency=self.emergency,
-        )
+        object_distance = _hypot(ox - rx, oy - ry)
+        result = make_percept({
+            "object_octant": octant(ox - rx, oy - ry),
+            "object_distance": object_distance,
+            "object_visible": self._can_see(object_distance),
+            "goal_octant": octant(gx - rx, gy - ry),
+            "goal_distance": _hypot(gx - rx, gy - ry),
+            "nearest_obstacle_octant": obstacle_octant,
+            "obstacle_distance": obstacle_gap,
+            "too_close": obstacle_gap <= self._too_close_distance,
+            "lair_octant": octant(lx - rx, ly - ry),
+            "lair_distance": _hypot(lx - rx, ly - ry),
+            # hears_emergency(distance(object, goal), emergency_distance), inline
+            "emergency": _hypot(gx - ox, gy - oy) <= self._emergency_distance,
+        })
         self._percept = (self._version, result)
         return result
 
@@ -248,30 +273,31 @@ class World:
 
     def _can_see(self, object_distance: float) -> bool:
         """Object within sight range and no obstacle on the straight line to it."""
-        if object_distance > self.layout.sight_range:
+        if object_distance > self._sight_range:
             return False
-        space = self._bodies.space
-        return space.segment_query_first(self._robot_xy, self._object_xy, 0, BLOCKERS) is None
+        return not line_blocked(self._bodies, self._robot_xy, self._object_xy, 0)
 
     def _nearest_obstacle(self) -> tuple[int, float]:
         """Octant of, and rim gap to, the nearest obstacle or wall point."""
         robot = self._robot_xy
-        hit = self._bodies.space.point_query_nearest(robot, self._query_range, BLOCKERS)
+        hit = nearest_blocker(self._bodies, robot, self._query_range)
         if hit is None:  # cannot happen inside the walls; kept for safety
             return 0, math.inf
-        point = hit.point
-        gap = max(0.0, hit.distance - self.layout.robot_radius)
-        return octant(point.x - robot[0], point.y - robot[1]), gap
+        x, y, hit_distance = hit
+        gap = max(0.0, hit_distance - self._robot_radius)
+        return octant(x - robot[0], y - robot[1]), gap
 
     # ----- episodes ----------------------------------------------------------
 
     def _episode_outcome(self) -> str:
         """Which event, if any, ends the episode now (a catch wins a tie)."""
-        layout = self.layout
-        if distance(self._robot_xy, self._object_xy) <= layout.robot_radius + layout.object_radius:
+        rx, ry = self._robot_xy
+        ox, oy = self._object_xy
+        if _hypot(ox - rx, oy - ry) <= self._catch_distance:  # distance(robot, object)
             self.catches += 1
             return EVENT_CAUGHT
-        if distance(self._object_xy, layout.goal.centre) <= layout.goal.radius:
+        gx, gy = self._goal_xy
+        if _hypot(gx - ox, gy - oy) <= self._goal_radius:  # distance(object, goal)
             self.goals_reached += 1
             return EVENT_GOAL
         return EVENT_NONE
@@ -284,16 +310,16 @@ class World:
 
     def _advance_object(self) -> None:
         """Move the object ``object_speed`` along its straight line to the goal."""
-        gx, gy = self.layout.goal.centre
+        gx, gy = self._goal_xy
         x, y = self._object_xy
-        remaining = math.hypot(gx - x, gy - y)
-        step = min(self.layout.object_speed, remaining)
+        remaining = _hypot(gx - x, gy - y)
+        step = min(self._object_speed, remaining)
         if step > 0:
             self._set_object((x + (gx - x) * step / remaining, y + (gy - y) * step / remaining))
 
     def _set_object(self, xy: Point) -> None:
         self._object_xy = xy
-        self._bodies.object.position = xy
+        set_position(self._bodies.c_object, xy)
         self._version += 1
 
     def _teleport_robot(self, xy: Point) -> None:
@@ -330,10 +356,7 @@ class World:
             return False
         if to_robot < max(layout.min_start_distance, layout.robot_radius + layout.object_radius):
             return False
-        space = self._bodies.space
-        if space.point_query_nearest(candidate, layout.object_radius, BLOCKERS) is not None:
+        bodies = self._bodies
+        if nearest_blocker(bodies, candidate, layout.object_radius) is not None:
             return False
-        path = space.segment_query_first(
-            candidate, layout.goal.centre, layout.object_radius, BLOCKERS
-        )
-        return path is None
+        return not line_blocked(bodies, candidate, layout.goal.centre, layout.object_radius)
