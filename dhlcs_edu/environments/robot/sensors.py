@@ -23,7 +23,9 @@ significant bit first (octant 5 = ``101``).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+
+import numpy as np
 
 from dhlcs_edu.environments.robot.world import Percept
 from dhlcs_edu.errors import ParameterError
@@ -71,12 +73,62 @@ def slice_lengths(encoding: Sequence[Sequence[str]] = DEFAULT_ENCODING) -> tuple
 
 def encode(percept: Percept, encoding: Sequence[Sequence[str]] = DEFAULT_ENCODING) -> int:
     """The environmental message as an integer (bit 0 of the message is the MSB)."""
+    if encoding is DEFAULT_ENCODING:
+        return _encode_default(percept)
+    return encoder(encoding)(percept)
+
+
+def encode_features(percept: Percept, encoding: Sequence[Sequence[str]]) -> int:
+    """:func:`encode` feature by feature: each feature's bits, in order, from
+    :data:`FEATURES` (the definition the fast encoders are tested against)."""
     message = 0
     for group in encoding:
         for name in group:
             bits, fn = FEATURES[name]
             message = (message << bits) | fn(percept)
     return message
+
+
+def _encode_default(p: Percept) -> int:
+    """:func:`encode_features` for :data:`DEFAULT_ENCODING`, written out (the robot
+    encodes one percept per tick): target octant, visible, obstacle octant, too
+    close, lair octant, emergency (the same integer; tested)."""
+    visible = p.object_visible
+    target = p.object_octant if visible else p.goal_octant
+    message = (target << 1 | visible) << 3 | p.nearest_obstacle_octant
+    message = (message << 1 | p.too_close) << 3 | p.lair_octant
+    return message << 1 | p.emergency
+
+
+_ENCODERS: dict[tuple[tuple[str, ...], ...], Callable[[Percept], int]] = {
+    DEFAULT_ENCODING: _encode_default}
+
+
+def encoder(encoding: Sequence[Sequence[str]] = DEFAULT_ENCODING) -> Callable[[Percept], int]:
+    """The function ``percept -> encode(percept, encoding)``, made once per encoding
+    (the written-out one for the default), for callers that encode many percepts."""
+    key = tuple(tuple(group) for group in encoding)
+    found = _ENCODERS.get(key)
+    if found is None:
+        check_encoding(key)
+        plan = tuple(FEATURES[name] for group in key for name in group)
+
+        def found(percept: Percept) -> int:
+            message = 0
+            for bits, fn in plan:
+                message = (message << bits) | fn(percept)
+            return message
+
+        _ENCODERS[key] = found
+    return found
+
+
+def encode_all(percepts: Sequence[Percept],
+               encoding: Sequence[Sequence[str]] = DEFAULT_ENCODING) -> np.ndarray:
+    """``np.array([encode(p, encoding) for p in percepts], dtype=np.int64)``: the
+    messages of many robots at once (the same integers)."""
+    fn = encoder(encoding)
+    return np.fromiter(map(fn, percepts), dtype=np.int64, count=len(percepts))
 
 
 COMPASS = ("east", "north-east", "north", "north-west", "west", "south-west", "south",

@@ -118,7 +118,7 @@ def situation(p: Percept) -> tuple[bool, bool, int, int, int]:
     right choices, so a caller may memoise them by it. (:func:`activity` and
     :func:`reason` also read ``object_visible``.)"""
     return (p.emergency, p.too_close, p.lair_octant, p.nearest_obstacle_octant,
-            target_octant(p))
+            p.object_octant if p.object_visible else p.goal_octant)  # target_octant(p)
 
 
 def move_code(octant: int, active: bool = True) -> int:
@@ -128,8 +128,18 @@ def move_code(octant: int, active: bool = True) -> int:
 
 def correct_move(p: Percept) -> tuple[int, str]:
     """The correct final move as a 4-bit code (heading, move = 1), and its behaviour."""
-    b = in_control(PRIORITY, p)
-    return move_code(heading(b, p)), b
+    key = situation(p)  # all it reads: memoised by it (at most 2,048 situations)
+    known = _CORRECT_MOVES.get(key)
+    if known is None:
+        b = in_control(PRIORITY, p)
+        known = move_code(heading(b, p)), b
+        if len(_CORRECT_MOVES) < _MAX_SITUATIONS:
+            _CORRECT_MOVES[key] = known
+    return known
+
+
+_CORRECT_MOVES: dict[tuple, tuple[int, str]] = {}
+_MAX_SITUATIONS = 4096  # 2 x 2 x 8 x 8 x 8 = 2,048 for octants 0..7; a bound for odd input
 
 
 def behaviour_target(behaviour: str, p: Percept) -> tuple[int, int]:
