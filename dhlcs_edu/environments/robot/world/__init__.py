@@ -11,6 +11,10 @@ viewer; :func:`render_ascii` turns a snapshot into text.
 0
 >>> len(render_ascii(world.snapshot(), 120, 40))
 40
+
+Many worlds (a lockstep batch of robots) are sensed and stepped together by
+:func:`percepts` and :func:`step_worlds`, with exactly the results of the single
+calls.
 """
 
 from dhlcs_edu.environments.robot.world.geometry import octant
@@ -23,7 +27,7 @@ from dhlcs_edu.environments.robot.world.records import (
     Snapshot,
 )
 from dhlcs_edu.environments.robot.world.render import LEGEND, render_ascii
-from dhlcs_edu.environments.robot.world.world import World
+from dhlcs_edu.environments.robot.world.world import World, percepts, step_worlds
 
 __all__ = [
     "EVENT_CAUGHT",
@@ -38,5 +42,7 @@ __all__ = [
     "default_layout_path",
     "load_layout",
     "octant",
+    "percepts",
     "render_ascii",
+    "step_worlds",
 ]

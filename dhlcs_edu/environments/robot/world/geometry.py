@@ -69,6 +69,29 @@ def octant(dx: float, dy: float) -> int:
                   / OCTANT_WIDTH_DEGREES) % OCTANT_COUNT
 
 
+OCTANT_GUARD = 1e-9
+"""How near (in octants) to a sector boundary :func:`octants` leaves an angle to
+:func:`octant`. numpy's ``arctan2`` may differ from ``math.atan2`` in the last bits
+on some hosts (vectorised libm); that can move an angle across a boundary only
+when it lies within a few units in the last place (about 1e-15 octants) of one,
+so every angle within this guard is recomputed with ``math``, and the octants are
+the same integers as :func:`octant`'s on any host (tested)."""
+
+
+def octants(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """:func:`octant` of many directions at once, as an int64 array of their
+    broadcast shape: the same integers as :func:`octant` of each ``(dx, dy)``, on
+    any host (see :data:`OCTANT_GUARD`)."""
+    dx, dy = np.broadcast_arrays(np.asarray(dx, dtype=np.float64),
+                                 np.asarray(dy, dtype=np.float64))
+    sectors = (np.arctan2(dy, dx) * _RADIANS_TO_DEGREES + _HALF_OCTANT) / OCTANT_WIDTH_DEGREES
+    result = np.floor(sectors).astype(np.int64) % OCTANT_COUNT
+    result[(dx == 0) & (dy == 0)] = 0
+    for i in np.flatnonzero(np.abs(sectors - np.rint(sectors)) < OCTANT_GUARD).tolist():
+        result.flat[i] = octant(float(dx.flat[i]), float(dy.flat[i]))
+    return result
+
+
 def distance(a: Point, b: Point) -> float:
     """Euclidean distance between two points."""
     return math.hypot(b[0] - a[0], b[1] - a[1])

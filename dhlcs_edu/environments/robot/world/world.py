@@ -16,6 +16,8 @@ the goal; the next one starts at once with a new random object start.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from itertools import chain
 
 import numpy as np
 
@@ -25,6 +27,7 @@ from dhlcs_edu.environments.robot.world.geometry import (
     Point,
     distance,
     octant,
+    octants,
 )
 from dhlcs_edu.environments.robot.world.layout import Layout, load_layout
 from dhlcs_edu.environments.robot.world.physics import (
@@ -56,6 +59,8 @@ MAX_START_TRIES = 10_000
 
 _AT_REST: Point = (0.0, 0.0)
 _hypot = math.hypot
+_OCTANT_AT = (0, 2, 4, 6)
+"""Where the object, goal, lair and blocker vectors start in ``World._vectors()``."""
 
 
 def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
@@ -119,6 +124,7 @@ class World:
         self.last_event = EVENT_NONE
         self._version = 0  # bumped on every change; keys the percept cache
         self._percept: tuple[int, Percept] | None = None
+        self._last_blocker: tuple[Point, tuple[float, float, float] | None] | None = None
         self._start_episode()
 
     def _remember_layout(self, layout: Layout) -> None:
@@ -227,25 +233,44 @@ class World:
         cached = self._percept
         if cached is not None and cached[0] == self._version:
             return cached[1]
-        rx, ry = self._robot_xy
+        vectors = self._vectors()
+        return self._record(vectors, [octant(vectors[i], vectors[i + 1]) for i in _OCTANT_AT])
+
+    def _vectors(self) -> tuple[float, ...]:
+        """The numbers a percept is made of: the vectors (dx, dy) from the robot's
+        centre to the object, the goal, the lair and the nearest obstacle or wall
+        point ((0, 0) if none: octant 0), then the rim gap to that point and the
+        object's distance to the goal."""
+        rx, ry = robot = self._robot_xy
         ox, oy = self._object_xy
         gx, gy = self._goal_xy
         lx, ly = self._lair_xy
-        obstacle_octant, obstacle_gap = self._nearest_obstacle()
-        object_distance = _hypot(ox - rx, oy - ry)
+        hit = self._nearest_blocker(robot)
+        if hit is None:  # cannot happen inside the walls; kept for safety
+            hx, hy, gap = rx, ry, math.inf
+        else:
+            hx, hy, hit_distance = hit
+            gap = max(0.0, hit_distance - self._robot_radius)
+        return (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry, hx - rx, hy - ry,
+                gap, _hypot(gx - ox, gy - oy))  # the last: distance(object, goal)
+
+    def _record(self, vectors: tuple[float, ...], octants: list[int]) -> Percept:
+        """The percept from :meth:`_vectors` and the octants of its four vectors
+        (cached until the world changes)."""
+        odx, ody, gdx, gdy, ldx, ldy, _, _, gap, object_goal = vectors
+        object_distance = _hypot(odx, ody)
         result = make_percept({
-            "object_octant": octant(ox - rx, oy - ry),
+            "object_octant": octants[0],
             "object_distance": object_distance,
             "object_visible": self._can_see(object_distance),
-            "goal_octant": octant(gx - rx, gy - ry),
-            "goal_distance": _hypot(gx - rx, gy - ry),
-            "nearest_obstacle_octant": obstacle_octant,
-            "obstacle_distance": obstacle_gap,
-            "too_close": obstacle_gap <= self._too_close_distance,
-            "lair_octant": octant(lx - rx, ly - ry),
-            "lair_distance": _hypot(lx - rx, ly - ry),
-            # hears_emergency(distance(object, goal), emergency_distance), inline
-            "emergency": _hypot(gx - ox, gy - oy) <= self._emergency_distance,
+            "goal_octant": octants[1],
+            "goal_distance": _hypot(gdx, gdy),
+            "nearest_obstacle_octant": octants[3],
+            "obstacle_distance": gap,
+            "too_close": gap <= self._too_close_distance,
+            "lair_octant": octants[2],
+            "lair_distance": _hypot(ldx, ldy),
+            "emergency": hears_emergency(object_goal, self._emergency_distance),
         })
         self._percept = (self._version, result)
         return result
@@ -277,15 +302,20 @@ class World:
             return False
         return not line_blocked(self._bodies, self._robot_xy, self._object_xy, 0)
 
-    def _nearest_obstacle(self) -> tuple[int, float]:
-        """Octant of, and rim gap to, the nearest obstacle or wall point."""
-        robot = self._robot_xy
+    def _nearest_blocker(self, robot: Point) -> tuple[float, float, float] | None:
+        """The nearest obstacle or wall point to the robot's centre and its distance
+        (the last answer again while the robot has not moved: same query, same answer)."""
+        last = self._last_blocker
+        if last is not None and last[0] == robot:
+            return last[1]
         hit = nearest_blocker(self._bodies, robot, self._query_range)
-        if hit is None:  # cannot happen inside the walls; kept for safety
-            return 0, math.inf
-        x, y, hit_distance = hit
-        gap = max(0.0, hit_distance - self._robot_radius)
-        return octant(x - robot[0], y - robot[1]), gap
+        self._last_blocker = (robot, hit)
+        return hit
+
+    def _is_sensed(self) -> bool:
+        """Is the percept of the present state cached already?"""
+        cached = self._percept
+        return cached is not None and cached[0] == self._version
 
     # ----- episodes ----------------------------------------------------------
 
@@ -360,3 +390,53 @@ class World:
         if nearest_blocker(bodies, candidate, layout.object_radius) is not None:
             return False
         return not line_blocked(bodies, candidate, layout.goal.centre, layout.object_radius)
+
+
+NUMPY_FROM = 96
+"""From this many worlds on, :func:`percepts` computes the octants with numpy.
+Below it numpy's fixed cost per call outweighs what it saves: per world, the
+loop took 3.7 us at 10 worlds where numpy's path took 6.5 us, and they were about
+equal at 90 (CPU time, on a shared and loaded 2-core machine), since the pymunk
+queries, the distances and the records stay per world either way."""
+
+
+def percepts(worlds: Sequence[World]) -> list[Percept]:
+    """What every robot senses now: the same records as ``[w.percept() for w in
+    worlds]``, bit for bit (tested), and cached in each world as ``percept()``
+    caches its own.
+
+    The pymunk queries and distances (``math.hypot``; numpy's ``hypot`` differs in
+    the last bit) stay per world; from :data:`NUMPY_FROM` worlds on, the octants
+    of all robots are computed in one :func:`~.geometry.octants` call, which gives
+    the same integers as :func:`~.geometry.octant`. The worlds need not share a
+    layout.
+    """
+    if len(worlds) < NUMPY_FROM:
+        return [w.percept() for w in worlds]
+    stale = [w for w in worlds if not w._is_sensed()]
+    if stale:
+        vectors = [w._vectors() for w in stale]
+        table = np.fromiter(chain.from_iterable(vectors), dtype=np.float64,
+                            count=len(vectors) * len(vectors[0])).reshape(len(vectors), -1)
+        found = octants(table[:, 0:8:2], table[:, 1:8:2]).tolist()
+        for world, numbers, sectors in zip(stale, vectors, found, strict=True):
+            world._record(numbers, sectors)
+    return [w.percept() for w in worlds]
+
+
+def step_worlds(worlds: Sequence[World], moves: Sequence[int | None]) -> list[bool]:
+    """Step each world with a 4-bit move code (heading octant << 1 | move bit;
+    None: stand still), exactly as ``world.step(code >> 1, bool(code & 1))`` (or
+    ``world.step(None, False)``) one by one, and say which robots caught the
+    object on this tick."""
+    if len(moves) != len(worlds):
+        raise ValueError(f"moves must have one code per world ({len(worlds)}), "
+                         f"got {len(moves)}")
+    caught = []
+    for world, code in zip(worlds, moves, strict=True):
+        if code is None:
+            world.step(None, False)
+        else:
+            world.step(code >> 1, bool(code & 1))
+        caught.append(world.last_event == EVENT_CAUGHT)
+    return caught
