@@ -157,6 +157,7 @@ def drive(worlds, codes):
 
 
 moves = st.one_of(st.none(), st.integers(0, 15))
+batch_moves = st.one_of(st.none(), st.integers(-1, 15))  # a batch writes -1: no winner
 
 
 @pytest.mark.parametrize("numpy_from", [1, 10**9], ids=["numpy octants", "loop"])
@@ -185,7 +186,8 @@ def test_percepts_of_many_worlds_are_each_worlds_percept(numpy_from, seeds, tick
 
 
 @given(seeds=st.lists(st.integers(0, 1000), min_size=1, max_size=5),
-       ticks=st.lists(st.lists(moves, min_size=5, max_size=5), min_size=1, max_size=120))
+       ticks=st.lists(st.lists(batch_moves, min_size=5, max_size=5), min_size=1,
+                      max_size=120))
 def test_step_worlds_is_stepping_each_world(seeds, ticks):
     batch = [World(LAYOUT, seed=s) for s in seeds]
     alone = [World(LAYOUT, seed=s) for s in seeds]
@@ -193,7 +195,7 @@ def test_step_worlds_is_stepping_each_world(seeds, ticks):
         codes = codes[:len(seeds)]
         before = [w.catches for w in alone]
         caught = step_worlds(batch, codes)
-        drive(alone, codes)
+        drive(alone, [None if c is not None and c < 0 else c for c in codes])
         assert caught == [w.catches != b for w, b in zip(alone, before, strict=True)]
         assert [repr(w.snapshot()) for w in batch] == [repr(w.snapshot()) for w in alone]
 

@@ -170,8 +170,7 @@ class World:
     @property
     def emergency(self) -> bool:
         """Is the emergency heard now? (distance(object, goal) <= emergency_distance)."""
-        gap = distance(self._object_xy, self.layout.goal.centre)
-        return hears_emergency(gap, self.layout.emergency_distance)
+        return hears_emergency(self._object_goal, self._emergency_distance)
 
     # ----- acting ------------------------------------------------------------
 
@@ -252,7 +251,7 @@ class World:
             hx, hy, hit_distance = hit
             gap = max(0.0, hit_distance - self._robot_radius)
         return (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry, hx - rx, hy - ry,
-                gap, _hypot(gx - ox, gy - oy))  # the last: distance(object, goal)
+                gap, self._object_goal)
 
     def _record(self, vectors: tuple[float, ...], octants: list[int]) -> Percept:
         """The percept from :meth:`_vectors` and the octants of its four vectors
@@ -326,8 +325,7 @@ class World:
         if _hypot(ox - rx, oy - ry) <= self._catch_distance:  # distance(robot, object)
             self.catches += 1
             return EVENT_CAUGHT
-        gx, gy = self._goal_xy
-        if _hypot(gx - ox, gy - oy) <= self._goal_radius:  # distance(object, goal)
+        if self._object_goal <= self._goal_radius:
             self.goals_reached += 1
             return EVENT_GOAL
         return EVENT_NONE
@@ -342,13 +340,15 @@ class World:
         """Move the object ``object_speed`` along its straight line to the goal."""
         gx, gy = self._goal_xy
         x, y = self._object_xy
-        remaining = _hypot(gx - x, gy - y)
+        remaining = self._object_goal
         step = min(self._object_speed, remaining)
         if step > 0:
             self._set_object((x + (gx - x) * step / remaining, y + (gy - y) * step / remaining))
 
     def _set_object(self, xy: Point) -> None:
         self._object_xy = xy
+        gx, gy = self._goal_xy
+        self._object_goal = _hypot(gx - xy[0], gy - xy[1])  # distance(object, goal)
         set_position(self._bodies.c_object, xy)
         self._version += 1
 
@@ -425,16 +425,17 @@ def percepts(worlds: Sequence[World]) -> list[Percept]:
 
 
 def step_worlds(worlds: Sequence[World], moves: Sequence[int | None]) -> list[bool]:
-    """Step each world with a 4-bit move code (heading octant << 1 | move bit;
-    None: stand still), exactly as ``world.step(code >> 1, bool(code & 1))`` (or
-    ``world.step(None, False)``) one by one, and say which robots caught the
-    object on this tick."""
+    """Step every world one tick with its 4-bit move code (heading octant << 1 |
+    move bit; None or a negative code, as a batch writes "no winner": stand still),
+    exactly as ``world.step(code >> 1, bool(code & 1))`` (or ``world.step(None,
+    False)``) one by one gives, and say which robots caught the object on this tick
+    (``world.catches`` went up)."""
     if len(moves) != len(worlds):
         raise ValueError(f"moves must have one code per world ({len(worlds)}), "
                          f"got {len(moves)}")
     caught = []
     for world, code in zip(worlds, moves, strict=True):
-        if code is None:
+        if code is None or code < 0:
             world.step(None, False)
         else:
             world.step(code >> 1, bool(code & 1))
