@@ -253,21 +253,21 @@ class World:
         return (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry, hx - rx, hy - ry,
                 gap, self._object_goal)
 
-    def _record(self, vectors: tuple[float, ...], octants: list[int]) -> Percept:
-        """The percept from :meth:`_vectors` and the octants of its four vectors
-        (cached until the world changes)."""
+    def _record(self, vectors: tuple[float, ...], sectors: list[int]) -> Percept:
+        """The percept from :meth:`_vectors` and the octants of its four vectors,
+        ``sectors`` (cached until the world changes)."""
         odx, ody, gdx, gdy, ldx, ldy, _, _, gap, object_goal = vectors
         object_distance = _hypot(odx, ody)
         result = make_percept({
-            "object_octant": octants[0],
+            "object_octant": sectors[0],
             "object_distance": object_distance,
             "object_visible": self._can_see(object_distance),
-            "goal_octant": octants[1],
+            "goal_octant": sectors[1],
             "goal_distance": _hypot(gdx, gdy),
-            "nearest_obstacle_octant": octants[3],
+            "nearest_obstacle_octant": sectors[3],
             "obstacle_distance": gap,
             "too_close": gap <= self._too_close_distance,
-            "lair_octant": octants[2],
+            "lair_octant": sectors[2],
             "lair_distance": _hypot(ldx, ldy),
             "emergency": hears_emergency(object_goal, self._emergency_distance),
         })
