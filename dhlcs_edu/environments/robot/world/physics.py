@@ -31,7 +31,8 @@ by about half.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import pymunk
 from pymunk import cp, ffi
@@ -72,13 +73,19 @@ are frictionless and never push it to spin."""
 
 @dataclass
 class Bodies:
-    """The pymunk objects the world touches every tick, and their C handles
-    (``c_space``, ``c_robot``, ``c_control``, ``c_object``) for the fast calls below."""
+    """The pymunk objects the world touches every tick, and what the fast calls
+    below need: their Chipmunk handles and one query record each to fill."""
 
     space: pymunk.Space
     robot: pymunk.Body
     control: pymunk.Body
     object: pymunk.Body
+    c_space: Any = field(init=False, repr=False)
+    c_robot: Any = field(init=False, repr=False)
+    c_control: Any = field(init=False, repr=False)
+    c_object: Any = field(init=False, repr=False)
+    point_info: Any = field(init=False, repr=False)
+    segment_info: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         # pymunk keeps each object's Chipmunk handle in ``_space`` / ``_body``
