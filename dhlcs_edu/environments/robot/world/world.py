@@ -16,6 +16,8 @@ the goal; the next one starts at once with a new random object start.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from itertools import chain
 
 import numpy as np
 
@@ -25,15 +27,26 @@ from dhlcs_edu.environments.robot.world.geometry import (
     Point,
     distance,
     octant,
+    octants,
 )
 from dhlcs_edu.environments.robot.world.layout import Layout, load_layout
-from dhlcs_edu.environments.robot.world.physics import BLOCKERS, build_space
+from dhlcs_edu.environments.robot.world.physics import (
+    BLOCKERS,
+    build_space,
+    line_blocked,
+    nearest_blocker,
+    position,
+    set_position,
+    set_velocity,
+    step_space,
+)
 from dhlcs_edu.environments.robot.world.records import (
     EVENT_CAUGHT,
     EVENT_GOAL,
     EVENT_NONE,
     Percept,
     Snapshot,
+    make_percept,
 )
 
 DEFAULT_SUBSTEPS = 2
@@ -43,6 +56,11 @@ quarter of its radius per substep, far from tunnelling, at half the cost of 4.""
 
 MAX_START_TRIES = 10_000
 """Random object starts tried before giving up (a layout with no room left)."""
+
+_AT_REST: Point = (0.0, 0.0)
+_hypot = math.hypot
+_OCTANT_AT = (0, 2, 4, 6)
+"""Where the object, goal, lair and blocker vectors start in ``World._vectors()``."""
 
 
 def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
@@ -96,7 +114,8 @@ class World:
         self._query_range = math.hypot(self.layout.arena_width, self.layout.arena_height)
         speed = self.layout.robot_speed
         self._velocities = tuple((speed * ux, speed * uy) for ux, uy in HEADING_VECTORS)
-        self._command: Point = (0.0, 0.0)
+        self._remember_layout(self.layout)
+        self._command: Point = _AT_REST
         self._robot_xy: Point = self.layout.robot_start
         self._heading = 0
         self.cycle = 0
@@ -105,7 +124,21 @@ class World:
         self.last_event = EVENT_NONE
         self._version = 0  # bumped on every change; keys the percept cache
         self._percept: tuple[int, Percept] | None = None
+        self._last_blocker: tuple[Point, tuple[float, float, float] | None] | None = None
         self._start_episode()
+
+    def _remember_layout(self, layout: Layout) -> None:
+        """Keep the layout's numbers the hot path reads, so that a tick looks each
+        up once (the layout is frozen, so they never go stale)."""
+        self._goal_xy = layout.goal.centre
+        self._lair_xy = layout.lair.centre
+        self._goal_radius = layout.goal.radius
+        self._catch_distance = layout.robot_radius + layout.object_radius
+        self._robot_radius = layout.robot_radius
+        self._object_speed = layout.object_speed
+        self._sight_range = layout.sight_range
+        self._too_close_distance = layout.too_close_distance
+        self._emergency_distance = layout.emergency_distance
 
     # ----- reading the state -------------------------------------------------
 
@@ -137,8 +170,7 @@ class World:
     @property
     def emergency(self) -> bool:
         """Is the emergency heard now? (distance(object, goal) <= emergency_distance)."""
-        gap = distance(self._object_xy, self.layout.goal.centre)
-        return hears_emergency(gap, self.layout.emergency_distance)
+        return hears_emergency(self._object_goal, self._emergency_distance)
 
     # ----- acting ------------------------------------------------------------
 
@@ -153,18 +185,16 @@ class World:
         heading = check_heading(heading)
         if heading is not None:
             self._heading = heading
-        velocity = self._velocities[heading] if move and heading is not None else (0.0, 0.0)
+        velocity = self._velocities[heading] if move and heading is not None else _AT_REST
         bodies = self._bodies
         if velocity != self._command:
             # pymunk moves bodies before it solves joints, so without this the
             # robot would lag one substep behind each new command.
-            bodies.control.velocity = velocity
-            bodies.robot.velocity = velocity
+            set_velocity(bodies.c_control, velocity)
+            set_velocity(bodies.c_robot, velocity)
             self._command = velocity
-        for _ in range(self.substeps):
-            bodies.space.step(self._dt)
-        position = bodies.robot.position
-        self._robot_xy = (position.x, position.y)
+        step_space(bodies, self._dt, self.substeps)
+        self._robot_xy = position(bodies.c_robot)
         self._advance_object()
         self.cycle += 1
         self._version += 1
@@ -199,29 +229,48 @@ class World:
 
     def percept(self) -> Percept:
         """What the robot senses now (computed once per state, then cached)."""
-        if self._percept is not None and self._percept[0] == self._version:
-            return self._percept[1]
-        layout = self.layout
-        robot = self._robot_xy
-        rx, ry = robot
+        cached = self._percept
+        if cached is not None and cached[0] == self._version:
+            return cached[1]
+        vectors = self._vectors()
+        return self._record(vectors, [octant(vectors[i], vectors[i + 1]) for i in _OCTANT_AT])
+
+    def _vectors(self) -> tuple[float, ...]:
+        """The numbers a percept is made of: the vectors (dx, dy) from the robot's
+        centre to the object, the goal, the lair and the nearest obstacle or wall
+        point ((0, 0) if none: octant 0), then the rim gap to that point and the
+        object's distance to the goal."""
+        rx, ry = robot = self._robot_xy
         ox, oy = self._object_xy
-        gx, gy = layout.goal.centre
-        lx, ly = layout.lair.centre
-        obstacle_octant, obstacle_gap = self._nearest_obstacle()
-        object_distance = math.hypot(ox - rx, oy - ry)
-        result = Percept(
-            object_octant=octant(ox - rx, oy - ry),
-            object_distance=object_distance,
-            object_visible=self._can_see(object_distance),
-            goal_octant=octant(gx - rx, gy - ry),
-            goal_distance=math.hypot(gx - rx, gy - ry),
-            nearest_obstacle_octant=obstacle_octant,
-            obstacle_distance=obstacle_gap,
-            too_close=obstacle_gap <= layout.too_close_distance,
-            lair_octant=octant(lx - rx, ly - ry),
-            lair_distance=math.hypot(lx - rx, ly - ry),
-            emergency=self.emergency,
-        )
+        gx, gy = self._goal_xy
+        lx, ly = self._lair_xy
+        hit = self._nearest_blocker(robot)
+        if hit is None:  # cannot happen inside the walls; kept for safety
+            hx, hy, gap = rx, ry, math.inf
+        else:
+            hx, hy, hit_distance = hit
+            gap = max(0.0, hit_distance - self._robot_radius)
+        return (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry, hx - rx, hy - ry,
+                gap, self._object_goal)
+
+    def _record(self, vectors: tuple[float, ...], sectors: list[int]) -> Percept:
+        """The percept from :meth:`_vectors` and the octants of its four vectors,
+        ``sectors`` (cached until the world changes)."""
+        odx, ody, gdx, gdy, ldx, ldy, _, _, gap, object_goal = vectors
+        object_distance = _hypot(odx, ody)
+        result = make_percept({
+            "object_octant": sectors[0],
+            "object_distance": object_distance,
+            "object_visible": self._can_see(object_distance),
+            "goal_octant": sectors[1],
+            "goal_distance": _hypot(gdx, gdy),
+            "nearest_obstacle_octant": sectors[3],
+            "obstacle_distance": gap,
+            "too_close": gap <= self._too_close_distance,
+            "lair_octant": sectors[2],
+            "lair_distance": _hypot(ldx, ldy),
+            "emergency": hears_emergency(object_goal, self._emergency_distance),
+        })
         self._percept = (self._version, result)
         return result
 
@@ -248,30 +297,35 @@ class World:
 
     def _can_see(self, object_distance: float) -> bool:
         """Object within sight range and no obstacle on the straight line to it."""
-        if object_distance > self.layout.sight_range:
+        if object_distance > self._sight_range:
             return False
-        space = self._bodies.space
-        return space.segment_query_first(self._robot_xy, self._object_xy, 0, BLOCKERS) is None
+        return not line_blocked(self._bodies, self._robot_xy, self._object_xy, 0)
 
-    def _nearest_obstacle(self) -> tuple[int, float]:
-        """Octant of, and rim gap to, the nearest obstacle or wall point."""
-        robot = self._robot_xy
-        hit = self._bodies.space.point_query_nearest(robot, self._query_range, BLOCKERS)
-        if hit is None:  # cannot happen inside the walls; kept for safety
-            return 0, math.inf
-        point = hit.point
-        gap = max(0.0, hit.distance - self.layout.robot_radius)
-        return octant(point.x - robot[0], point.y - robot[1]), gap
+    def _nearest_blocker(self, robot: Point) -> tuple[float, float, float] | None:
+        """The nearest obstacle or wall point to the robot's centre and its distance
+        (the last answer again while the robot has not moved: same query, same answer)."""
+        last = self._last_blocker
+        if last is not None and last[0] == robot:
+            return last[1]
+        hit = nearest_blocker(self._bodies, robot, self._query_range)
+        self._last_blocker = (robot, hit)
+        return hit
+
+    def _is_sensed(self) -> bool:
+        """Is the percept of the present state cached already?"""
+        cached = self._percept
+        return cached is not None and cached[0] == self._version
 
     # ----- episodes ----------------------------------------------------------
 
     def _episode_outcome(self) -> str:
         """Which event, if any, ends the episode now (a catch wins a tie)."""
-        layout = self.layout
-        if distance(self._robot_xy, self._object_xy) <= layout.robot_radius + layout.object_radius:
+        rx, ry = self._robot_xy
+        ox, oy = self._object_xy
+        if _hypot(ox - rx, oy - ry) <= self._catch_distance:  # distance(robot, object)
             self.catches += 1
             return EVENT_CAUGHT
-        if distance(self._object_xy, layout.goal.centre) <= layout.goal.radius:
+        if self._object_goal <= self._goal_radius:
             self.goals_reached += 1
             return EVENT_GOAL
         return EVENT_NONE
@@ -284,16 +338,18 @@ class World:
 
     def _advance_object(self) -> None:
         """Move the object ``object_speed`` along its straight line to the goal."""
-        gx, gy = self.layout.goal.centre
+        gx, gy = self._goal_xy
         x, y = self._object_xy
-        remaining = math.hypot(gx - x, gy - y)
-        step = min(self.layout.object_speed, remaining)
+        remaining = self._object_goal
+        step = min(self._object_speed, remaining)
         if step > 0:
             self._set_object((x + (gx - x) * step / remaining, y + (gy - y) * step / remaining))
 
     def _set_object(self, xy: Point) -> None:
         self._object_xy = xy
-        self._bodies.object.position = xy
+        gx, gy = self._goal_xy
+        self._object_goal = _hypot(gx - xy[0], gy - xy[1])  # distance(object, goal)
+        set_position(self._bodies.c_object, xy)
         self._version += 1
 
     def _teleport_robot(self, xy: Point) -> None:
@@ -330,10 +386,58 @@ class World:
             return False
         if to_robot < max(layout.min_start_distance, layout.robot_radius + layout.object_radius):
             return False
-        space = self._bodies.space
-        if space.point_query_nearest(candidate, layout.object_radius, BLOCKERS) is not None:
+        bodies = self._bodies
+        if nearest_blocker(bodies, candidate, layout.object_radius) is not None:
             return False
-        path = space.segment_query_first(
-            candidate, layout.goal.centre, layout.object_radius, BLOCKERS
-        )
-        return path is None
+        return not line_blocked(bodies, candidate, layout.goal.centre, layout.object_radius)
+
+
+NUMPY_FROM = 96
+"""From this many worlds on, :func:`percepts` computes the octants with numpy.
+Below it numpy's fixed cost per call outweighs what it saves: per world, the
+loop took 3.7 us at 10 worlds where numpy's path took 6.5 us, and they were about
+equal at 90 (CPU time, on a shared and loaded 2-core machine), since the pymunk
+queries, the distances and the records stay per world either way."""
+
+
+def percepts(worlds: Sequence[World]) -> list[Percept]:
+    """What every robot senses now: the same records as ``[w.percept() for w in
+    worlds]``, bit for bit (tested), and cached in each world as ``percept()``
+    caches its own.
+
+    The pymunk queries and distances (``math.hypot``; numpy's ``hypot`` differs in
+    the last bit) stay per world; from :data:`NUMPY_FROM` worlds on, the octants
+    of all robots are computed in one :func:`~.geometry.octants` call, which gives
+    the same integers as :func:`~.geometry.octant`. The worlds need not share a
+    layout.
+    """
+    if len(worlds) < NUMPY_FROM:
+        return [w.percept() for w in worlds]
+    stale = [w for w in worlds if not w._is_sensed()]
+    if stale:
+        vectors = [w._vectors() for w in stale]
+        table = np.fromiter(chain.from_iterable(vectors), dtype=np.float64,
+                            count=len(vectors) * len(vectors[0])).reshape(len(vectors), -1)
+        found = octants(table[:, 0:8:2], table[:, 1:8:2]).tolist()
+        for world, numbers, sectors in zip(stale, vectors, found, strict=True):
+            world._record(numbers, sectors)
+    return [w.percept() for w in worlds]
+
+
+def step_worlds(worlds: Sequence[World], moves: Sequence[int | None]) -> list[bool]:
+    """Step every world one tick with its 4-bit move code (heading octant << 1 |
+    move bit; None or a negative code, as a batch writes "no winner": stand still),
+    exactly as ``world.step(code >> 1, bool(code & 1))`` (or ``world.step(None,
+    False)``) one by one gives, and say which robots caught the object on this tick
+    (``world.catches`` went up)."""
+    if len(moves) != len(worlds):
+        raise ValueError(f"moves must have one code per world ({len(worlds)}), "
+                         f"got {len(moves)}")
+    caught = []
+    for world, code in zip(worlds, moves, strict=True):
+        if code is None or code < 0:
+            world.step(None, False)
+        else:
+            world.step(code >> 1, bool(code & 1))
+        caught.append(world.last_event == EVENT_CAUGHT)
+    return caught
