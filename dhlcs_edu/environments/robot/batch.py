@@ -49,18 +49,17 @@ import numpy as np
 
 from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.stack import Group, Stack
-from dhlcs_edu.environments.robot import trainer
+from dhlcs_edu.environments.robot import trainer, world
 from dhlcs_edu.environments.robot.controller import Controller
 from dhlcs_edu.environments.robot.judging import activity_index, node_verdicts
 from dhlcs_edu.environments.robot.plans import (
     NO_OUTPUT,
     NodePlan,
-    move,
     node_input,
     node_output,
 )
 from dhlcs_edu.environments.robot.records import run_arrays
-from dhlcs_edu.environments.robot.sensors import encode
+from dhlcs_edu.environments.robot.sensors import encode_all
 from dhlcs_edu.environments.robot.wiring import levels
 from dhlcs_edu.errors import ParameterError, check_int
 
@@ -185,8 +184,8 @@ class _Batch:
     def step(self, t: int) -> None:
         stack = self.stack
         draws = stack.draw(t)
-        percepts = [w.percept() for w in self.worlds]
-        message = np.array([encode(p, self.encoding) for p in percepts], dtype=np.int64)
+        percepts = world.percepts(self.worlds)
+        message = encode_all(percepts, self.encoding)
         outputs: dict[str, np.ndarray] = {}
         choices: dict[str, np.ndarray] = {}
         values: list[list[np.ndarray]] = [[] for _ in self.nodes]
@@ -232,21 +231,14 @@ class _Batch:
     def _act_and_judge(self, t: int, percepts, outputs, choices, values) -> None:
         """Each robot moves; the trainer's tables give every system's verdict and pay."""
         top = outputs[self.top].tolist()
-        judged, final, error, activity, caught = [], [], [], [], []
-        for c, world, percept, f in zip(self.controllers, self.worlds, percepts, top,
-                                        strict=True):
-            before = world.catches
-            action = move(f)
-            if action is None:
-                world.step(None, False)
-            else:
-                world.step(*action)
+        caught = world.step_worlds(self.worlds, top)  # each as move(f) steps it alone
+        judged, final, error, activity = [], [], [], []
+        for c, percept, f in zip(self.controllers, percepts, top, strict=True):
             j = c.judgement(percept)
             judged.append(j)
             final.append(j.final_ok[f])  # f = -1: the tables' last entry, no winner
             error.append(j.final_error[f])
             activity.append(activity_index(percept))
-            caught.append(world.catches != before)
         self.final[:, t], self.error[:, t] = final, error
         self.activity[:, t], self.caught[:, t] = activity, caught
         settings, reward, no_choice = self.settings, self.params.reward, [NO_OUTPUT] * self.b
