@@ -67,10 +67,10 @@ DEFAULT_WINDOW = 500
 """The windowed curve's length: long enough for a smooth mean curve, short next to
 20,000 steps, so a collapse shows within a few hundred steps."""
 DEFAULT_BATCH = 10
-"""Seeds per job: a configuration's seeds run in lockstep
-(:mod:`dhlcs_edu.environments.robot.batch`), ten at a time; the results are those of
-one run per seed (``batch = 1``), bit for bit, about twice as fast. A job is one
-process, so on a machine with more cores than jobs a smaller batch spreads the work."""
+"""Seeds per job, at most: every variant of a wiring runs in one lockstep batch
+(:mod:`dhlcs_edu.environments.robot.batch`) on a chunk of seeds, the seeds split over
+the worker processes (:func:`dhlcs_edu.experiments.jobs.batch_jobs`); the results are
+those of one run per seed (``batch = 1``), bit for bit, faster."""
 FINAL_WINDOW = 1000
 """The summary's "last 1,000 steps" performance: what the robot does *now*."""
 DEFAULT_HEADING_TOLERANCE = 0
