@@ -56,11 +56,12 @@ def engine_rows(steps: int, batch_steps: int) -> list[tuple[str, float, str, str
     naive = bench_naive(steps)
     rows = [("naive pure-Python reference (strings, loops)", naive, "cycles/s", "")]
     for label, value, target in (
-        ("single run, no trace", bench_single(steps, False), ">= 50,000"),
-        ("single run, trace record every cycle", bench_single(steps, True), ">= 50,000"),
-        ("batched, 32 seeds", bench_batch(batch_steps, 32), ">= 300,000"),
-        ("batched, 64 seeds", bench_batch(batch_steps, 64), ">= 300,000"),
-        ("batched, 128 seeds", bench_batch(batch_steps, 128), ">= 300,000"),
+        ("single run, no trace", bench_single(steps, False), ""),
+        ("single run, trace record every cycle", bench_single(steps, True),
+         ">= 10x naive (issue 18)"),
+        ("batched, 32 seeds", bench_batch(batch_steps, 32), ""),
+        ("batched, 64 seeds", bench_batch(batch_steps, 64), ">= 45x naive (issue 18)"),
+        ("batched, 128 seeds", bench_batch(batch_steps, 128), ""),
     ):
         unit = "run-cycles/s" if "batched" in label else "cycles/s"
         rows.append((label, value, unit, target))
@@ -130,6 +131,11 @@ def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float,
         exp.references) * len(exp.seeds)
 
 
+NAIVE_AFTER = 20000
+"""Cycles of the naive reference taken again after the paper experiment: a host's speed
+can drift within one bench run, so the experiment's work is stated against both."""
+
+
 def robot_rows(steps: int, naive: float) -> list[tuple]:
     """The robot's rows; ``naive``: the naive reference's cycles/s of the same run, so
     each speed is also stated as a multiple of it (hosts of one kind differ by up to 2x)."""
@@ -143,10 +149,14 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
         ("full step, 9 variants x 5 seeds in lockstep, per robot",
          bench_lockstep_variants(steps // 4), ""))]
     seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
+    after = bench_naive(NAIVE_AFTER)
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
               seconds, "s wall", ""),
              ("paper experiment: wall time x naive cycles/s", seconds * naive, "(work)",
               "<= 1,000,000 (issue 15); <= 540,000 (issue 18)"),
+             ("naive reference again, right after the experiment", after, "cycles/s", ""),
+             ("paper experiment: wall time x that naive", seconds * after, "(work)",
+              "(the same targets; hosts drift within a run)"),
              ("paper experiment peak memory (largest process)", peak_mib, "MiB", "<= 1,024")]
     return rows
 

@@ -100,12 +100,12 @@ async def test_phases_replay_the_cycle_and_step_past_the_last():
         assert "▶" not in text  # the winner is not told before the auction
         await pilot.press(*["full_stop"] * 3)
         text = "\n".join(line.plain for line in view.lines())
-        assert app.phase == 3 and "4 auction" in text and "5 taxes" not in text
+        assert app.phase == 3 and "4 auction" in text and "5 taxation" not in text
         await pilot.press("comma")
         assert app.phase == 2 and app.session.cycle == 2  # going back never steps
         await pilot.press(*["full_stop"] * 5)
         text = "\n".join(line.plain for line in view.lines())
-        assert app.phase == 7 and "8 GA" in text and "7 reinforce" in text
+        assert app.phase == 7 and "8 advance" in text and "7 reinforcement" in text
         await pilot.press("n")
         assert app.session.cycle == 3 and app.phase == 7
 
@@ -116,7 +116,7 @@ async def test_cycle_view_follows_the_selected_lcs_and_tells_a_ga_event():
         app.session.step(4999)
         await pilot.press("n", "c")
         text = view_text(app)
-        assert "8 GA" in text and "offspring replaced" in text and "†GA" in text
+        assert "8 advance" in text and "offspring replaced" in text and "†GA" in text
         assert "parents" in text
         await pilot.press("5")
         assert "coordinator3" in str(app.query_one("#cycle-box").border_title)

@@ -132,19 +132,19 @@ def cycle_lines(session: Session, index: int, phase: int, styles, exact: bool = 
                 f"(engine step {PHASE_STEPS[phase]}, {PHASE_RECORDS[phase]})", style="bold")
     lines = [head, Text(hint_text(phase, replaying), style=styles["muted"])]
     node = session.controller.wiring.nodes[index]
-    lines.append(Text(f"1 message   {' '.join(report.messages)} = "
+    lines.append(Text(f"1 detectors     {' '.join(report.messages)} = "
                       f"{message_words(session, node, report.messages)}"))
     if phase >= 1:
         matched = sum(r.matched for r in report.rows)
-        lines.append(Text(f"2 match     {matched} of {report.n_rules} rules match the message "
+        lines.append(Text(f"2 match         {matched} of {report.n_rules} rules match the message "
                           "(0/1 equal, # either)"))
     if phase >= 2:
         admitted = sum(r.admitted for r in report.rows)
         matched = sum(r.matched for r in report.rows)
         meaning = APPROACH_MEANING.get(report.approach, "")
-        lines.append(Text(f"3 admit     approach {report.approach}: {threshold_text(report)}"))
-        lines.append(Text(f"            {admitted} of the {matched} matched enter the pool"))
-        lines.append(Text(f"            ({meaning})", style=styles["muted"]))
+        lines.append(Text(f"3 admission     approach {report.approach}: {threshold_text(report)}"))
+        lines.append(Text(f"                {admitted} of the {matched} matched enter the pool"))
+        lines.append(Text(f"                ({meaning})", style=styles["muted"]))
         if report.cover is not None:
             cover = report.cover
             lines.append(Text(f"3b cover    empty pool: covering wrote {cover.rule} over rule "
@@ -220,15 +220,15 @@ def grade_line(session: Session, report: CycleReport) -> str:
     why = ("" if k is None else "exact heading" if k == 0 else
            f"heading {k} octant{'s' if k > 1 else ''} off")
     table = ", ".join(f"{g:g} {'exact' if n == 0 else f'{n} off'}" for n, g in enumerate(grades))
-    return f"            {why} (grades: {table})" if why else f"            grades: {table}"
+    return f"                {why} (grades: {table})" if why else f"                grades: {table}"
 
 
 def ga_lines(report: CycleReport, styles, session: Session | None = None) -> list[Text]:
     """The GA's parents and offspring, one line per offspring (the first few)."""
     replaced = len({b.replaced for b in report.births})
-    out = [Text(f"8 GA        {len(report.births)} offspring replaced {replaced} rules (†GA)",
+    out = [Text(f"8 advance       {len(report.births)} offspring replaced {replaced} rules (†GA)",
                 style=styles["ga"]),
-           Text("            parents drawn by strength; cut: the crossover site",
+           Text("                parents drawn by strength; cut: the crossover site",
                 style=styles["muted"])]
     shown = report.births[:6]
     for birth in shown:
@@ -238,10 +238,10 @@ def ga_lines(report: CycleReport, styles, session: Session | None = None) -> lis
             child = " " + session.controller.systems[report.name].rule_text(
                 birth.replaced).replace(":", "→")
         how = f" (cut {birth.site})" if birth.site else " (no cut)"
-        out.append(Text(f"            parents {p1}×{p2} →{child} over {birth.replaced}, "
+        out.append(Text(f"                parents {p1}×{p2} →{child} over {birth.replaced}, "
                         f"S {birth.strength:.1f}{how}", style=styles["ga"]))
     if len(report.births) > len(shown):
-        out.append(Text(f"            ... and {len(report.births) - len(shown)} more",
+        out.append(Text(f"                ... and {len(report.births) - len(shown)} more",
                         style=styles["muted"]))
     return out
 
@@ -253,35 +253,35 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
     params = session.controller.params
     if phase >= 3:
         if winner < 0:
-            out.append(Text("4 auction   empty pool: no bid, no winner, no action"))
+            out.append(Text("4 auction       empty pool: no bid, no winner, no action"))
         else:
             row = next(r for r in report.rows if r.winner)
             tied = sum(r.admitted and r.effective_bid == row.effective_bid for r in report.rows)
             tie = f", drawn among {tied} equal bids" if tied > 1 else ""
-            out.append(Text(f"4 auction   bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
+            out.append(Text(f"4 auction       bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins"))
-            out.append(Text(f"            winner ▶{winner}{tie}"))
-            out.append(Text("            (S: the strength before the cycle)",
+            out.append(Text(f"                winner ▶{winner}{tie}"))
+            out.append(Text("                (S: the strength before the cycle)",
                             style=styles["muted"]))
-            out.append(Text(f"            its action {report.action}: "
+            out.append(Text(f"                its action {report.action}: "
                             f"{action_words(session, report)}"))
             if not params.bid_noise:
-                out.append(Text("            (no bid noise: the effective bid is the bid)",
+                out.append(Text("                (no bid noise: the effective bid is the bid)",
                                 style=styles["muted"]))
     if phase >= 4:
         pool_tax = sum(r.tax for r in report.rows if r.admitted)
         left_out = sum(r.matched and not r.admitted for r in report.rows)
         if report.tax_scheme == "paper":
-            out.append(Text(f"5 taxes     Tax_bid {params.tax_bid}·S on the pool but the "
+            out.append(Text(f"5 taxation      Tax_bid {params.tax_bid}·S on the pool but the "
                             f"winner: {pool_tax:.2f} in all"))
-            out.append(Text(f"            Tax_life {params.tax_life}·S on the "
+            out.append(Text(f"                Tax_life {params.tax_life}·S on the "
                             f"{report.life_taxed} unmatched rules: "
                             f"{report.life_tax_total:.2f} in all"))
             if left_out:
-                out.append(Text(f"            {left_out} matched but not admitted: no tax",
+                out.append(Text(f"                {left_out} matched but not admitted: no tax",
                                 style=styles["muted"]))
         else:
-            out.append(Text(f"5 taxes     Goldberg: Tax_life {params.tax_life}·S on all, "
+            out.append(Text(f"5 taxation      Goldberg: Tax_life {params.tax_life}·S on all, "
                             f"Tax_bid {params.tax_bid}·S on the matched"))
     if phase >= 5 and winner >= 0:
         if report.payee >= 0:
@@ -290,22 +290,22 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             to = "; no previous winner: it leaves the system"
         else:
             to = "; bucket brigade off: it leaves the system"
-        out.append(Text(f"6 clearing  ▶{winner} pays its bid {report.payment:.2f}{to}"))
+        out.append(Text(f"6 clearinghouse ▶{winner} pays its bid {report.payment:.2f}{to}"))
         if report.payee >= 0:
-            out.append(Text(f"            (bucket brigade: ▶{report.payee} is pinned at the "
+            out.append(Text(f"                (bucket brigade: ▶{report.payee} is pinned at the "
                             "top of the table)", style=styles["muted"]))
     if phase >= 6:
         if report.correct is None:
             pass
         elif report.correct:
-            out.append(Text.assemble("7 reinforce ", ("✓ right", styles["good"]),
+            out.append(Text.assemble("7 reinforcement ", ("✓ right", styles["good"]),
                                      f": ▶{winner} gets {reward_words(session, report)}"
                                      if winner >= 0 else ": no winner to reward"))
             if winner >= 0 and len(session.controller.reward_grades) > 1 and \
                     session.controller.params.reward:
                 out.append(Text(grade_line(session, report), style=styles["muted"]))
         else:
-            out.append(Text.assemble("7 reinforce ", ("✗ wrong", styles["bad"]),
+            out.append(Text.assemble("7 reinforcement ", ("✗ wrong", styles["bad"]),
                                      f": {report.reward:+.2f} (punishment "
                                      f"{params.punishment})"))
     if phase >= 7:
@@ -313,7 +313,7 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             out.extend(ga_lines(report, styles, session))
         else:
             ga_in = session.ga_in
-            out.append(Text("8 GA        no GA event this cycle" +
+            out.append(Text("8 advance       no GA event this cycle" +
                             (f" (next in {ga_in} cycles)" if ga_in else " (GA off)")))
     return out
 
