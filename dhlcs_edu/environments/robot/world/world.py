@@ -60,7 +60,7 @@ MAX_START_TRIES = 10_000
 _AT_REST: Point = (0.0, 0.0)
 _hypot = math.hypot
 _OCTANT_AT = (0, 2, 4, 6)
-"""Where the object, goal, lair and blocker vectors start in ``World._vectors()``."""
+"""Where the object, goal, lair and blocker vectors start in ``World.sense_vectors()``."""
 
 
 def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
@@ -232,10 +232,10 @@ class World:
         cached = self._percept
         if cached is not None and cached[0] == self._version:
             return cached[1]
-        vectors = self._vectors()
-        return self._record(vectors, [octant(vectors[i], vectors[i + 1]) for i in _OCTANT_AT])
+        vectors = self.sense_vectors()
+        return self.percept_of(vectors, [octant(vectors[i], vectors[i + 1]) for i in _OCTANT_AT])
 
-    def _vectors(self) -> tuple[float, ...]:
+    def sense_vectors(self) -> tuple[float, ...]:
         """The numbers a percept is made of: the vectors (dx, dy) from the robot's
         centre to the object, the goal, the lair and the nearest obstacle or wall
         point ((0, 0) if none: octant 0), then the rim gap to that point and the
@@ -253,8 +253,8 @@ class World:
         return (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry, hx - rx, hy - ry,
                 gap, self._object_goal)
 
-    def _record(self, vectors: tuple[float, ...], sectors: list[int]) -> Percept:
-        """The percept from :meth:`_vectors` and the octants of its four vectors,
+    def percept_of(self, vectors: tuple[float, ...], sectors: list[int]) -> Percept:
+        """The percept from :meth:`sense_vectors` and the octants of its four vectors,
         ``sectors`` (cached until the world changes)."""
         odx, ody, gdx, gdy, ldx, ldy, _, _, gap, object_goal = vectors
         object_distance = _hypot(odx, ody)
@@ -311,7 +311,7 @@ class World:
         self._last_blocker = (robot, hit)
         return hit
 
-    def _is_sensed(self) -> bool:
+    def is_sensed(self) -> bool:
         """Is the percept of the present state cached already?"""
         cached = self._percept
         return cached is not None and cached[0] == self._version
@@ -413,14 +413,14 @@ def percepts(worlds: Sequence[World]) -> list[Percept]:
     """
     if len(worlds) < NUMPY_FROM:
         return [w.percept() for w in worlds]
-    stale = [w for w in worlds if not w._is_sensed()]
+    stale = [w for w in worlds if not w.is_sensed()]
     if stale:
-        vectors = [w._vectors() for w in stale]
+        vectors = [w.sense_vectors() for w in stale]
         table = np.fromiter(chain.from_iterable(vectors), dtype=np.float64,
                             count=len(vectors) * len(vectors[0])).reshape(len(vectors), -1)
         found = octants(table[:, 0:8:2], table[:, 1:8:2]).tolist()
         for world, numbers, sectors in zip(stale, vectors, found, strict=True):
-            world._record(numbers, sectors)
+            world.percept_of(numbers, sectors)
     return [w.percept() for w in worlds]
 
 
