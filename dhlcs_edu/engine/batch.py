@@ -32,6 +32,9 @@ from dhlcs_edu.engine.params import Params
 from dhlcs_edu.engine.stack import Stack
 from dhlcs_edu.errors import ParameterError
 
+STOPPED = -1
+"""The cycle of a system whose batch stopped part-way (an error or an interrupt): its
+state is that of no single run, and a batch refuses it."""
 MAX_MESSAGE_BITS = 16
 """The batch tabulates every message; 2**16 of them is the practical limit."""
 
@@ -79,6 +82,9 @@ def _check(systems: Sequence[ClassifierSystem]) -> Params:
                 systems[0].store.split:
             raise ParameterError("systems", cs.seed, "every run of a batch needs the same "
                                  "parameters and rule layout")
+        if cs.cycle == STOPPED:
+            raise ParameterError("systems", cs.seed, "this system was in a batch that "
+                                 "stopped part-way; make a new one")
         if cs.cycle != 0:
             raise ParameterError("systems", cs.seed, "a batch starts from fresh systems "
                                  f"(cycle 0), not cycle {cs.cycle}")
@@ -122,6 +128,10 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
             correct[:, t] = ok
             cycle.reinforcement_batch(strength, winners, ok, p.reward, p.punishment)  # 8
             stack.advance(t, winners.of_run)                               # step 9
+    except BaseException:  # stopped part-way: no single run is in this state
+        for cs in systems:
+            cs.cycle = STOPPED
+        raise
     finally:
         stack.release()
     stack.leave_as_single(steps, correct)

@@ -57,7 +57,7 @@ def clear_batch(strength: np.ndarray, rows: np.ndarray, winners: np.ndarray,
 
 def reinforce(strength: np.ndarray, winner: int, correct: bool, reward: float,
               punishment: float) -> float:
-    """The environment's reward goes to the current winner (step 9).
+    """The environment's reward goes to the current winner (step 8).
 
     A wrong move costs ``punishment`` (0 by default: reward only). Strength
     is a non-negative quantity, so a punishment larger than the winner's

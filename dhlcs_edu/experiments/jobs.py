@@ -29,8 +29,8 @@ from contextlib import contextmanager
 import numpy as np
 
 from dhlcs_edu.environments.robot.batch import run_controllers
-from dhlcs_edu.environments.robot.hierarchy import WIRINGS
 from dhlcs_edu.environments.robot.references import run_reference
+from dhlcs_edu.environments.robot.wiring import WIRINGS
 from dhlcs_edu.experiments.comparison import Comparison
 from dhlcs_edu.experiments.progress import Interrupted, Progress
 from dhlcs_edu.experiments.robot import RobotExperiment

@@ -21,7 +21,7 @@ from numbers import Integral
 import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window
-from dhlcs_edu.environments.robot.hierarchy import WIRINGS
+from dhlcs_edu.environments.robot.wiring import WIRINGS
 from dhlcs_edu.errors import ParameterError, check_choice, check_int, suggestion
 from dhlcs_edu.experiments.robot import DEFAULT_BATCH, RobotExperiment
 from dhlcs_edu.experiments.statistics import CONFIDENCE, mean_ci

@@ -35,7 +35,7 @@ c_bid ...           every field of :class:`~dhlcs_edu.engine.params.Params`, app
 ==================  ==========================================================
 
 The trainer's keys are explained in :mod:`dhlcs_edu.environments.robot.trainer`,
-the coordinators in :mod:`dhlcs_edu.environments.robot.hierarchy`.
+the coordinators in :mod:`dhlcs_edu.environments.robot.controller`.
 ``experiments/paper_printed.toml`` keeps the configuration before any of our
 learning choices (pass-through coordinators, ``coordinator_target = "input"``,
 no covering, a flat reward); ``experiments/paper_half_reward.toml`` the default before
@@ -50,9 +50,11 @@ from pathlib import Path
 
 from dhlcs_edu.engine.approaches import APPROACHES, INTENDED, PRINTED
 from dhlcs_edu.engine.params import PARAM_NAMES, Params
-from dhlcs_edu.environments.robot.hierarchy import COORDINATORS, WIRINGS, Controller, check_grades
+from dhlcs_edu.environments.robot.controller import Controller
+from dhlcs_edu.environments.robot.judging import check_grades
 from dhlcs_edu.environments.robot.references import REFERENCES
 from dhlcs_edu.environments.robot.trainer import COORDINATOR_TARGETS
+from dhlcs_edu.environments.robot.wiring import COORDINATORS, WIRINGS
 from dhlcs_edu.environments.robot.world import Layout, load_layout
 from dhlcs_edu.errors import ParameterError, check_choice, check_int, check_keys
 from dhlcs_edu.files import read_toml
@@ -165,6 +167,23 @@ class RobotExperiment:
     final_window: int = FINAL_WINDOW
     references: tuple[str, ...] = REFERENCES
     batch: int = DEFAULT_BATCH
+
+    def __post_init__(self) -> None:
+        """``wiring`` and ``wirings`` agree: a wiring named alone (``wiring="flat"``)
+        is the one wiring run; otherwise it must be the first of ``wirings``. Counts
+        and the heading tolerance are checked as the experiment file's keys are."""
+        if self.wirings == ("hierarchical",) and self.wiring != "hierarchical":
+            object.__setattr__(self, "wirings", (self.wiring,))
+        for w in self.wirings:
+            check_choice("wiring", w, list(WIRINGS))
+        if self.wiring != self.wirings[0]:
+            raise ParameterError("wiring", self.wiring, f"must be the first of wirings "
+                                 f"{list(self.wirings)} (the wiring the references imitate)")
+        for name in ("steps", "window", "final_window", "batch"):
+            _positive_int(name, getattr(self, name))
+        if self.heading_tolerance not in (0, 1) or isinstance(self.heading_tolerance, bool):
+            raise ParameterError("heading_tolerance", self.heading_tolerance,
+                                 "octants: 0 (exact) or 1 (45° off still counts)")
 
     def load_layout(self) -> Layout:
         """The layout named by ``layout`` (a path is relative to the experiment file)."""

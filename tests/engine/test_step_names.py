@@ -124,3 +124,35 @@ def test_the_batch_refuses_a_strength_array_it_could_only_copy():
     with pytest.raises(AttributeError):
         clearinghouse.clear_batch(strength, winners.rows, winners.rules, np.ones(3),
                                   np.full(4, -1), False)
+
+
+def test_a_batch_that_stops_part_way_marks_its_systems():
+    """A multiplexer batch interrupted part-way leaves systems in no single run's
+    state: they are marked, and a new batch refuses them, naming why."""
+    import pytest
+
+    from dhlcs_edu.engine import batch
+    from dhlcs_edu.engine.params import Params
+    from dhlcs_edu.environments.multiplexer import make_run
+    from dhlcs_edu.errors import ParameterError
+
+    class Stop:  # one multiplexer per run, interrupted at its fifth judgement
+        def __init__(self, mux):
+            self.mux, self.calls = mux, 0
+
+        def message(self):
+            return self.mux.message()
+
+        def judge(self, action):
+            self.calls += 1
+            if self.calls == 5:
+                raise KeyboardInterrupt
+            return self.mux.judge(action)
+
+    runs = [make_run(Params(n_rules=20), s) for s in (0, 1)]
+    systems, envs = [cs for cs, _ in runs], [Stop(m) for _, m in runs]
+    with pytest.raises(KeyboardInterrupt):
+        batch.run_systems(systems, envs, 10)
+    assert all(cs.cycle == batch.STOPPED for cs in systems)
+    with pytest.raises(ParameterError, match="stopped part-way"):
+        batch.run_systems(systems, [m for _, m in runs], 10)

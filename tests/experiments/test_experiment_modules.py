@@ -122,3 +122,16 @@ def test_compare_paired_checks_its_measure_before_running(monkeypatch):
     monkeypatch.setattr(paired, "run_variants", never)
     with pytest.raises(ParameterError):
         paired.compare_paired("A", how="median")
+
+
+def test_a_robot_experiment_built_with_keywords_is_checked():
+    """``wiring`` named alone is the wiring run (and the one the references imitate);
+    one that is not the first of ``wirings``, or a bad count or tolerance, is refused."""
+    exp = RobotExperiment(wiring="flat")
+    assert exp.wirings == ("flat",) and exp.runs()[0][1] == "flat"
+    assert RobotExperiment(wiring="flat", wirings=("flat", "hierarchical")).wiring == "flat"
+    for bad, match in (({"wiring": "flat", "wirings": ("hierarchical", "flat")}, "wiring"),
+                       ({"wiring": "ring"}, "wiring"), ({"steps": -5}, "steps"),
+                       ({"heading_tolerance": 7}, "heading_tolerance")):
+        with pytest.raises(ParameterError, match=match):
+            RobotExperiment(**bad)

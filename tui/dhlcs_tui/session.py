@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from dhlcs_edu.engine.approaches import APPROACHES
-from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
+from dhlcs_edu.environments.robot.controller import Controller
+from dhlcs_edu.environments.robot.records import StepRecord
 from dhlcs_edu.environments.robot.world import situations
 from dhlcs_edu.errors import ParameterError, check_choice
 from dhlcs_edu.experiments.robot import RobotExperiment

@@ -4,7 +4,7 @@ architectures, and reading learning curves honestly."""
 from __future__ import annotations
 
 from dhlcs_edu.environments.robot import trainer
-from dhlcs_edu.environments.robot.hierarchy import OUTPUT_BITS, WIRINGS
+from dhlcs_edu.environments.robot.wiring import OUTPUT_BITS, WIRINGS
 from dhlcs_edu.teaching.exercises.core import (
     ChoiceExercise,
     ExplainExercise,

@@ -1,6 +1,6 @@
 """Lesson of notebook 09: one step of the five-LCS controller, laid out.
 
-The controller (:class:`~dhlcs_edu.environments.robot.hierarchy.Controller`) does
+The controller (:class:`~dhlcs_edu.environments.robot.controller.Controller`) does
 every step and returns a :class:`~dhlcs_edu.environments.robot.hierarchy.StepRecord`;
 :func:`record_html` lays the record out: the world (``render_ascii``), each LCS's
 input, matching pool, winner and output, which input each coordinator passed up,
@@ -12,7 +12,8 @@ from __future__ import annotations
 import html
 from collections.abc import Callable
 
-from dhlcs_edu.environments.robot.hierarchy import Controller, StepRecord
+from dhlcs_edu.environments.robot.controller import Controller
+from dhlcs_edu.environments.robot.records import StepRecord
 from dhlcs_edu.environments.robot.world import render_ascii
 from dhlcs_edu.teaching.lessons import text_table_html
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import ipywidgets as widgets
 
-from dhlcs_edu.environments.robot.hierarchy import Controller
+from dhlcs_edu.environments.robot.controller import Controller
 from dhlcs_edu.experiments.robot import RobotExperiment
 from dhlcs_edu.teaching.lessons.controller import render_step
 from dhlcs_edu.teaching.widgets import demo

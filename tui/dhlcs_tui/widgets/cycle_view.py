@@ -195,7 +195,7 @@ def action_words(session: Session, report: CycleReport) -> str:
     """A basic LCS's action is a move; a selector coordinator's action picks an input."""
     record = session.record
     if report.action is not None and report.name in getattr(record, "chosen", {}):
-        from dhlcs_edu.environments.robot.hierarchy import choose  # selectors only
+        from dhlcs_edu.environments.robot.plans import choose  # selectors only
 
         node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
         pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]

@@ -20,7 +20,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual.widget import Widget
 
-from dhlcs_edu.environments.robot.hierarchy import StepRecord
+from dhlcs_edu.environments.robot.records import StepRecord
 
 from ..palette import palette
 from ..session import Session
