@@ -174,14 +174,14 @@ def message_words(session: Session, node, messages: tuple[str, ...]) -> str:
     words = []
     for spec, bits in zip(node.inputs, messages, strict=True):
         if spec.startswith("env:"):
-            group = _group_at(encoding, int(spec.split(":")[1]))
+            group = group_at(encoding, int(spec.split(":")[1]))
             words.append(describe_features(group, bits) if group else bits)
         else:
             words.append(f"{spec}: {describe_output(bits)}")
     return "; ".join(words)
 
 
-def _group_at(encoding, start: int) -> tuple[str, ...] | None:
+def group_at(encoding, start: int) -> tuple[str, ...] | None:
     """The detector features of the slice starting at bit ``start``."""
     offset = 0
     for group in encoding:
@@ -285,12 +285,13 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
                             f"Tax_bid {params.tax_bid}·S on the matched"))
     if phase >= 5 and winner >= 0:
         if report.payee >= 0:
-            to = f" to ▶{report.payee}, the last winner"
+            to = f"to ▶{report.payee}, the last winner"
         elif params.bucket_brigade:
-            to = "; no previous winner: it leaves the system"
+            to = "no previous winner: it leaves the system"
         else:
-            to = "; bucket brigade off: it leaves the system"
-        out.append(Text(f"6 clearinghouse ▶{winner} pays its bid {report.payment:.2f}{to}"))
+            to = "bucket brigade off: it leaves the system"
+        out.append(Text(f"6 clearinghouse ▶{winner} pays its bid {report.payment:.2f}"))
+        out.append(Text(f"                {to}"))
         if report.payee >= 0:
             out.append(Text(f"                (bucket brigade: ▶{report.payee} is pinned at the "
                             "top of the table)", style=styles["muted"]))

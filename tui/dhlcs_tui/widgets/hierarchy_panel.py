@@ -31,7 +31,7 @@ from ..words import (
     describe_features,
     describe_output,
 )
-from .cycle_view import _group_at
+from .cycle_view import group_at
 
 FIRED = "bold reverse yellow"
 SELECTED = "bold reverse"
@@ -76,7 +76,7 @@ def node_lines(session: Session, index: int, selected: bool, narrow: bool,
                           style=styles["muted"])
         lines.append((PASSED, passed))
     elif selected and node.inputs[0].startswith("env:"):
-        group = _group_at(session.controller.encoding, int(node.inputs[0].split(":")[1]))
+        group = group_at(session.controller.encoding, int(node.inputs[0].split(":")[1]))
         if group:
             words = describe_features(group, record.inputs[node.name][0])
             lines.append((WORDS, Text(f"     = {words}", style="italic")))
