@@ -115,20 +115,30 @@ def bench_lockstep_variants(steps: int, seeds: int = 5, repeats: int = 2) -> flo
     return best
 
 
-def bench_paper_experiment(path: str = "experiments/paper.toml") -> tuple[float, float, int]:
-    """Wall time of the default paper experiment on this machine's cores, its
-    peak memory (the largest of this process and its worker processes), and runs."""
+def bench_paper_experiment(path: str = "experiments/paper.toml"
+                           ) -> tuple[float, float, float, int, int, int]:
+    """Wall time of the default paper experiment on this machine's cores, as ``dhlcs run``
+    does it: every run and reference, then the figures and tables it writes (into a
+    temporary directory); that time's share spent writing them; the peak memory (the
+    largest of this process and its worker processes); the runs, steps and references."""
     import resource
+    import tempfile
 
     from dhlcs_edu.experiments.jobs import compare
+    from dhlcs_edu.experiments.reports import write_outputs
     from dhlcs_edu.experiments.robot import load_robot_experiment
 
     exp = load_robot_experiment(path)
-    seconds = _timed(lambda: compare(exp, progress=False))
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        comparison = compare(exp, progress=False)
+        ran = time.perf_counter()
+        write_outputs(comparison, out)
+        end = time.perf_counter()
     peak_kib = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
                    resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
-    return seconds, peak_kib / 1024, len(exp.labels) * len(exp.seeds), exp.steps, len(
-        exp.references) * len(exp.seeds)
+    return (end - start, end - ran, peak_kib / 1024, len(exp.labels) * len(exp.seeds),
+            exp.steps, len(exp.references) * len(exp.seeds))
 
 
 NAIVE_AFTER = 20000
@@ -148,10 +158,11 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
          bench_lockstep(steps), ">= 2.5x naive"),
         ("full step, 9 variants x 5 seeds in lockstep, per robot",
          bench_lockstep_variants(steps // 4), ""))]
-    seconds, peak_mib, runs, steps, refs = bench_paper_experiment()
+    seconds, writing, peak_mib, runs, steps, refs = bench_paper_experiment()
     after = bench_naive(NAIVE_AFTER)
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
-              seconds, "s wall", ""),
+              seconds, "s wall", "figures and tables included, as dhlcs run"),
+             ("... of which writing the figures and tables", writing, "s wall", ""),
              ("paper experiment: wall time x naive cycles/s", seconds * naive, "(work)",
               "<= 1,000,000 (issue 15); <= 540,000 (issue 18)"),
              ("naive reference again, right after the experiment", after, "cycles/s", ""),
