@@ -538,3 +538,23 @@ async def test_nothing_cut_over_a_lecture_run(size):
             assert not cut, cut
             if app.cycle_open:
                 await pilot.press("c")
+
+
+def test_a_selectors_auction_line_names_the_input_the_record_says_it_passed_up():
+    """The cycle view reads a selector coordinator's choice from ``StepRecord.chosen``:
+    over many steps its words name that input, and only a selector's do."""
+    from dhlcs_tui.widgets.cycle_view import action_words
+
+    session = Session(approach="A", seed=3)
+    seen = set()
+    for _ in range(60):
+        session.step()
+        for name in session.node_names:
+            report = cycle_report(session, name)
+            words = action_words(session, report)
+            if name in session.record.chosen and report.action is not None:
+                assert words == f"selector: passes up {session.record.chosen[name]}"
+                seen.add(session.record.chosen[name])
+            else:
+                assert not words.startswith("selector")
+    assert seen, "no selector coordinator passed anything up in 60 steps"

@@ -68,9 +68,9 @@ async def test_cycle_report_numbers_are_the_engines():
         await pilot.press(*["n"] * 30)
         for name in app.session.node_names:
             report = cycle_report(app.session, name)
-            assert report.from_records  # drawn from the engine's step records
             cs = app.session.controller.systems[name]
             trace = app.session.record.traces[name]
+            assert (report.winner, report.action) == (trace.winner, trace.action)
             approach = APPROACHES["E-intended"]
             assert report.threshold == pytest.approx(approach.threshold(
                 cs.store.specificity, cs.store.has_hash, cs.params.x))

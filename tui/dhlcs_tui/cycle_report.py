@@ -1,17 +1,15 @@
 """One LCS's last cycle as rows a student can read: credit assignment on screen.
 
-:func:`cycle_report` draws the engine's step records of the cycle
-(:mod:`dhlcs_edu.engine.cycle`, kept by step name: Match, Admission with the
-approach's threshold, Auction with every bid and effective bid, Taxation per rule,
-Clearinghouse, Reinforcement, Advance with the GA's births), falling back on the cycle's
-:class:`~dhlcs_edu.engine.trace.Trace` for an engine without them, plus what the
-session kept from before the cycle (strengths, σ, texts), and returns a frozen
-:class:`CycleReport`. Nothing is recomputed from the engine's
-formulas except the approach's threshold (step 2, from the σ before the
-cycle; the steppable engine's ``Admission`` record is read instead when there is one)
-and each rule's strength after the cycle for a rule the GA then
-replaced (before − tax − paid + received + reward, the order the engine applies
-them). Plain Python: no Textual here.
+:func:`cycle_report` draws the engine's step records of the cycle, as the
+controller's :class:`~dhlcs_edu.environments.robot.records.StepRecord` holds them
+in each LCS's :class:`~dhlcs_edu.engine.trace.Trace` under the steps' names
+(:mod:`dhlcs_edu.engine.cycle`: Match, Admission with the approach's threshold,
+Auction with every bid and effective bid, Taxation per rule, Clearinghouse,
+Reinforcement, and the GA's births), plus what the session kept from before the
+cycle (strengths, σ, texts), and returns a frozen :class:`CycleReport`. Nothing is
+recomputed from the engine's formulas except each rule's strength after the cycle
+for a rule the GA then replaced (before − tax − paid + received + reward, the order
+the engine applies them). Plain Python: no Textual here.
 """
 
 from __future__ import annotations
@@ -22,17 +20,19 @@ import numpy as np
 
 from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.approaches import APPROACHES
+from dhlcs_edu.engine.cycle import STEPS
 
 from .session import Session
 
-PHASES = ("detectors", "match", "admission", "auction", "taxation", "clearinghouse",
-          "reinforcement", "advance")
-"""The phases the cycle view steps through: the engine's steps
-(:data:`~dhlcs_edu.engine.cycle.STEPS`) in its order, less covering and the effectors."""
-PHASE_STEPS = ("1", "2", "3", "4", "5", "6", "8", "9")
-"""The engine's step number each phase shows (dhlcs_edu.engine.classifier_system); the
-view numbers its phases 1-8 and names the engine's step beside (its step 7, the
-effectors, is the robot's move, shown in the world panel)."""
+NUMBERED = tuple(step for step in STEPS if step != "cover")
+"""The engine's steps as its docs number them 1-9 (covering is step 3b)."""
+PHASES = tuple(step for step in NUMBERED if step != "effector")
+"""The phases the cycle view steps through: the engine's steps (:data:`STEPS`) in its
+order, less covering (shown within admission when it ran) and the effectors (the
+robot's move, shown in the world panel)."""
+PHASE_STEPS = tuple(str(NUMBERED.index(step) + 1) for step in PHASES)
+"""The engine's step number of each phase; the view numbers its phases 1-8 and names
+the engine's step beside."""
 PHASE_RECORDS = tuple(getattr(cycle, name.capitalize()).__name__ for name in PHASES)
 """The engine's record of each phase's step (dhlcs_edu.engine.cycle: the step's name)."""
 
@@ -85,8 +85,6 @@ class CycleReport:
     tax_scheme: str
     cover: object = None
     """The covering record (None: covering off or not needed)."""
-    from_records: bool = False
-    """Drawn from the engine's step records (else from the Trace)."""
 
 
 def rule_sigma(text: str) -> float:
@@ -104,44 +102,20 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
     cs = session.controller.systems[name]
     trace = record.traces[name]
     params = cs.params
-    approach = APPROACHES[params.approach]
-    records = session.step_records.get(name, {})
-    admission = records.get("admission")
-    threshold = (float(admission.threshold) if admission is not None else
-                 float(approach.threshold(before.specificity, before.has_hash, params.x)))
-    matched_mask = records["match"].matched if "match" in records else trace.matched_mask
-    admitted_mask = admission.admitted if admission is not None else trace.admitted_mask
-    auction = records.get("auction")
-    bids = auction.bids if auction is not None else trace.all_bids
-    ebids = auction.effective_bids if auction is not None else trace.all_effective_bids
-    if ebids is None:
-        ebids = bids
-    winner = auction.winner if auction is not None else trace.winner
-    taxes = records["taxation"].amounts if "taxation" in records else trace.taxes
-    clearing = records.get("clearinghouse")
-    if clearing is not None:
-        payee, payment = (clearing.payee, float(clearing.amount)) if clearing.payer >= 0 \
-            else (-1, 0.0)
-    else:
-        payee, payment = -1, 0.0
-        for p in trace.payments:
-            if p.kind == "bid":
-                payee, payment = p.payee, p.amount
-    reinforcement = records.get("reinforcement")
-    reward_change = float(reinforcement.change) if reinforcement is not None else float(
-        trace.reward)
-    births = tuple(records["advance"].births) if "advance" in records else tuple(trace.ga)
+    matched_mask, admitted_mask = trace.match.matched, trace.admission.admitted
+    auction, taxes = trace.auction, trace.taxation.amounts
+    winner = auction.winner
+    payee, payment = paid_to(trace.clearinghouse)
+    reward_change = float(trace.reinforcement.change)
+    births = tuple(trace.ga)
     replaced = {b.replaced for b in births}
-    cover = records.get("cover", trace.cover)
-    if cover is not None and cover.replaced < 0:
-        cover = None
-    indices = list(np.flatnonzero(matched_mask))
+    cover = trace.cover if trace.cover is not None and trace.cover.replaced >= 0 else None
+    indices = [int(i) for i in np.flatnonzero(matched_mask)]
     if payee >= 0 and not matched_mask[payee]:
         indices.append(payee)
     rows = []
     for i in indices:
-        i = int(i)
-        matched, admitted = bool(matched_mask[i]), bool(admitted_mask[i])
+        admitted = bool(admitted_mask[i])
         paid = payment if i == winner else 0.0
         received = payment if i == payee else 0.0
         reward = reward_change if i == winner else 0.0
@@ -156,10 +130,10 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
             sigma = rule_sigma(text)
         after_cycle = start - tax - paid + received + reward
         rows.append(Row(
-            index=i, rule=text, sigma=sigma, matched=matched,
-            admitted=admitted, bid=float(bids[i]) if admitted else None,
-            effective_bid=float(ebids[i]) if admitted else None, tax=tax, paid=paid,
-            received=received, reward=reward, before=start,
+            index=i, rule=text, sigma=sigma, matched=bool(matched_mask[i]),
+            admitted=admitted, bid=float(auction.bids[i]) if admitted else None,
+            effective_bid=float(auction.effective_bids[i]) if admitted else None, tax=tax,
+            paid=paid, received=received, reward=reward, before=start,
             after=after_cycle if gone else float(cs.store.strength[i]),
             winner=i == winner, replaced=gone, covered=covered))
     rows.sort(key=lambda r: (not r.winner, not r.admitted, not r.matched,
@@ -167,9 +141,16 @@ def cycle_report(session: Session, name: str) -> CycleReport | None:
     life = np.asarray(taxes)[~np.asarray(matched_mask)]
     return CycleReport(
         name=name, cycle=trace.cycle, messages=trace.messages, approach=params.approach,
-        threshold=threshold, inclusive=approach.inclusive, n_rules=cs.store.n,
+        threshold=float(trace.admission.threshold),
+        inclusive=APPROACHES[params.approach].inclusive, n_rules=cs.store.n,
         rows=tuple(rows), winner=winner, payee=payee, payment=payment,
         reward=reward_change, correct=trace.correct, action=trace.action,
         life_taxed=int(np.count_nonzero(life)), life_tax_total=float(life.sum()),
-        births=births, tax_scheme=params.tax_scheme, cover=cover,
-        from_records=bool(records))
+        births=births, tax_scheme=params.tax_scheme, cover=cover)
+
+
+def paid_to(clearing: cycle.Clearinghouse) -> tuple[int, float]:
+    """The bucket brigade's payee and the amount paid (-1, 0.0: nobody was paid)."""
+    if clearing.payer < 0:
+        return -1, 0.0
+    return clearing.payee, float(clearing.amount)

@@ -89,10 +89,8 @@ class Before:
 
     strength: np.ndarray
     specificity: np.ndarray
-    has_hash: np.ndarray
     texts: tuple[str, ...] | None
     """Rule texts, kept only when a GA event was due (it may replace rules)."""
-    previous_winner: int
 
 
 def random_policy_floor(tolerance: int) -> float:
@@ -128,9 +126,6 @@ class Session:
         self.history = History()
         self.events: deque[Event] = deque(maxlen=EVENTS)
         self.before: dict[str, Before] = {}
-        self.step_records: dict[str, dict] = {}
-        """Per LCS, the engine's records of the last recorded cycle by step name
-        (``cs.last``: "match" -> Match, "admission" -> Admission, ... "advance")."""
         self.situation: str | None = None
 
     def next_approach(self) -> str:
@@ -168,8 +163,6 @@ class Session:
             record = controller.step(record=last)
             self.history.record(perf.proportion, perf.recent)
             self._watch(world, catches, goals)
-        self.step_records = {name: dict(cs.last.items())
-                             for name, cs in controller.systems.items()}
         self.record = record
         return record
 
@@ -177,9 +170,7 @@ class Session:
         ga_due = self.ga_in == 1
         self.before = {
             name: Before(cs.store.strength.copy(), cs.store.specificity.copy(),
-                         cs.store.has_hash.copy(),
-                         tuple(cs.rule_text(i) for i in range(cs.store.n)) if ga_due else None,
-                         cs.previous_winner)
+                         tuple(cs.rule_text(i) for i in range(cs.store.n)) if ga_due else None)
             for name, cs in self.controller.systems.items()}
 
     def _watch(self, world, catches: int, goals: int) -> None:

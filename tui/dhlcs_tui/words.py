@@ -89,11 +89,6 @@ def describe_features(group: tuple[str, ...], bits: str) -> str:
     return ", ".join(words)
 
 
-def chase_or_approach(object_visible: bool) -> str:
-    """The paper's two words for LCS 1: chasing (object in sight) or approaching (the goal)."""
-    return "chase" if object_visible else "approach"
-
-
 def tolerance_words(tolerance: int) -> str:
     """What the trainer accepts, e.g. "heading within ±1 octant (45°) of the trainer's"."""
     if tolerance == 0:

@@ -193,13 +193,9 @@ def group_at(encoding, start: int) -> tuple[str, ...] | None:
 
 def action_words(session: Session, report: CycleReport) -> str:
     """A basic LCS's action is a move; a selector coordinator's action picks an input."""
-    record = session.record
-    if report.action is not None and report.name in getattr(record, "chosen", {}):
-        from dhlcs_edu.environments.robot.plans import choose  # selectors only
-
-        node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
-        pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]
-        return f"selector: passes up {pick}"
+    chosen = session.record.chosen  # selector coordinators: the input each passed up
+    if report.action is not None and report.name in chosen:
+        return f"selector: passes up {chosen[report.name]}"
     return describe_output(report.action)
 
 

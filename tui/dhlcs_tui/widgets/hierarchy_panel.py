@@ -27,7 +27,6 @@ from ..session import Session
 from ..words import (
     APPROACH_FORMULA,
     COMPASS,
-    chase_or_approach,
     describe_features,
     describe_output,
 )
@@ -66,11 +65,10 @@ def node_lines(session: Session, index: int, selected: bool, narrow: bool,
     empty = "none" if narrow else "empty pool"
     head.append(describe_output(out) if out is not None else empty, style="italic")
     lines = [(MUST, head)]
-    chosen = getattr(record, "chosen", {}).get(node.name, "absent")
-    if chosen != "absent":
-        wanted = getattr(record, "right_choice", {}).get(node.name)
+    if node.name in record.chosen:  # a selector coordinator
+        wanted = record.right_choice.get(node.name)
         passed = Text("     passed up: " if not narrow else "    up: ")
-        passed.append(chosen or "nothing", style="bold")
+        passed.append(record.chosen[node.name] or "nothing", style="bold")
         if wanted is not None:
             passed.append(trainer_choice_words(session, node.name, wanted, narrow),
                           style=styles["muted"])
@@ -91,10 +89,11 @@ def strength_before(session: Session, name: str) -> float | None:
     record, before = session.record, session.before.get(name)
     if record is None or before is None:
         return None
-    winner = record.traces[name].winner
+    trace = record.traces[name]
+    winner = trace.winner
     if winner < 0:
         return None
-    cover = session.step_records.get(name, {}).get("cover")
+    cover = trace.cover
     if cover is not None and cover.replaced == winner:
         return float(cover.strength)
     return float(before.strength[winner])
@@ -164,17 +163,6 @@ def flow_line(session: Session, level: int, styles) -> Text | None:
     return line
 
 
-def activity_of(record: StepRecord) -> str:
-    """The paper's word for the behaviour in control (the robot branch's field if present)."""
-    word = getattr(record, "activity", "")
-    if word:
-        return word
-    if record.behaviour == "chase":
-        return "chasing" if chase_or_approach(record.percept.object_visible) == "chase" \
-            else "approaching"
-    return {"escape": "escaping", "avoid": "avoiding"}.get(record.behaviour, record.behaviour)
-
-
 REASONS = {
     "escaping": ("the emergency is heard (priority 1: escaping)", "emergency heard: escape"),
     "avoiding": ("an obstacle is too close (priority 2: avoiding)", "obstacle too close: avoid"),
@@ -186,7 +174,7 @@ REASONS = {
 
 def reason_of(record: StepRecord, narrow: bool = False) -> str:
     """Why that behaviour is in control, short enough for the panel."""
-    wide_text, narrow_text = REASONS.get(activity_of(record), (record.behaviour,) * 2)
+    wide_text, narrow_text = REASONS.get(record.activity, (record.behaviour,) * 2)
     return narrow_text if narrow else wide_text
 
 
@@ -204,17 +192,17 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
         line.append(f"{COMPASS[heading]} {'move' if move else 'stay'}", style="bold")
     line.append_text(verdict(record.correct, styles))
     off = octants_off(record)
-    wanted = COMPASS[record.correct_move >> 1]
+    wanted = COMPASS[record.correct_heading]
     tolerance = session.controller.tolerance
     ok = f"±{tolerance}" if tolerance else " exact"
     if narrow:
-        line.append(f" want {wanted}{ok} {activity_of(record).upper()}")
+        line.append(f" want {wanted}{ok} {record.activity.upper()}")
     else:
-        line.append(f"  trainer: {activity_of(record).upper()} → {wanted} move ({ok.strip()})")
+        line.append(f"  trainer: {record.activity.upper()} → {wanted} move ({ok.strip()})")
     why = Text("  why: ", style=styles["muted"])
-    sight = sight_words(session, record, narrow) if activity_of(record) == "approaching" else ""
+    sight = sight_words(session, record, narrow) if record.activity == "approaching" else ""
     why.append(sight or reason_of(record, narrow), style=styles["muted"])
-    control = getattr(record, "in_control", None)
+    control = record.in_control
     lines = [(MUST, line), (WHY, why)]
     if off:
         heading = Text("  heading: " if narrow else "  its heading: ", style=styles["muted"])
@@ -222,7 +210,7 @@ def action_lines(session: Session, narrow: bool, styles) -> list[tuple[int, Text
         if not narrow:
             heading.append(f" (the trainer's: {wanted})", style=styles["muted"])
         lines.insert(1, (WHY, heading))
-    if control is not None or getattr(record, "chosen", None):
+    if control is not None or record.chosen:
         drove = Text("   drove the robot: " if not narrow else "  drove the robot: ")
         drove.append(control or "nothing", style="bold")
         lines.append((WHY, drove))
@@ -247,7 +235,7 @@ def sight_words(session: Session, record: StepRecord, narrow: bool) -> str:
 def octants_off(record: StepRecord) -> str:
     """The move's heading against the trainer's: "exact", "1 octant off", "n octants off"
     (the controller's ``heading_error``; empty when the robot did not move)."""
-    error = getattr(record, "heading_error", -1)
+    error = record.heading_error
     if record.action is None or error < 0:
         return ""
     if error == 0:
