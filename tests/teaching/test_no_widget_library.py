@@ -49,10 +49,14 @@ def test_judging_every_solution_loads_no_widget_library():
     """Every check the gradebook runs outside the sandbox (expected values, rule sets on
     every message, reference functions), and the `dhlcs check` command line parser."""
     code = (
-        "from dhlcs_edu.cli import _parser\n"
+        "import contextlib, io\n"
+        "from dhlcs_edu.cli import main\n"
         "from dhlcs_edu.teaching.exercises import all_exercises\n"
         "from dhlcs_edu.teaching.grading import grader\n"
-        "_parser()\n"
+        "with contextlib.redirect_stdout(io.StringIO()) as out, "
+        "contextlib.suppress(SystemExit):\n"
+        "    main(['check', '--help'])\n"
+        "assert '--unsafe-no-sandbox' in out.getvalue(), out.getvalue()\n"
         "exercises = all_exercises()\n"
         "assert len(exercises) > 40, len(exercises)\n"
         "for ex in exercises:\n"

@@ -13,7 +13,7 @@ import pytest
 from dhlcs_tui.app import DhlcsApp
 from dhlcs_tui.cycle_report import PHASES, cycle_report
 from dhlcs_tui.help_screen import HelpScreen
-from dhlcs_tui.session import Session
+from dhlcs_tui.session import History, Session
 from dhlcs_tui.widgets import CycleView, HierarchyPanel, PerformancePlot
 from dhlcs_tui.widgets.cycle_view import cycle_lines
 from dhlcs_tui.widgets.performance_plot import FLOOR_MARK, LABEL_WIDTH, floor_row, split_rows
@@ -98,10 +98,12 @@ async def test_random_floor_is_visible_over_full_bars():
     async with app.run_test(size=(120, 40)) as pilot:
         await pilot.press("n")
         plot = app.query_one(PerformancePlot)
-        plot.samples = [(1.0, 1.0)] * (plot.size.width - LABEL_WIDTH)
-        plot._heights.clear()
-        plot.refresh()
+        full = History()  # a run that was right at every step: full bars in every column
+        for _ in range(plot.size.width - LABEL_WIDTH):
+            full.record(1.0, 1.0)
+        plot.show(full, plot.window, plot.floor)
         await pilot.pause()
+        assert plot.samples == [(1.0, 1.0)] * (plot.size.width - LABEL_WIDTH)
         lines = [plot.render_line(y).text for y in range(plot.size.height)]
         top, bottom = split_rows(plot.size.height)
         row = floor_row(plot.floor, top)
@@ -558,3 +560,21 @@ def test_a_selectors_auction_line_names_the_input_the_record_says_it_passed_up()
             else:
                 assert not words.startswith("selector")
     assert seen, "no selector coordinator passed anything up in 60 steps"
+
+
+def test_the_auction_sentence_and_the_table_show_the_same_strength():
+    """Glitch: at cycle 3 (seed 0) the winner's S was 49.005; the sentence said
+    "0.45·49.01" over a table row saying "49.00"."""
+    styles = {k: "" for k in ("muted", "good", "bad", "ga", "fired", "payee", "admitted",
+                              "matched", "other")}
+    session = Session()
+    for _ in range(12):
+        session.step()
+        for index in range(len(session.node_names)):
+            text = "\n".join(t.plain for t in cycle_lines(session, index, len(PHASES) - 1,
+                                                           styles))
+            said = re.search(r"C_bid·S = [\d.]+·([\d.]+) =", text)
+            if said is None:  # no winner
+                continue
+            winner = next(r for r in table_rows(text) if r.startswith("▶"))
+            assert winner.split("→")[-2].split()[-1] == said.group(1), (said.group(0), winner)

@@ -26,7 +26,6 @@ from dhlcs_tui.themes import DARK_THEME, LIGHT_THEME
 from dhlcs_tui.widgets import CycleView, HierarchyPanel, PerformancePlot, RuleTable
 from dhlcs_tui.widgets.performance_plot import FLOOR_MARK
 from dhlcs_tui.words import APPROACH_FORMULA
-from textual.widgets._toast import Toast
 
 from dhlcs_edu.engine.approaches import APPROACHES
 from dhlcs_edu.environments.robot import trainer
@@ -378,9 +377,9 @@ async def test_t_switches_to_the_projector_theme_and_back():
         await pilot.press("n", "t")
         assert app.theme == LIGHT_THEME and not app.current_theme.dark
         table = app.query_one(RuleTable)
-        strip = table.render_line(0)
-        assert strip._segments[0].style.color.name == "green4" or \
-            strip._segments[0].style.bgcolor is not None  # light palette (pool or fired)
+        first = next(iter(table.render_line(0)))  # the row's first segment
+        assert first.style.color.name == "green4" or \
+            first.style.bgcolor is not None  # light palette (pool or fired)
         await pilot.press("t")
         assert app.theme == DARK_THEME
 
@@ -412,9 +411,21 @@ async def test_no_toasts_stack_over_the_panels():
     async with app.run_test(size=(80, 24), notifications=True) as pilot:
         await pilot.press(*["s"] * 5, "a", "a", "a")
         await pilot.pause()
-        assert calls == [] and not list(app.screen.query(Toast))
+        assert calls == [] and not list(app.screen.query("Toast"))  # by its type name
         assert app.events.notice.startswith("approach C")  # baseline → A → B → C
         assert app.events.size.height == 1
+
+
+async def test_a_notification_shows_as_a_toast_the_query_finds():
+    """The query of the test above finds a toast when there is one."""
+    app = paused_app()
+    async with app.run_test(size=(80, 24), notifications=True) as pilot:
+        app.notify("hello")
+        for _ in range(20):
+            await pilot.pause()
+            if list(app.screen.query("Toast")):
+                break
+        assert list(app.screen.query("Toast"))
 
 
 async def test_footer_says_pause_while_playing():

@@ -9,7 +9,7 @@ The timer drops late ticks, so "ticks/s" is the rate the machine sustains (it
 cannot exceed --fps). "frames/s" counts the ticks whose new picture reached
 the screen: after each tick the app asks, through the public
 ``App.call_after_refresh``, to be told when the screen has been refreshed,
-and counts those calls. "cpu ms/frame" is the process's CPU time per frame
+and counts those calls (two ticks drawn by one refresh count once). "cpu ms/frame" is the process's CPU time per frame
 (``time.process_time``): on a machine shared with others it is a steadier
 guide than the rates, since 20 fps needs under 50 ms per frame. Prints numbers
 only; no test depends on them.
@@ -32,10 +32,13 @@ class CountingApp(DhlcsApp):
 
     def on_tick(self) -> None:
         super().on_tick()
-        self.call_after_refresh(self._count_frame)
+        self.call_after_refresh(self.count_frame, self.ticks)
 
-    def _count_frame(self) -> None:
-        self.frames += 1
+    def count_frame(self, tick: int) -> None:
+        """A refresh has shown tick ``tick``: a frame, unless a later tick was drawn
+        in the same refresh (then that one's call counts it)."""
+        if tick == self.ticks:
+            self.frames += 1
 
 
 async def measure(size: tuple[int, int], fps: int, speed: int, seconds: float,

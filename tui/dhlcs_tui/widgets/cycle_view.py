@@ -254,7 +254,8 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             row = next(r for r in report.rows if r.winner)
             tied = sum(r.admitted and r.effective_bid == row.effective_bid for r in report.rows)
             tie = f", drawn among {tied} equal bids" if tied > 1 else ""
-            out.append(Text(f"4 auction       bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
+            shown_before = shown_numbers(row)[3]  # S as the table shows it
+            out.append(Text(f"4 auction       bid = C_bid·S = {params.c_bid}·{shown_before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins"))
             out.append(Text(f"                winner ▶{winner}{tie}"))
             out.append(Text("                (S: the strength before the cycle)",
