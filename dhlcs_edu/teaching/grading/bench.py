@@ -168,7 +168,8 @@ def report(args, notebooks, subs, plans, problem, naive, load, seconds) -> None:
           + (" (SHARED, LOADED MACHINE: not a claim)" if shared else ""))
     target = ("; targets at 9,000 cycles/s naive: 11 notebooks <= 90 s a student, "
               "30 students <= 40 min" if per == 11 else "")
-    print(f"{len(subs)} notebooks ({args.students} students x {per}), --jobs {args.jobs}, "
+    students = f"{args.students} student{'s' if args.students > 1 else ''}"
+    print(f"{len(subs)} notebooks ({students} x {per}), --jobs {args.jobs}, "
           f"{'sandboxed' if problem is None else 'NO SANDBOX: ' + problem}: {seconds:.1f} s "
           f"wall, {seconds / args.students:.1f} s per student{target}; "
           f"{len(errors)} notebooks with errors")
