@@ -193,13 +193,9 @@ def group_at(encoding, start: int) -> tuple[str, ...] | None:
 
 def action_words(session: Session, report: CycleReport) -> str:
     """A basic LCS's action is a move; a selector coordinator's action picks an input."""
-    record = session.record
-    if report.action is not None and report.name in getattr(record, "chosen", {}):
-        from dhlcs_edu.environments.robot.plans import choose  # selectors only
-
-        node = next(n for n in session.controller.wiring.nodes if n.name == report.name)
-        pick = node.inputs[choose(int(report.action, 2), len(node.inputs))]
-        return f"selector: passes up {pick}"
+    chosen = session.record.chosen  # selector coordinators: the input each passed up
+    if report.action is not None and report.name in chosen:
+        return f"selector: passes up {chosen[report.name]}"
     return describe_output(report.action)
 
 
@@ -258,7 +254,8 @@ def phase_sentences(session: Session, report: CycleReport, phase: int, styles) -
             row = next(r for r in report.rows if r.winner)
             tied = sum(r.admitted and r.effective_bid == row.effective_bid for r in report.rows)
             tie = f", drawn among {tied} equal bids" if tied > 1 else ""
-            out.append(Text(f"4 auction       bid = C_bid·S = {params.c_bid}·{row.before:.2f} = "
+            shown_before = shown_numbers(row)[3]  # S as the table shows it
+            out.append(Text(f"4 auction       bid = C_bid·S = {params.c_bid}·{shown_before:.2f} = "
                             f"{row.bid:.2f}; the highest bid wins"))
             out.append(Text(f"                winner ▶{winner}{tie}"))
             out.append(Text("                (S: the strength before the cycle)",
