@@ -26,10 +26,15 @@ def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
     return coefficient * strength
 
 
-def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float) -> np.ndarray:
-    """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws."""
+def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None
+                   ) -> np.ndarray:
+    """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws, or (``sigma``
+    None) the noise term σ_noise·z itself, already scaled (a single run scales a block of
+    draws at once: :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`)."""
     if noise is None or sigma == 0:
         return bid
+    if sigma is None:
+        return noise + bid  # = bid + σ_noise·z (addition commutes exactly)
     ebid = sigma * noise
     ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
     return ebid
@@ -47,12 +52,14 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
         pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
-    pool_bids = ebid.take(pool).tolist()  # a pool is small: plain lists beat numpy here
-    best = max(pool_bids)
-    k = pool_bids.count(best)
+    pool_bids = ebid[pool]
+    first = pool_bids.argmax()  # the first highest bid, as max() and index() find it
+    listed = pool_bids.tolist()  # a pool is small: plain lists beat numpy here
+    best = listed[first]
+    k = listed.count(best)
     if k == 1:
-        return pool.item(pool_bids.index(best))
-    tied = [i for i, b in zip(pool.tolist(), pool_bids, strict=True) if b == best]
+        return pool.item(first)
+    tied = [i for i, b in zip(pool.tolist(), listed, strict=True) if b == best]
     return tied[int(u * k)]
 
 

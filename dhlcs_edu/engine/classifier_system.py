@@ -222,10 +222,10 @@ class ClassifierSystem:
         if self._stage != _COVER:
             raise self._out_of_order(_AUCTION, _COVER if p.covering else _ADMIT)
         self._stage = _AUCTION
-        noise = self.noise.next() if p.bid_noise > 0 else None
+        noise = self.noise.next_scaled(p.bid_noise) if p.bid_noise > 0 else None
         self.last.auction = cycle.auction(self.compute_statistics().coefficient,
                                           self.store.strength, self.last.admission, noise,
-                                          p.bid_noise, self.tie.next())
+                                          None, self.tie.next())
         return self.last.auction
 
     def taxation(self) -> cycle.Taxation:
@@ -290,11 +290,16 @@ class ClassifierSystem:
 
     def trace(self) -> Trace:
         """The :class:`Trace` of the cycle whose steps ran last (after reinforcement)."""
-        last = self.last
-        if self._stage not in (_REINFORCE, _ADVANCE) or last.reinforcement is None:
+        if self._stage not in (_REINFORCE, _ADVANCE) or self.last.reinforcement is None:
             raise StepOrderError("trace", "reinforcement", STEPS[self._stage])
+        return self._trace()
+
+    def _trace(self) -> Trace:
+        last = self.last
         winner = last.auction.winner
-        rule = self._winner_rule or (self.rule_text(winner) if winner >= 0 else None)
+        rule = self._winner_rule
+        if rule is None and winner >= 0:
+            rule = (self._texts or self._text_list())[winner]
         births = last.advance.births if self._stage == _ADVANCE else ()
         return build_trace(last.detectors, self.store.split, self._action_length,
                            last.match, last.admission, last.cover, last.auction,
@@ -326,10 +331,10 @@ class ClassifierSystem:
         if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):
             self.cover()  # rare: the method, which takes steps 2 and 3 again
             hit = self._hit
-        noise = self.noise.next() if p.bid_noise > 0 else None
+        noise = self.noise.next_scaled(p.bid_noise) if p.bid_noise > 0 else None
         statistics = self._statistics or self.compute_statistics()
         last.auction = auction = cycle.auction(statistics.coefficient, strength, hit[1],
-                                               noise, p.bid_noise, self.tie.next())
+                                               noise, None, self.tie.next())
         winner = auction.winner
         last.taxation = cycle.taxation(strength, hit[2], winner, p.tax_scheme)
         last.clearinghouse = cycle.clearinghouse(strength, auction.bids, winner,
@@ -357,12 +362,12 @@ class ClassifierSystem:
         if cycle.ga_due(self.cycle + 1, p.ga_period):
             self._stage = _REINFORCE
             self.advance()  # the method: it keeps the winner's text before the GA
-            return self.trace() if self.record else None
-        self._stage = _ADVANCE
-        last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
-                                                self.rngs["ga"], p)
-        self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
-        return self.trace() if self.record else None
+        else:
+            self._stage = _ADVANCE
+            last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
+                                                    self.rngs["ga"], p)
+            self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
+        return self._trace() if self.record else None
 
     def step(self, messages: int | str | Sequence[str],
              judge: Callable[[int | None], bool] | bool = False) -> Trace | None:
@@ -400,23 +405,24 @@ class ClassifierSystem:
 
     def rule_text(self, i: int) -> str:
         """Rule i as text (cached until the rules change)."""
-        if self._texts is None:
-            self._texts = self.store.texts()
-        return self._texts[i]
+        return (self._texts or self._text_list())[i]
+
+    def _text_list(self) -> list[str]:
+        self._texts = self.store.texts()
+        return self._texts
 
     def view(self) -> list[RuleRow]:
         """Every rule as a plain row with the last cycle's matched/admitted/fired flags
         (see :func:`~dhlcs_edu.engine.store.store_view`)."""
-        if self._texts is None:
-            self._texts = self.store.texts()
+        texts = self._texts or self._text_list()
         last = self.last
         if last.detectors is None or self._stage < _ADMIT:
-            return store_view(self.store, self._texts)
+            return store_view(self.store, texts)
         born = set()
         if last.advance is not None:
             born = {b.replaced for b in last.advance.births}
         winner = last.auction.winner if self._stage >= _AUCTION else -1
-        return store_view(self.store, self._texts, last.match.matched,
+        return store_view(self.store, texts, last.match.matched,
                           last.admission.admitted, winner, born)
 
     # -- save and load (see dhlcs_edu.engine.state) -------------------------------

@@ -23,9 +23,10 @@ def clear(strength: np.ndarray, winner: int, payment: float, previous_winner: in
     With the bucket brigade on and a previous winner, the payment goes to it;
     otherwise it leaves the system.
     """
-    strength[winner] -= payment
+    payment = float(payment)  # as numpy subtracts it from a float64 entry
+    strength[winner] = strength.item(winner) - payment  # one item read, one store
     if bucket_brigade and previous_winner >= 0:
-        strength[previous_winner] += payment
+        strength[previous_winner] = strength.item(previous_winner) + payment
         return previous_winner
     return -1
 
@@ -64,12 +65,13 @@ def reinforce(strength: np.ndarray, winner: int, correct: bool, reward: float,
     strength takes it to 0, not below. Returns the change applied.
     """
     if correct:
-        strength[winner] += reward
+        strength[winner] = strength.item(winner) + float(reward)  # float: as numpy adds it
         return reward
     if punishment == 0:
         return 0.0
-    change = -min(punishment, float(strength[winner]))
-    strength[winner] += change
+    before = strength.item(winner)
+    change = -min(punishment, before)
+    strength[winner] = before + change
     return change
 
 

@@ -254,12 +254,14 @@ def cover(store: ClassifierStore, message: int, approach: Approach, p: Params,
 
 
 def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
-            noise: np.ndarray | None, bid_noise: float, u: float) -> Auction:
+            noise: np.ndarray | None, bid_noise: float | None, u: float) -> Auction:
     """Step 4: ``bid = C_bid·(b1 + b2·σ)·strength``; ``ebid = bid + bid_noise·noise``;
-    the highest effective bid in the pool wins, ties broken by the uniform ``u``."""
+    the highest effective bid in the pool wins, ties broken by the uniform ``u``.
+    ``bid_noise`` None: ``noise`` is the term bid_noise·noise already (as a single run
+    draws it, :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`)."""
     bids = bidding.bids(coefficient, strength)
     ebids = bidding.effective_bids(bids, noise, bid_noise)
-    winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
+    winner = bidding.select_winner(ebids, admission.admitted, u, admission.pool)
     return _record(Auction, (bids, ebids, winner))
 
 
@@ -304,7 +306,7 @@ def clearinghouse(strength: np.ndarray, bids: np.ndarray, winner: int, previous_
     winner under the bucket brigade, otherwise out of the system."""
     if winner < 0:
         return NO_CLEARING
-    amount = float(bids[winner])
+    amount = bids.item(winner)
     payee = house.clear(strength, winner, amount, previous_winner, bucket_brigade)
     return _record(Clearinghouse, (winner, payee, amount))
 
@@ -340,8 +342,9 @@ def reinforcement(strength: np.ndarray, winner: int, correct: bool, reward: floa
     strength) from a wrong one."""
     if winner < 0:
         return _record(Reinforcement, (bool(correct), 0.0, None))
-    change = house.reinforce(strength, winner, bool(correct), reward, punishment)
-    return _record(Reinforcement, (bool(correct), change, float(strength[winner])))
+    correct = bool(correct)
+    change = house.reinforce(strength, winner, correct, reward, punishment)
+    return _record(Reinforcement, (correct, change, strength.item(winner)))
 
 
 def reinforcement_batch(strength: np.ndarray, winners: Winners, correct: np.ndarray,

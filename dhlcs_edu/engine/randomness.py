@@ -37,6 +37,8 @@ class BlockStream:
         self.position = BLOCK
         self.block_state = rng.bit_generator.state
         self.block: np.ndarray | None = None
+        self._rows: list | np.ndarray | None = None  # what next() reads: see _read
+        self._scaled: tuple[float, np.ndarray] | None = None  # (factor, factor · block)
 
     def _draw(self, out: np.ndarray | None) -> np.ndarray:
         shape = (BLOCK, self.width) if self.width else (BLOCK,)
@@ -56,16 +58,39 @@ class BlockStream:
         self.block_state = self.rng.bit_generator.state
         self.block = self._draw(out)
         self.position = 0
+        self._rows = self._scaled = None
         return self.block
 
+    def _read(self) -> list | np.ndarray:
+        """The block as ``next`` reads it, made on the first read of a block: plain
+        numbers (``tolist``, the same values) for one draw per cycle, the array's rows
+        otherwise. A batch that draws its rows' blocks (``refill(out=...)``) and reads
+        them itself never makes it."""
+        self._rows = self.block.tolist() if not self.width else self.block
+        return self._rows
+
     def next(self):
-        """This cycle's draw."""
+        """This cycle's draw (a Python number when ``width`` is 0, else a row)."""
         position = self.position
         if position == BLOCK:
             self.refill()
             position = 0
         self.position = position + 1
-        return self.block[position]
+        rows = self._rows
+        return (self._read() if rows is None else rows)[position]
+
+    def next_scaled(self, factor: float) -> np.ndarray:
+        """This cycle's draws (a row) times ``factor``. The block is multiplied once, the
+        first time a block is read: elementwise, the same products as row by row."""
+        position = self.position
+        if position == BLOCK:
+            self.refill()
+            position = 0
+        scaled = self._scaled
+        if scaled is None or scaled[0] != factor:
+            scaled = self._scaled = (factor, self.block * factor)
+        self.position = position + 1
+        return scaled[1][position]
 
     def state(self) -> dict:
         """JSON-able state: the generator state at the block start and the position."""

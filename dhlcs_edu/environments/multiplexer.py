@@ -41,15 +41,16 @@ class Multiplexer:
 
     def message(self) -> int:
         """Step 1's detector message: a new random signal."""
-        self.signal = int(self.stream.next())
-        return self.signal
+        self.signal = signal = self.stream.next()  # a Python int
+        return signal
 
     def correct_action(self) -> int:
-        return int(correct_output(self.signal, self.address_bits))
+        return correct_output(self.signal, self.address_bits)
 
     def judge(self, action: int | None) -> bool:
         """A move is correct when the output bit equals the multiplexer's answer."""
-        return action is not None and action == self.correct_action()
+        return action is not None and action == correct_output(self.signal,
+                                                               self.address_bits)
 
     def state(self) -> dict:
         return {"stream": self.stream.state(), "signal": self.signal,
