@@ -28,7 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dhlcs_edu.engine import covering, cycle, state
+from dhlcs_edu.engine import auction as bidding
+from dhlcs_edu.engine import clearinghouse as house
+from dhlcs_edu.engine import covering, cycle, state, taxes
 from dhlcs_edu.engine.approaches import APPROACHES
 from dhlcs_edu.engine.cycle import STEPS
 from dhlcs_edu.engine.params import Params
@@ -43,6 +45,7 @@ from dhlcs_edu.files import read_json
 __all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS", "StepRecords"]
 
 _CACHE_LIMIT = 4096
+_record = tuple.__new__  # a step record without the keyword machinery (see cycle._record)
 _READ, _MATCH, _ADMIT, _COVER, _AUCTION, _TAX, _CLEAR, _EFFECT, _REINFORCE, _ADVANCE = range(10)
 
 
@@ -312,9 +315,11 @@ class ClassifierSystem:
 
         Exactly :meth:`detectors`, :meth:`match`, :meth:`admission`, :meth:`cover`,
         :meth:`auction`, :meth:`taxation`, :meth:`clearinghouse` and :meth:`effector`
-        in order (tested), calling the same step functions of
-        :mod:`~dhlcs_edu.engine.cycle`; only the order checks between the steps are
-        left out, since this is the order. The robot runs this five times per step."""
+        in order, with the same records (tested, bit for bit); only the order checks
+        between the steps are left out, since this is the order. The robot runs this
+        five times per step, so the step functions of :mod:`~dhlcs_edu.engine.cycle`
+        are taken here without their calls: their one-line formulas written out (each
+        marked with the function it is), the mechanisms' own functions called."""
         if self._stage != _ADVANCE:
             raise self._out_of_order(_READ, _ADVANCE)
         if type(messages) is int and 0 <= messages < self._n_messages:
@@ -323,30 +328,45 @@ class ClassifierSystem:
             message = self.encode(messages)
         last = self.last
         last.cover = last.advance = self._winner_rule = None
-        last.detectors = cycle.detectors(self.cycle, message)
+        last.detectors = _record(cycle.Detectors, (self.cycle, message))  # cycle.detectors
         p, strength = self.params, self.store.strength
         hit = self._hit = self._memo.get(message) or self._analysed(message)
         last.match, last.admission = hit[0], hit[1]
-        self._stage = _ADMIT
         if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):
+            self._stage = _ADMIT
             self.cover()  # rare: the method, which takes steps 2 and 3 again
             hit = self._hit
-        noise = self.noise.next_scaled(p.bid_noise) if p.bid_noise > 0 else None
-        statistics = self._statistics or self.compute_statistics()
-        last.auction = auction = cycle.auction(statistics.coefficient, strength, hit[1],
-                                               noise, None, self.tie.next())
-        winner = auction.winner
-        last.taxation = cycle.taxation(strength, hit[2], winner, p.tax_scheme)
-        last.clearinghouse = cycle.clearinghouse(strength, auction.bids, winner,
-                                                 self.previous_winner, p.bucket_brigade)
-        last.effector = effector = cycle.effector(self._actions, winner)
+        admission = hit[1]
+        bids = (self._statistics or self.compute_statistics()).coefficient * strength
+        ebids = bids if p.bid_noise <= 0 else self.noise.next_scaled(p.bid_noise) + bids
+        winner = bidding.select_winner(ebids, admission.admitted, self.tie.next(),
+                                       admission.pool)
+        last.auction = _record(cycle.Auction, (bids, ebids, winner))  # cycle.auction
+        last.taxation = self._taxation(strength, hit[2], winner)
+        if winner < 0:
+            last.clearinghouse, action = cycle.NO_CLEARING, None
+        else:
+            amount = bids.item(winner)
+            last.clearinghouse = _record(cycle.Clearinghouse, (winner, house.clear(
+                strength, winner, amount, self.previous_winner, p.bucket_brigade), amount))
+            action = self._actions[winner]
+        last.effector = _record(cycle.Effector, (action,))  # cycle.effector
         self._stage = _EFFECT
-        return effector.action
+        return action
+
+    def _taxation(self, strength: np.ndarray, rates: np.ndarray, winner: int
+                  ) -> cycle.Taxation:
+        """:func:`cycle.taxation`, its formulas written out (see :meth:`decide`)."""
+        if winner >= 0 and self.params.tax_scheme == "paper":
+            rates = taxes.exempt_winner(rates, winner)
+        amounts = rates * strength  # taxes.collect
+        strength -= amounts
+        return _record(cycle.Taxation, (rates, amounts))
 
     def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
-        """Steps 8-9: exactly :meth:`reinforcement` then :meth:`advance` (tested), on the
-        same step functions without the order checks between them; returns the trace if
-        ``record`` is on.
+        """Steps 8-9: exactly :meth:`reinforcement` then :meth:`advance`, with the same
+        records (tested, bit for bit), taken as :meth:`decide` takes its steps; returns
+        the trace if ``record`` is on.
 
         If the GA replaced this cycle's winner, the next cycle's bucket-brigade
         payment goes to nobody: the rule that earned it is gone.
@@ -355,18 +375,23 @@ class ClassifierSystem:
             raise self._out_of_order(_REINFORCE, _EFFECT)
         p, last = self.params, self.last
         winner = last.auction.winner
-        last.reinforcement = reinforcement = cycle.reinforcement(
-            self.store.strength, winner, correct, p.reward if reward is None else reward,
-            p.punishment)
-        self.performance.record(reinforcement.correct)
-        if cycle.ga_due(self.cycle + 1, p.ga_period):
+        correct = bool(correct)
+        if winner < 0:
+            last.reinforcement = _record(cycle.Reinforcement, (correct, 0.0, None))
+        else:  # cycle.reinforcement
+            strength = self.store.strength
+            change = house.reinforce(strength, winner, correct, p.reward if reward is None
+                                     else reward, p.punishment)
+            last.reinforcement = _record(cycle.Reinforcement,
+                                         (correct, change, strength.item(winner)))
+        self.performance.record(correct)
+        counted = self.cycle + 1
+        if p.ga_period and counted % p.ga_period == 0:  # cycle.ga_due
             self._stage = _REINFORCE
             self.advance()  # the method: it keeps the winner's text before the GA
-        else:
-            self._stage = _ADVANCE
-            last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
-                                                    self.rngs["ga"], p)
-            self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
+        else:  # cycle.advance without a GA event
+            self.cycle, self.previous_winner, self._stage = counted, winner, _ADVANCE
+            last.advance = _record(cycle.Advance, (counted, winner, ()))
         return self._trace() if self.record else None
 
     def step(self, messages: int | str | Sequence[str],
