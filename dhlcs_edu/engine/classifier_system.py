@@ -46,6 +46,8 @@ __all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS", "StepRecords"]
 
 _CACHE_LIMIT = 4096
 _record = tuple.__new__  # a step record without the keyword machinery (see cycle._record)
+_Analysis = tuple[cycle.Match, cycle.Admission, np.ndarray, dict[int, np.ndarray]]
+"""A message's steps 2 and 3, its pre-winner tax rates and its exempted rates by winner."""
 _READ, _MATCH, _ADMIT, _COVER, _AUCTION, _TAX, _CLEAR, _EFFECT, _REINFORCE, _ADVANCE = range(10)
 
 
@@ -112,13 +114,13 @@ class ClassifierSystem:
         self._stage = _ADVANCE  # ready for detectors
         self.last = StepRecords()
         self._winner_rule: str | None = None
-        self._hit: tuple[cycle.Match, cycle.Admission, np.ndarray] | None = None
+        self._hit: _Analysis | None = None
 
     # -- derived data, refreshed when the rules change ---------------------------
     def rules_changed(self) -> None:
         """Forget everything derived from the rules (after the GA or covering)."""
         self._statistics: cycle.Statistics | None = None
-        self._memo: dict[int, tuple[cycle.Match, cycle.Admission, np.ndarray]] = {}
+        self._memo: dict[int, _Analysis] = {}
         self._texts: list[str] | None = None
         self._actions: list[int] = self.store.action_code.tolist()
 
@@ -129,9 +131,10 @@ class ClassifierSystem:
             self._statistics = cycle.compute_statistics(self.store, self.approach, self.params)
         return self._statistics
 
-    def _analysed(self, message: int) -> tuple[cycle.Match, cycle.Admission, np.ndarray]:
+    def _analysed(self, message: int) -> _Analysis:
         """Match, admission and pre-winner tax rates of ``message``: a memo around the
-        pure steps 2, 3 and 5's rates, kept until the rules change."""
+        pure steps 2, 3 and 5's rates, kept until the rules change; its last entry keeps
+        the paper's rates with a winner exempt, per winner (see :meth:`_taxation`)."""
         hit = self._memo.get(message)
         if hit is None:
             matching = cycle.match(self.store, message)
@@ -145,7 +148,7 @@ class ClassifierSystem:
             rates = cycle.tax_rates(matching.matched, admission.admitted, self.params)
             for array in (matching.matched, admission.admitted, rates):
                 array.flags.writeable = False  # shared by the memo and the traces
-            hit = matching, admission, rates
+            hit = matching, admission, rates, {}
             if len(self._memo) < _CACHE_LIMIT and dynamic is None:
                 self._memo[message] = hit
         return hit
@@ -342,7 +345,7 @@ class ClassifierSystem:
         winner = bidding.select_winner(ebids, admission.admitted, self.tie.next(),
                                        admission.pool)
         last.auction = _record(cycle.Auction, (bids, ebids, winner))  # cycle.auction
-        last.taxation = self._taxation(strength, hit[2], winner)
+        last.taxation = self._taxation(strength, hit, winner)
         if winner < 0:
             last.clearinghouse, action = cycle.NO_CLEARING, None
         else:
@@ -354,11 +357,17 @@ class ClassifierSystem:
         self._stage = _EFFECT
         return action
 
-    def _taxation(self, strength: np.ndarray, rates: np.ndarray, winner: int
-                  ) -> cycle.Taxation:
-        """:func:`cycle.taxation`, its formulas written out (see :meth:`decide`)."""
+    def _taxation(self, strength: np.ndarray, hit: tuple, winner: int) -> cycle.Taxation:
+        """:func:`cycle.taxation` of the message whose memo entry is ``hit``, its formulas
+        written out (see :meth:`decide`). The paper's rates with the winner exempt depend
+        on the message and the winner only, so they are kept in the memo entry."""
+        rates = hit[2]
         if winner >= 0 and self.params.tax_scheme == "paper":
-            rates = taxes.exempt_winner(rates, winner)
+            exempt = hit[3].get(winner)
+            if exempt is None:
+                exempt = hit[3][winner] = taxes.exempt_winner(rates, winner)
+                exempt.flags.writeable = False  # shared by the memo and the traces
+            rates = exempt
         amounts = rates * strength  # taxes.collect
         strength -= amounts
         return _record(cycle.Taxation, (rates, amounts))
