@@ -301,6 +301,7 @@ class ClassifierSystem:
         return self._trace()
 
     def _trace(self) -> Trace:
+        """The :class:`Trace` of the records in :attr:`last`, without the order check."""
         last = self.last
         winner = last.auction.winner
         rule = self._winner_rule
