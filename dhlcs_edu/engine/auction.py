@@ -63,15 +63,21 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
     return tied[int(u * k)]
 
 
+_OUTSIDE = np.array([-np.inf, 0.0])
+"""Added to the effective bids: -inf outside the pool (index 0: not admitted), 0 inside."""
+
+
 def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
-    masked = np.where(admitted, ebid, -np.inf)
+    # -inf outside the pool; inside, ebid + 0.0, which compares as ebid does (a look-up
+    # and an addition: cheaper than np.where over a mask)
+    masked = ebid + _OUTSIDE.take(np.asarray(admitted, dtype=bool).view(np.uint8))
     winner = masked.argmax(axis=1)  # the first highest bid
     last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # and the last one
     rows = np.arange(len(winner))
     best = masked[rows, winner]
-    ties = np.flatnonzero((last != winner) & (best > -np.inf))
+    ties = ((last != winner) & (best > -np.inf)).nonzero()[0]
     winner[best == -np.inf] = -1
     if len(ties):  # the floor(u·k)-th of the k tied rules: the first whose running count
         tied = masked[ties] == best[ties, None]  # exceeds it

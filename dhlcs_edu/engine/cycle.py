@@ -183,8 +183,8 @@ class BatchReinforcement(NamedTuple):
 
 def winners(winner: np.ndarray) -> Winners:
     """The :class:`Winners` of a (B,) array of winners."""
-    rows = np.flatnonzero(winner >= 0)
-    return Winners(winner, rows, winner[rows])
+    rows = (winner >= 0).nonzero()[0]
+    return _record(Winners, (winner, rows, winner[rows]))
 
 
 NO_CLEARING = Clearinghouse(-1, -1, 0.0)

@@ -77,18 +77,22 @@ class MultiplexerBatch:
             raise ParameterError("address_bits", [env.address_bits for env in environments],
                                  "every multiplexer of a batch needs the same address_bits")
         self.signals = np.zeros(len(environments), dtype=np.int64)
+        self.answers = np.zeros(len(environments), dtype=np.int64)
 
     def messages(self, t: int) -> np.ndarray:
-        """The signals of cycle ``t`` (counted from 0), one per run."""
+        """The signals of cycle ``t`` (counted from 0), one per run. At a block boundary
+        every run draws its next block, and the answers to the whole block are taken."""
         i = t % BLOCK
-        if i == 0:
-            self.block = np.stack([env.stream.refill() for env in self.environments])
-        self.signals = self.block[:, i]
+        if i == 0:  # cycle by cycle: row i holds every run's signal of cycle i
+            self.block = np.stack([env.stream.refill() for env in self.environments],
+                                  axis=1)
+            self.block_answers = correct_output(self.block, self.address_bits)
+        self.signals, self.answers = self.block[i], self.block_answers[i]
         return self.signals
 
     def judge(self, actions: np.ndarray) -> np.ndarray:
         """Correct where the action (-1: none, never an answer) is the multiplexer's."""
-        return actions == correct_output(self.signals, self.address_bits)
+        return actions == self.answers
 
     def finish(self, steps: int) -> None:
         """Leave each multiplexer as it would be after ``steps`` single-run cycles."""
