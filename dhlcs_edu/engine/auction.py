@@ -74,15 +74,16 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.
     # and an addition: cheaper than np.where over a mask)
     masked = ebid + _OUTSIDE.take(np.asarray(admitted, dtype=bool).view(np.uint8))
     winner = masked.argmax(axis=1)  # the first highest bid
-    last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # and the last one
-    rows = np.arange(len(winner))
-    best = masked[rows, winner]
-    ties = ((last != winner) & (best > -np.inf)).nonzero()[0]
-    winner[best == -np.inf] = -1
-    if len(ties):  # the floor(u·k)-th of the k tied rules: the first whose running count
-        tied = masked[ties] == best[ties, None]  # exceeds it
-        k = tied.sum(axis=1)
-        nth = (u[ties] * k).astype(np.int64)
-        chosen = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
-        winner[ties] = np.where(k > 1, chosen, winner[ties])
+    b, n = masked.shape
+    best = masked[np.arange(b), winner]
+    empty = best == -np.inf
+    tied = masked == best[:, None]  # an empty pool's row: all N entries
+    n_empty = int(np.count_nonzero(empty))
+    if n_empty:
+        winner[empty] = -1
+    if np.count_nonzero(tied) > b - n_empty + n * n_empty:  # some pool has a tie:
+        k = tied.sum(axis=1)  # the floor(u·k)-th of its k tied rules wins, the first
+        ties = ((k > 1) & ~empty).nonzero()[0]  # whose running count exceeds floor(u·k)
+        nth = (u[ties] * k[ties]).astype(np.int64)
+        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
     return winner

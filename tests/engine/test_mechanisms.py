@@ -44,6 +44,19 @@ def test_batched_winner_selection_equals_single():
                                                                              strict=True)]
 
 
+def test_batched_winner_selection_without_ties_equals_single():
+    """No ties (the path a noisy batch takes), negative bids and empty pools."""
+    rng = np.random.default_rng(1)
+    ebid = rng.normal(0, 1, (40, 12))
+    admitted = rng.random((40, 12)) < 0.3
+    admitted[[0, 7]] = False  # empty pools
+    u = rng.random(40)
+    got = auction.select_winners(ebid, admitted, u)
+    assert got[0] == got[7] == -1
+    assert got.tolist() == [auction.select_winner(e, a, x) for e, a, x in zip(ebid, admitted, u,
+                                                                             strict=True)]
+
+
 def test_paper_taxes():
     strength = np.array([100.0, 100.0, 100.0, 100.0])
     matched = np.array([True, True, True, False])
