@@ -201,14 +201,14 @@ class Controller:
             self.world.step(None, False)
         else:
             self.world.step(*action)
-        judged = self.judgement(percept)
+        settings = self._settings
+        judged = judgement(self._tables, self._plans, settings, percept)  # self.judgement
         correct = judged.final_ok[final]  # final -1 (no winner): the tables' last entry
         self.performance.record(correct)
         self.last_correct = correct
         self.last_heading_error = judged.final_error[final]
         self.last_activity = activity_index(percept)
         node_correct, traces, targets = {}, {}, {}
-        settings = self._settings
         for (plan, name, cs), verdict in zip(self._nodes, judged.nodes, strict=True):
             ok, reward, targets[name] = node_verdict(verdict, plan, settings, percept,
                                                      inputs[name], outputs[name],
