@@ -99,8 +99,7 @@ class Auction(NamedTuple):
 
 
 class Taxation(NamedTuple):
-    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule (in a
-    batch, (B, N) arrays: one row per run)."""
+    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule."""
 
     rates: np.ndarray
     amounts: np.ndarray
@@ -156,6 +155,13 @@ class BatchAuction(NamedTuple):
     bids: np.ndarray
     effective_bids: np.ndarray
     winners: Winners
+
+
+class BatchTaxation(NamedTuple):
+    """Step 5 of B runs: the tax ``rates`` and ``amounts`` (B, N), one row per run."""
+
+    rates: np.ndarray
+    amounts: np.ndarray
 
 
 class BatchClearinghouse(NamedTuple):
@@ -293,11 +299,11 @@ def taxation(strength: np.ndarray, rates: np.ndarray, winner: int, scheme: str) 
 
 
 def taxation_batch(strength: np.ndarray, rates: np.ndarray, winners: Winners,
-                   scheme: str) -> Taxation:
+                   scheme: str) -> BatchTaxation:
     """:func:`taxation` for B runs: ``strength`` and ``rates`` (B, N)."""
     if scheme == "paper":
         rates = taxes.exempt_winners(rates, winners.rows, winners.rules)
-    return _record(Taxation, (rates, taxes.collect(strength, rates)))
+    return _record(BatchTaxation, (rates, taxes.collect(strength, rates)))
 
 
 def clearinghouse(strength: np.ndarray, bids: np.ndarray, winner: int, previous_winner: int,

@@ -73,6 +73,10 @@ def test_a_single_run_records_plain_values_and_a_batch_records_arrays():
     batch = cycle.auction_batch(coefficient, strength, admitted, None, 0.0, rng.random(4))
     assert isinstance(batch, cycle.BatchAuction) and isinstance(batch.winners, cycle.Winners)
     assert batch.winners.of_run[1] == -1 and 1 not in batch.winners.rows.tolist()
+    taxation = cycle.taxation_batch(strength, np.full((4, 3), 0.01), batch.winners, "paper")
+    assert isinstance(taxation, cycle.BatchTaxation) and taxation.amounts.shape == (4, 3)
+    assert [taxation.rates[r, w] for r, w in zip(batch.winners.rows, batch.winners.rules,
+                                                 strict=True)] == [0.0] * 3  # winners exempt
     clearing = cycle.clearinghouse_batch(strength, bids, batch.winners, np.array([2, -1, 0, -1]),
                                          True)
     assert isinstance(clearing, cycle.BatchClearinghouse)
