@@ -7,6 +7,7 @@ classifier system to show what a cycle did.
 
 from __future__ import annotations
 
+from operator import attrgetter
 from typing import NamedTuple
 
 import numpy as np
@@ -24,6 +25,12 @@ class Payment(NamedTuple):
     payee: int  # -1: out of the system
     amount: float
     kind: str  # "bid", "reward" or "punishment"
+
+
+def _reads(path: str) -> property:
+    """A property of :class:`Trace` that reads ``path`` ("step.field") from the cycle's
+    step records: the one shape of most of its on-demand facts, said once."""
+    return property(attrgetter(path), doc=f"``{path}`` of this cycle's step records.")
 
 
 class Trace(NamedTuple):
@@ -56,26 +63,28 @@ class Trace(NamedTuple):
     ga: tuple[Birth, ...]
     winner_rule: str | None
 
+    # the facts read straight from one step record: (property, "step.field")
+    message = _reads("detectors.message")
+    matched_mask = _reads("match.matched")
+    admitted_mask = _reads("admission.admitted")
+    threshold = _reads("admission.threshold")
+    all_bids = _reads("auction.bids")
+    all_effective_bids = _reads("auction.effective_bids")
+    winner = _reads("auction.winner")
+    taxes = _reads("taxation.amounts")
+    tax_rates = _reads("taxation.rates")
+    winner_strength = _reads("reinforcement.strength")
+    correct = _reads("reinforcement.correct")
+
+    # the facts computed from them
     @property
     def cycle(self) -> int:
         return self.detectors.cycle + 1
 
     @property
-    def message(self) -> int:
-        return self.detectors.message
-
-    @property
     def messages(self) -> tuple[str, ...]:
         """The message list, one bit string per condition."""
         return decode_message(self.detectors.message, self.condition_lengths)
-
-    @property
-    def matched_mask(self) -> np.ndarray:
-        return self.match.matched
-
-    @property
-    def admitted_mask(self) -> np.ndarray:
-        return self.admission.admitted
 
     @property
     def matched(self) -> np.ndarray:
@@ -86,41 +95,13 @@ class Trace(NamedTuple):
         return np.flatnonzero(self.admission.admitted)
 
     @property
-    def threshold(self) -> float:
-        return self.admission.threshold
-
-    @property
-    def all_bids(self) -> np.ndarray:
-        return self.auction.bids
-
-    @property
-    def all_effective_bids(self) -> np.ndarray:
-        return self.auction.effective_bids
-
-    @property
     def bids(self) -> np.ndarray:
         return self.auction.bids[self.admitted]
-
-    @property
-    def winner(self) -> int:
-        return self.auction.winner
-
-    @property
-    def winner_strength(self) -> float | None:
-        return self.reinforcement.strength
 
     @property
     def action(self) -> str | None:
         action = self.effector.action
         return bits_to_str(action, self.action_length) if action is not None else None
-
-    @property
-    def taxes(self) -> np.ndarray:
-        return self.taxation.amounts
-
-    @property
-    def tax_rates(self) -> np.ndarray:
-        return self.taxation.rates
 
     @property
     def payments(self) -> tuple[Payment, ...]:
@@ -129,10 +110,6 @@ class Trace(NamedTuple):
     @property
     def reward(self) -> float:
         return float(self.reinforcement.change)
-
-    @property
-    def correct(self) -> bool:
-        return self.reinforcement.correct
 
     def to_dict(self) -> dict:
         """A JSON-able dict."""
