@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from dhlcs_edu.engine import auction, clearinghouse, ga, taxes
+from dhlcs_edu.engine.randomness import BLOCK, BlockStream
 from dhlcs_edu.engine.store import store_from_rules
 
 
@@ -162,3 +163,31 @@ def test_ga_is_deterministic_under_a_fixed_rng():
         ga.run_ga(store, np.random.default_rng(42), 1.0, 0.5, 0.3)
         return store.texts(), store.strength.tolist()
     assert once() == once()
+
+
+def test_block_stream_reads_equal_the_block_bit_for_bit():
+    """next() gives the block's numbers (plain Python numbers for one draw per cycle) and
+    next_scaled(f) gives f times next()'s rows, bit for bit, across block boundaries and
+    after a restored state."""
+    def streams(kind, width=0):
+        return (BlockStream(np.random.default_rng(5), kind, width=width, high=64),
+                BlockStream(np.random.default_rng(5), kind, width=width, high=64))
+
+    for kind in ("uniform", "integers"):
+        plain, reference = streams(kind)
+        for _ in range(BLOCK + 3):
+            got = plain.next()
+            assert type(got) in (int, float)
+            reference.next()
+            assert got == reference.block[reference.position - 1]
+    noise, reference = streams("normal", width=5)
+    for _ in range(BLOCK + 3):
+        got = noise.next_scaled(0.3)
+        reference.next()
+        expected = 0.3 * reference.block[reference.position - 1]
+        assert got.tobytes() == expected.tobytes() and noise.position == reference.position
+    saved = noise.state()
+    restored = BlockStream(np.random.default_rng(99), "normal", width=5)
+    restored.rng.bit_generator.state = saved["block_state"]
+    restored.set_state(saved)
+    assert restored.next_scaled(0.3).tobytes() == noise.next_scaled(0.3).tobytes()
