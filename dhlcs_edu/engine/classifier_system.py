@@ -346,7 +346,13 @@ class ClassifierSystem:
         winner = bidding.select_winner(ebids, admission.admitted, self.tie.next(),
                                        admission.pool)
         last.auction = _record(cycle.Auction, (bids, ebids, winner))  # cycle.auction
-        last.taxation = self._taxation(strength, hit, winner)
+        rates = hit[2]  # cycle.taxation: the paper's rates with the winner exempt are kept
+        if winner >= 0 and p.tax_scheme == "paper":  # per winner in the memo entry
+            exempt = hit[3].get(winner)
+            rates = self._exempt(hit, winner) if exempt is None else exempt
+        amounts = rates * strength  # taxes.collect
+        strength -= amounts
+        last.taxation = _record(cycle.Taxation, (rates, amounts))
         if winner < 0:
             last.clearinghouse, action = cycle.NO_CLEARING, None
         else:
@@ -358,20 +364,13 @@ class ClassifierSystem:
         self._stage = _EFFECT
         return action
 
-    def _taxation(self, strength: np.ndarray, hit: tuple, winner: int) -> cycle.Taxation:
-        """:func:`cycle.taxation` of the message whose memo entry is ``hit``, its formulas
-        written out (see :meth:`decide`). The paper's rates with the winner exempt depend
-        on the message and the winner only, so they are kept in the memo entry."""
-        rates = hit[2]
-        if winner >= 0 and self.params.tax_scheme == "paper":
-            exempt = hit[3].get(winner)
-            if exempt is None:
-                exempt = hit[3][winner] = taxes.exempt_winner(rates, winner)
-                exempt.flags.writeable = False  # shared by the memo and the traces
-            rates = exempt
-        amounts = rates * strength  # taxes.collect
-        strength -= amounts
-        return _record(cycle.Taxation, (rates, amounts))
+    @staticmethod
+    def _exempt(hit: _Analysis, winner: int) -> np.ndarray:
+        """The paper's rates of the memo entry ``hit`` with ``winner`` exempt, kept in the
+        entry: they depend on the message and the winner only."""
+        exempt = hit[3][winner] = taxes.exempt_winner(hit[2], winner)
+        exempt.flags.writeable = False  # shared by the memo and the traces
+        return exempt
 
     def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
         """Steps 8-9: exactly :meth:`reinforcement` then :meth:`advance`, with the same

@@ -28,6 +28,11 @@ def correct_output(signal, address_bits: int = 2):
     return (signal >> (address_bits + address)) & 1
 
 
+TABULATED_BITS = 11
+"""Signals of at most this many bits (address_bits <= 3) have their answers tabulated
+once (2,048 at most); longer ones are answered by :func:`correct_output` each time."""
+
+
 class Multiplexer:
     """The 2**k + k multiplexer environment (k = 2: the 6-multiplexer)."""
 
@@ -38,6 +43,8 @@ class Multiplexer:
         self.length = 2 ** address_bits + address_bits
         self.stream = BlockStream(rng, "integers", high=2 ** self.length)
         self.signal = 0
+        self._answers = (correct_output(np.arange(2 ** self.length), address_bits).tolist()
+                         if self.length <= TABULATED_BITS else None)
 
     def message(self) -> int:
         """Step 1's detector message: a new random signal."""
@@ -45,12 +52,18 @@ class Multiplexer:
         return signal
 
     def correct_action(self) -> int:
-        return correct_output(self.signal, self.address_bits)
+        answers = self._answers
+        if answers is None:
+            return correct_output(self.signal, self.address_bits)
+        return answers[self.signal]
 
     def judge(self, action: int | None) -> bool:
-        """A move is correct when the output bit equals the multiplexer's answer."""
-        return action is not None and action == correct_output(self.signal,
-                                                               self.address_bits)
+        """A move is correct when the output bit equals the multiplexer's answer (looked
+        up without a call where it is tabulated: the benchmark's one call per cycle)."""
+        answers = self._answers
+        if answers is None:
+            return action is not None and action == self.correct_action()
+        return action is not None and action == answers[self.signal]
 
     def state(self) -> dict:
         return {"stream": self.stream.state(), "signal": self.signal,
