@@ -38,7 +38,7 @@ from dhlcs_edu.engine.performance import Performance
 from dhlcs_edu.engine.randomness import BlockStream, generators
 from dhlcs_edu.engine.rules import encode_message, parse_rules
 from dhlcs_edu.engine.store import RuleRow, random_store, store_from_rules, store_view
-from dhlcs_edu.engine.trace import Payment, Trace, build_trace
+from dhlcs_edu.engine.trace import Payment, Trace
 from dhlcs_edu.errors import ParameterError, StepOrderError
 from dhlcs_edu.files import read_json
 
@@ -301,17 +301,19 @@ class ClassifierSystem:
         return self._trace()
 
     def _trace(self) -> Trace:
-        """The :class:`Trace` of the records in :attr:`last`, without the order check."""
+        """The :class:`Trace` of the records in :attr:`last`, without the order check:
+        :func:`~dhlcs_edu.engine.trace.build_trace`'s one tuple, built here in place
+        (every cycle of a recorded run builds one)."""
         last = self.last
         winner = last.auction.winner
         rule = self._winner_rule
         if rule is None and winner >= 0:
             rule = (self._texts or self._text_list())[winner]
         births = last.advance.births if self._stage == _ADVANCE else ()
-        return build_trace(last.detectors, self.store.split, self._action_length,
-                           last.match, last.admission, last.cover, last.auction,
-                           last.taxation, last.clearinghouse, last.effector,
-                           last.reinforcement, births, rule)
+        return _record(Trace, (last.detectors, self.store.split, self._action_length,
+                               last.match, last.admission, last.cover, last.auction,
+                               last.taxation, last.clearinghouse, last.effector,
+                               last.reinforcement, births, rule))
 
     # -- whole cycles -------------------------------------------------------------
     def decide(self, messages: int | str | Sequence[str]) -> int | None:

@@ -282,3 +282,17 @@ def test_trace_winner_strength_is_the_winners_strength_at_the_end_of_the_cycle()
     trace = cs.step("10", judge=lambda action: action == 1)
     assert trace.winner_strength == cs.store.strength[trace.winner]
     assert ClassifierSystem(p, rules=["1#:1"]).step("01").winner_strength is None
+
+
+def test_build_trace_of_the_last_records_is_the_trace_a_cycle_returns():
+    from dhlcs_edu.engine.trace import build_trace
+
+    cs, env = make_run(Params(n_rules=20, ga_period=3, bid_noise=0.1), seed=2)
+    for _ in range(7):  # cycles 3 and 6 run the GA
+        trace = cs.step(env.message(), env.judge)
+        last = cs.last
+        built = build_trace(last.detectors, cs.store.split, cs.store.action_length,
+                            last.match, last.admission, last.cover, last.auction,
+                            last.taxation, last.clearinghouse, last.effector,
+                            last.reinforcement, last.advance.births, trace.winner_rule)
+        assert built == trace and type(built) is type(trace)
