@@ -26,10 +26,15 @@ def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
     return coefficient * strength
 
 
-def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float) -> np.ndarray:
-    """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws."""
+def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None
+                   ) -> np.ndarray:
+    """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws, or (``sigma``
+    None) the noise term σ_noise·z itself, already scaled (a single run scales a block of
+    draws at once: :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`)."""
     if noise is None or sigma == 0:
         return bid
+    if sigma is None:
+        return noise + bid  # = bid + σ_noise·z (addition commutes exactly)
     ebid = sigma * noise
     ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
     return ebid
@@ -47,29 +52,38 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
         pool = admitted.nonzero()[0]
     if len(pool) == 0:
         return -1
-    pool_bids = ebid.take(pool).tolist()  # a pool is small: plain lists beat numpy here
-    best = max(pool_bids)
-    k = pool_bids.count(best)
+    pool_bids = ebid[pool]
+    first = pool_bids.argmax()  # the first highest bid, as max() and index() find it
+    listed = pool_bids.tolist()  # a pool is small: plain lists beat numpy here
+    best = listed[first]
+    k = listed.count(best)
     if k == 1:
-        return pool.item(pool_bids.index(best))
-    tied = [i for i, b in zip(pool.tolist(), pool_bids, strict=True) if b == best]
+        return pool.item(first)
+    tied = [i for i, b in zip(pool.tolist(), listed, strict=True) if b == best]
     return tied[int(u * k)]
+
+
+_OUTSIDE = np.array([-np.inf, 0.0])
+"""Added to the effective bids: -inf outside the pool (index 0: not admitted), 0 inside."""
 
 
 def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
-    masked = np.where(admitted, ebid, -np.inf)
+    # -inf outside the pool; inside, ebid + 0.0, which compares as ebid does (a look-up
+    # and an addition: cheaper than np.where over a mask)
+    masked = ebid + _OUTSIDE.take(np.asarray(admitted, dtype=bool).view(np.uint8))
     winner = masked.argmax(axis=1)  # the first highest bid
-    last = masked.shape[1] - 1 - masked[:, ::-1].argmax(axis=1)  # and the last one
-    rows = np.arange(len(winner))
-    best = masked[rows, winner]
-    ties = np.flatnonzero((last != winner) & (best > -np.inf))
-    winner[best == -np.inf] = -1
-    if len(ties):  # the floor(u·k)-th of the k tied rules: the first whose running count
-        tied = masked[ties] == best[ties, None]  # exceeds it
-        k = tied.sum(axis=1)
-        nth = (u[ties] * k).astype(np.int64)
-        chosen = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
-        winner[ties] = np.where(k > 1, chosen, winner[ties])
+    b, n = masked.shape
+    best = masked[np.arange(b), winner]
+    empty = best == -np.inf
+    tied = masked == best[:, None]  # an empty pool's row: all N entries
+    n_empty = int(np.count_nonzero(empty))
+    if n_empty:
+        winner[empty] = -1
+    if np.count_nonzero(tied) > b - n_empty + n * n_empty:  # some pool has a tie:
+        k = tied.sum(axis=1)  # the floor(u·k)-th of its k tied rules wins, the first
+        ties = ((k > 1) & ~empty).nonzero()[0]  # whose running count exceeds floor(u·k)
+        nth = (u[ties] * k[ties]).astype(np.int64)
+        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
     return winner

@@ -28,7 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dhlcs_edu.engine import covering, cycle, state
+from dhlcs_edu.engine import auction as bidding
+from dhlcs_edu.engine import clearinghouse as house
+from dhlcs_edu.engine import covering, cycle, state, taxes
 from dhlcs_edu.engine.approaches import APPROACHES
 from dhlcs_edu.engine.cycle import STEPS
 from dhlcs_edu.engine.params import Params
@@ -36,13 +38,16 @@ from dhlcs_edu.engine.performance import Performance
 from dhlcs_edu.engine.randomness import BlockStream, generators
 from dhlcs_edu.engine.rules import encode_message, parse_rules
 from dhlcs_edu.engine.store import RuleRow, random_store, store_from_rules, store_view
-from dhlcs_edu.engine.trace import Payment, Trace, build_trace
+from dhlcs_edu.engine.trace import Payment, Trace
 from dhlcs_edu.errors import ParameterError, StepOrderError
 from dhlcs_edu.files import read_json
 
 __all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS", "StepRecords"]
 
 _CACHE_LIMIT = 4096
+_record = tuple.__new__  # a step record without the keyword machinery (see cycle._record)
+_Analysis = tuple[cycle.Match, cycle.Admission, np.ndarray, dict[int, np.ndarray]]
+"""A message's steps 2 and 3, its pre-winner tax rates and its exempted rates by winner."""
 _READ, _MATCH, _ADMIT, _COVER, _AUCTION, _TAX, _CLEAR, _EFFECT, _REINFORCE, _ADVANCE = range(10)
 
 
@@ -109,13 +114,13 @@ class ClassifierSystem:
         self._stage = _ADVANCE  # ready for detectors
         self.last = StepRecords()
         self._winner_rule: str | None = None
-        self._hit: tuple[cycle.Match, cycle.Admission, np.ndarray] | None = None
+        self._hit: _Analysis | None = None
 
     # -- derived data, refreshed when the rules change ---------------------------
     def rules_changed(self) -> None:
         """Forget everything derived from the rules (after the GA or covering)."""
         self._statistics: cycle.Statistics | None = None
-        self._memo: dict[int, tuple[cycle.Match, cycle.Admission, np.ndarray]] = {}
+        self._memo: dict[int, _Analysis] = {}
         self._texts: list[str] | None = None
         self._actions: list[int] = self.store.action_code.tolist()
 
@@ -126,9 +131,10 @@ class ClassifierSystem:
             self._statistics = cycle.compute_statistics(self.store, self.approach, self.params)
         return self._statistics
 
-    def _analysed(self, message: int) -> tuple[cycle.Match, cycle.Admission, np.ndarray]:
+    def _analysed(self, message: int) -> _Analysis:
         """Match, admission and pre-winner tax rates of ``message``: a memo around the
-        pure steps 2, 3 and 5's rates, kept until the rules change."""
+        pure steps 2, 3 and 5's rates, kept until the rules change; its last entry keeps
+        the paper's rates with a winner exempt, per winner (see :meth:`_taxation`)."""
         hit = self._memo.get(message)
         if hit is None:
             matching = cycle.match(self.store, message)
@@ -142,7 +148,7 @@ class ClassifierSystem:
             rates = cycle.tax_rates(matching.matched, admission.admitted, self.params)
             for array in (matching.matched, admission.admitted, rates):
                 array.flags.writeable = False  # shared by the memo and the traces
-            hit = matching, admission, rates
+            hit = matching, admission, rates, {}
             if len(self._memo) < _CACHE_LIMIT and dynamic is None:
                 self._memo[message] = hit
         return hit
@@ -222,10 +228,10 @@ class ClassifierSystem:
         if self._stage != _COVER:
             raise self._out_of_order(_AUCTION, _COVER if p.covering else _ADMIT)
         self._stage = _AUCTION
-        noise = self.noise.next() if p.bid_noise > 0 else None
+        noise = self.noise.next_scaled(p.bid_noise) if p.bid_noise > 0 else None
         self.last.auction = cycle.auction(self.compute_statistics().coefficient,
                                           self.store.strength, self.last.admission, noise,
-                                          p.bid_noise, self.tie.next())
+                                          None, self.tie.next())
         return self.last.auction
 
     def taxation(self) -> cycle.Taxation:
@@ -290,16 +296,24 @@ class ClassifierSystem:
 
     def trace(self) -> Trace:
         """The :class:`Trace` of the cycle whose steps ran last (after reinforcement)."""
-        last = self.last
-        if self._stage not in (_REINFORCE, _ADVANCE) or last.reinforcement is None:
+        if self._stage not in (_REINFORCE, _ADVANCE) or self.last.reinforcement is None:
             raise StepOrderError("trace", "reinforcement", STEPS[self._stage])
+        return self._trace()
+
+    def _trace(self) -> Trace:
+        """The :class:`Trace` of the records in :attr:`last`, without the order check:
+        :func:`~dhlcs_edu.engine.trace.build_trace`'s one tuple, built here in place
+        (every cycle of a recorded run builds one)."""
+        last = self.last
         winner = last.auction.winner
-        rule = self._winner_rule or (self.rule_text(winner) if winner >= 0 else None)
+        rule = self._winner_rule
+        if rule is None and winner >= 0:
+            rule = (self._texts or self._text_list())[winner]
         births = last.advance.births if self._stage == _ADVANCE else ()
-        return build_trace(last.detectors, self.store.split, self._action_length,
-                           last.match, last.admission, last.cover, last.auction,
-                           last.taxation, last.clearinghouse, last.effector,
-                           last.reinforcement, births, rule)
+        return _record(Trace, (last.detectors, self.store.split, self._action_length,
+                               last.match, last.admission, last.cover, last.auction,
+                               last.taxation, last.clearinghouse, last.effector,
+                               last.reinforcement, births, rule))
 
     # -- whole cycles -------------------------------------------------------------
     def decide(self, messages: int | str | Sequence[str]) -> int | None:
@@ -307,9 +321,11 @@ class ClassifierSystem:
 
         Exactly :meth:`detectors`, :meth:`match`, :meth:`admission`, :meth:`cover`,
         :meth:`auction`, :meth:`taxation`, :meth:`clearinghouse` and :meth:`effector`
-        in order (tested), calling the same step functions of
-        :mod:`~dhlcs_edu.engine.cycle`; only the order checks between the steps are
-        left out, since this is the order. The robot runs this five times per step."""
+        in order, with the same records (tested, bit for bit); only the order checks
+        between the steps are left out, since this is the order. The robot runs this
+        five times per step, so the step functions of :mod:`~dhlcs_edu.engine.cycle`
+        are taken here without their calls: their one-line formulas written out (each
+        marked with the function it is), the mechanisms' own functions called."""
         if self._stage != _ADVANCE:
             raise self._out_of_order(_READ, _ADVANCE)
         if type(messages) is int and 0 <= messages < self._n_messages:
@@ -318,30 +334,50 @@ class ClassifierSystem:
             message = self.encode(messages)
         last = self.last
         last.cover = last.advance = self._winner_rule = None
-        last.detectors = cycle.detectors(self.cycle, message)
+        last.detectors = _record(cycle.Detectors, (self.cycle, message))  # cycle.detectors
         p, strength = self.params, self.store.strength
         hit = self._hit = self._memo.get(message) or self._analysed(message)
         last.match, last.admission = hit[0], hit[1]
-        self._stage = _ADMIT
         if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):
+            self._stage = _ADMIT
             self.cover()  # rare: the method, which takes steps 2 and 3 again
             hit = self._hit
-        noise = self.noise.next() if p.bid_noise > 0 else None
-        statistics = self._statistics or self.compute_statistics()
-        last.auction = auction = cycle.auction(statistics.coefficient, strength, hit[1],
-                                               noise, p.bid_noise, self.tie.next())
-        winner = auction.winner
-        last.taxation = cycle.taxation(strength, hit[2], winner, p.tax_scheme)
-        last.clearinghouse = cycle.clearinghouse(strength, auction.bids, winner,
-                                                 self.previous_winner, p.bucket_brigade)
-        last.effector = effector = cycle.effector(self._actions, winner)
+        admission = hit[1]
+        bids = (self._statistics or self.compute_statistics()).coefficient * strength
+        ebids = bids if p.bid_noise <= 0 else self.noise.next_scaled(p.bid_noise) + bids
+        winner = bidding.select_winner(ebids, admission.admitted, self.tie.next(),
+                                       admission.pool)
+        last.auction = _record(cycle.Auction, (bids, ebids, winner))  # cycle.auction
+        rates = hit[2]  # cycle.taxation: the paper's rates with the winner exempt are kept
+        if winner >= 0 and p.tax_scheme == "paper":  # per winner in the memo entry
+            exempt = hit[3].get(winner)
+            rates = self._exempt(hit, winner) if exempt is None else exempt
+        amounts = rates * strength  # taxes.collect
+        strength -= amounts
+        last.taxation = _record(cycle.Taxation, (rates, amounts))
+        if winner < 0:
+            last.clearinghouse, action = cycle.NO_CLEARING, None
+        else:
+            amount = bids.item(winner)
+            last.clearinghouse = _record(cycle.Clearinghouse, (winner, house.clear(
+                strength, winner, amount, self.previous_winner, p.bucket_brigade), amount))
+            action = self._actions[winner]
+        last.effector = _record(cycle.Effector, (action,))  # cycle.effector
         self._stage = _EFFECT
-        return effector.action
+        return action
+
+    @staticmethod
+    def _exempt(hit: _Analysis, winner: int) -> np.ndarray:
+        """The paper's rates of the memo entry ``hit`` with ``winner`` exempt, kept in the
+        entry: they depend on the message and the winner only."""
+        exempt = hit[3][winner] = taxes.exempt_winner(hit[2], winner)
+        exempt.flags.writeable = False  # shared by the memo and the traces
+        return exempt
 
     def finish(self, correct: bool, reward: float | None = None) -> Trace | None:
-        """Steps 8-9: exactly :meth:`reinforcement` then :meth:`advance` (tested), on the
-        same step functions without the order checks between them; returns the trace if
-        ``record`` is on.
+        """Steps 8-9: exactly :meth:`reinforcement` then :meth:`advance`, with the same
+        records (tested, bit for bit), taken as :meth:`decide` takes its steps; returns
+        the trace if ``record`` is on.
 
         If the GA replaced this cycle's winner, the next cycle's bucket-brigade
         payment goes to nobody: the rule that earned it is gone.
@@ -350,19 +386,24 @@ class ClassifierSystem:
             raise self._out_of_order(_REINFORCE, _EFFECT)
         p, last = self.params, self.last
         winner = last.auction.winner
-        last.reinforcement = reinforcement = cycle.reinforcement(
-            self.store.strength, winner, correct, p.reward if reward is None else reward,
-            p.punishment)
-        self.performance.record(reinforcement.correct)
-        if cycle.ga_due(self.cycle + 1, p.ga_period):
+        correct = bool(correct)
+        if winner < 0:
+            last.reinforcement = _record(cycle.Reinforcement, (correct, 0.0, None))
+        else:  # cycle.reinforcement
+            strength = self.store.strength
+            change = house.reinforce(strength, winner, correct, p.reward if reward is None
+                                     else reward, p.punishment)
+            last.reinforcement = _record(cycle.Reinforcement,
+                                         (correct, change, strength.item(winner)))
+        self.performance.record(correct)
+        counted = self.cycle + 1
+        if p.ga_period and counted % p.ga_period == 0:  # cycle.ga_due
             self._stage = _REINFORCE
             self.advance()  # the method: it keeps the winner's text before the GA
-            return self.trace() if self.record else None
-        self._stage = _ADVANCE
-        last.advance = advanced = cycle.advance(self.cycle, winner, self.store,
-                                                self.rngs["ga"], p)
-        self.cycle, self.previous_winner = advanced.cycle, advanced.previous_winner
-        return self.trace() if self.record else None
+        else:  # cycle.advance without a GA event
+            self.cycle, self.previous_winner, self._stage = counted, winner, _ADVANCE
+            last.advance = _record(cycle.Advance, (counted, winner, ()))
+        return self._trace() if self.record else None
 
     def step(self, messages: int | str | Sequence[str],
              judge: Callable[[int | None], bool] | bool = False) -> Trace | None:
@@ -400,23 +441,24 @@ class ClassifierSystem:
 
     def rule_text(self, i: int) -> str:
         """Rule i as text (cached until the rules change)."""
-        if self._texts is None:
-            self._texts = self.store.texts()
-        return self._texts[i]
+        return (self._texts or self._text_list())[i]
+
+    def _text_list(self) -> list[str]:
+        self._texts = self.store.texts()
+        return self._texts
 
     def view(self) -> list[RuleRow]:
         """Every rule as a plain row with the last cycle's matched/admitted/fired flags
         (see :func:`~dhlcs_edu.engine.store.store_view`)."""
-        if self._texts is None:
-            self._texts = self.store.texts()
+        texts = self._texts or self._text_list()
         last = self.last
         if last.detectors is None or self._stage < _ADMIT:
-            return store_view(self.store, self._texts)
+            return store_view(self.store, texts)
         born = set()
         if last.advance is not None:
             born = {b.replaced for b in last.advance.births}
         winner = last.auction.winner if self._stage >= _AUCTION else -1
-        return store_view(self.store, self._texts, last.match.matched,
+        return store_view(self.store, texts, last.match.matched,
                           last.admission.admitted, winner, born)
 
     # -- save and load (see dhlcs_edu.engine.state) -------------------------------

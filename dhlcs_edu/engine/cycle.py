@@ -99,8 +99,7 @@ class Auction(NamedTuple):
 
 
 class Taxation(NamedTuple):
-    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule (in a
-    batch, (B, N) arrays: one row per run)."""
+    """Step 5: the tax ``rates`` (fractions of strength) and ``amounts`` per rule."""
 
     rates: np.ndarray
     amounts: np.ndarray
@@ -158,6 +157,13 @@ class BatchAuction(NamedTuple):
     winners: Winners
 
 
+class BatchTaxation(NamedTuple):
+    """Step 5 of B runs: the tax ``rates`` and ``amounts`` (B, N), one row per run."""
+
+    rates: np.ndarray
+    amounts: np.ndarray
+
+
 class BatchClearinghouse(NamedTuple):
     """Step 6 of B runs, over the runs that have a winner (``Winners.rows``): their
     ``payers`` (the winners), ``payees`` (-1: out of the system) and ``amounts``."""
@@ -183,8 +189,8 @@ class BatchReinforcement(NamedTuple):
 
 def winners(winner: np.ndarray) -> Winners:
     """The :class:`Winners` of a (B,) array of winners."""
-    rows = np.flatnonzero(winner >= 0)
-    return Winners(winner, rows, winner[rows])
+    rows = (winner >= 0).nonzero()[0]
+    return _record(Winners, (winner, rows, winner[rows]))
 
 
 NO_CLEARING = Clearinghouse(-1, -1, 0.0)
@@ -254,12 +260,14 @@ def cover(store: ClassifierStore, message: int, approach: Approach, p: Params,
 
 
 def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
-            noise: np.ndarray | None, bid_noise: float, u: float) -> Auction:
+            noise: np.ndarray | None, bid_noise: float | None, u: float) -> Auction:
     """Step 4: ``bid = C_bid·(b1 + b2·σ)·strength``; ``ebid = bid + bid_noise·noise``;
-    the highest effective bid in the pool wins, ties broken by the uniform ``u``."""
+    the highest effective bid in the pool wins, ties broken by the uniform ``u``.
+    ``bid_noise`` None: ``noise`` is the term bid_noise·noise already (as a single run
+    draws it, :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`)."""
     bids = bidding.bids(coefficient, strength)
     ebids = bidding.effective_bids(bids, noise, bid_noise)
-    winner = bidding.select_winner(ebids, admission.admitted, float(u), admission.pool)
+    winner = bidding.select_winner(ebids, admission.admitted, u, admission.pool)
     return _record(Auction, (bids, ebids, winner))
 
 
@@ -291,11 +299,11 @@ def taxation(strength: np.ndarray, rates: np.ndarray, winner: int, scheme: str) 
 
 
 def taxation_batch(strength: np.ndarray, rates: np.ndarray, winners: Winners,
-                   scheme: str) -> Taxation:
+                   scheme: str) -> BatchTaxation:
     """:func:`taxation` for B runs: ``strength`` and ``rates`` (B, N)."""
     if scheme == "paper":
         rates = taxes.exempt_winners(rates, winners.rows, winners.rules)
-    return _record(Taxation, (rates, taxes.collect(strength, rates)))
+    return _record(BatchTaxation, (rates, taxes.collect(strength, rates)))
 
 
 def clearinghouse(strength: np.ndarray, bids: np.ndarray, winner: int, previous_winner: int,
@@ -304,7 +312,7 @@ def clearinghouse(strength: np.ndarray, bids: np.ndarray, winner: int, previous_
     winner under the bucket brigade, otherwise out of the system."""
     if winner < 0:
         return NO_CLEARING
-    amount = float(bids[winner])
+    amount = bids.item(winner)
     payee = house.clear(strength, winner, amount, previous_winner, bucket_brigade)
     return _record(Clearinghouse, (winner, payee, amount))
 
@@ -340,8 +348,9 @@ def reinforcement(strength: np.ndarray, winner: int, correct: bool, reward: floa
     strength) from a wrong one."""
     if winner < 0:
         return _record(Reinforcement, (bool(correct), 0.0, None))
-    change = house.reinforce(strength, winner, bool(correct), reward, punishment)
-    return _record(Reinforcement, (bool(correct), change, float(strength[winner])))
+    correct = bool(correct)
+    change = house.reinforce(strength, winner, correct, reward, punishment)
+    return _record(Reinforcement, (correct, change, strength.item(winner)))
 
 
 def reinforcement_batch(strength: np.ndarray, winners: Winners, correct: np.ndarray,

@@ -28,6 +28,11 @@ def correct_output(signal, address_bits: int = 2):
     return (signal >> (address_bits + address)) & 1
 
 
+TABULATED_BITS = 11
+"""Signals of at most this many bits (address_bits <= 3) have their answers tabulated
+once (2,048 at most); longer ones are answered by :func:`correct_output` each time."""
+
+
 class Multiplexer:
     """The 2**k + k multiplexer environment (k = 2: the 6-multiplexer)."""
 
@@ -38,18 +43,27 @@ class Multiplexer:
         self.length = 2 ** address_bits + address_bits
         self.stream = BlockStream(rng, "integers", high=2 ** self.length)
         self.signal = 0
+        self._answers = (correct_output(np.arange(2 ** self.length), address_bits).tolist()
+                         if self.length <= TABULATED_BITS else None)
 
     def message(self) -> int:
         """Step 1's detector message: a new random signal."""
-        self.signal = int(self.stream.next())
-        return self.signal
+        self.signal = signal = self.stream.next()  # a Python int
+        return signal
 
     def correct_action(self) -> int:
-        return int(correct_output(self.signal, self.address_bits))
+        answers = self._answers
+        if answers is None:
+            return correct_output(self.signal, self.address_bits)
+        return answers[self.signal]
 
     def judge(self, action: int | None) -> bool:
-        """A move is correct when the output bit equals the multiplexer's answer."""
-        return action is not None and action == self.correct_action()
+        """A move is correct when the output bit equals the multiplexer's answer (looked
+        up without a call where it is tabulated: the benchmark's one call per cycle)."""
+        answers = self._answers
+        if answers is None:
+            return action is not None and action == self.correct_action()
+        return action is not None and action == answers[self.signal]
 
     def state(self) -> dict:
         return {"stream": self.stream.state(), "signal": self.signal,
@@ -76,18 +90,22 @@ class MultiplexerBatch:
             raise ParameterError("address_bits", [env.address_bits for env in environments],
                                  "every multiplexer of a batch needs the same address_bits")
         self.signals = np.zeros(len(environments), dtype=np.int64)
+        self.answers = np.zeros(len(environments), dtype=np.int64)
 
     def messages(self, t: int) -> np.ndarray:
-        """The signals of cycle ``t`` (counted from 0), one per run."""
+        """The signals of cycle ``t`` (counted from 0), one per run. At a block boundary
+        every run draws its next block, and the answers to the whole block are taken."""
         i = t % BLOCK
-        if i == 0:
-            self.block = np.stack([env.stream.refill() for env in self.environments])
-        self.signals = self.block[:, i]
+        if i == 0:  # cycle by cycle: row i holds every run's signal of cycle i
+            self.block = np.stack([env.stream.refill() for env in self.environments],
+                                  axis=1)
+            self.block_answers = correct_output(self.block, self.address_bits)
+        self.signals, self.answers = self.block[i], self.block_answers[i]
         return self.signals
 
     def judge(self, actions: np.ndarray) -> np.ndarray:
         """Correct where the action (-1: none, never an answer) is the multiplexer's."""
-        return actions == correct_output(self.signals, self.address_bits)
+        return actions == self.answers
 
     def finish(self, steps: int) -> None:
         """Leave each multiplexer as it would be after ``steps`` single-run cycles."""
