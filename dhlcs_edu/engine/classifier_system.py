@@ -324,8 +324,10 @@ class ClassifierSystem:
         in order, with the same records (tested, bit for bit); only the order checks
         between the steps are left out, since this is the order. The robot runs this
         five times per step, so the step functions of :mod:`~dhlcs_edu.engine.cycle`
-        are taken here without their calls: their one-line formulas written out (each
-        marked with the function it is), the mechanisms' own functions called."""
+        are taken here without their own calls: every formula is still the mechanism's
+        one function (``auction.bids``, ``effective_bids``, ``select_winner``,
+        ``taxes.collect``, ``clearinghouse.clear``), only the records are assembled here
+        (each marked with the step function that assembles it the same way)."""
         if self._stage != _ADVANCE:
             raise self._out_of_order(_READ, _ADVANCE)
         if type(messages) is int and 0 <= messages < self._n_messages:
@@ -343,8 +345,10 @@ class ClassifierSystem:
             self.cover()  # rare: the method, which takes steps 2 and 3 again
             hit = self._hit
         admission = hit[1]
-        bids = (self._statistics or self.compute_statistics()).coefficient * strength
-        ebids = bids if p.bid_noise <= 0 else self.noise.next_scaled(p.bid_noise) + bids
+        bids = bidding.bids((self._statistics or self.compute_statistics()).coefficient,
+                            strength)
+        ebids = bids if p.bid_noise <= 0 else bidding.effective_bids(
+            bids, self.noise.next_scaled(p.bid_noise), None)
         winner = bidding.select_winner(ebids, admission.admitted, self.tie.next(),
                                        admission.pool)
         last.auction = _record(cycle.Auction, (bids, ebids, winner))  # cycle.auction
@@ -352,9 +356,7 @@ class ClassifierSystem:
         if winner >= 0 and p.tax_scheme == "paper":  # per winner in the memo entry
             exempt = hit[3].get(winner)
             rates = self._exempt(hit, winner) if exempt is None else exempt
-        amounts = rates * strength  # taxes.collect
-        strength -= amounts
-        last.taxation = _record(cycle.Taxation, (rates, amounts))
+        last.taxation = _record(cycle.Taxation, (rates, taxes.collect(strength, rates)))
         if winner < 0:
             last.clearinghouse, action = cycle.NO_CLEARING, None
         else:
