@@ -32,7 +32,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from dhlcs_edu.engine.approaches import Approach
+from dhlcs_edu.engine.approaches import APPROACHES, BUILT_IN, Approach
 from dhlcs_edu.engine.rules import HASH
 from dhlcs_edu.engine.store import ClassifierStore
 
@@ -83,6 +83,78 @@ def admits(approach: Approach, specificity: np.ndarray, has_hash: np.ndarray, x:
     return bool(s <= t if approach.inclusive else s < t), float(t)
 
 
+SYMMETRIC: dict[str, Approach] = {name: APPROACHES[name] for name in BUILT_IN}
+"""The built-in approaches, whose step-2 thresholds depend on the σ of the store only
+through their multiset: means by :func:`math.fsum` (correctly rounded) and STDEV by
+:func:`statistics.stdev` (exact), so neither depends on the rules' order, and a
+rule's '#'-flag is σ < 1. For these, :class:`Admission` remembers each threshold by
+the store's histogram of specified positions (tested against the plain call)."""
+
+_MEMO: dict[tuple, object] = {}
+_MEMO_LIMIT = 1 << 16
+"""Thresholds of :data:`SYMMETRIC` approaches by (name, X, histogram); emptied when full."""
+
+
+class Admission:
+    """Step 3's test of the covered rule while it is generalised: does ``approach``
+    admit the store's rule ``victim`` when it has ``specified`` non-'#' positions
+    (σ = specified / L), the rest of the store as it is, and what is the threshold?
+    The same answer as :func:`admits` on the store's σ with that one entry changed:
+    for a :data:`SYMMETRIC` approach remembered by the σ histogram (the threshold a
+    function of it alone), for any other approach asked every time."""
+
+    def __init__(self, store: ClassifierStore, victim: int, strength: float,
+                 approach: Approach, x: float):
+        self.store, self.victim, self.approach, self.x = store, victim, approach, x
+        self.length = store.condition_length
+        self.arrays: tuple | None = None
+        self.counts: list[int] | None = None
+        if SYMMETRIC.get(approach.name) is approach:
+            specified = np.count_nonzero(store.symbols != HASH, axis=1)
+            self.counts = np.bincount(specified, minlength=self.length + 1).tolist()
+            self.counts[int(specified[victim])] -= 1  # the histogram of the others
+        self.strength = strength
+
+    def __call__(self, specified: int) -> tuple[bool, float]:
+        """(admitted, threshold) with the rule at ``specified`` positions."""
+        if self.counts is None:
+            return self._asked(specified)
+        counts = self.counts
+        counts[specified] += 1
+        key = (self.approach.name, self.x, tuple(counts))
+        counts[specified] -= 1
+        t = _MEMO.get(key)
+        if t is None:
+            t = self._threshold(specified)
+            if len(_MEMO) >= _MEMO_LIMIT:
+                _MEMO.clear()
+            _MEMO[key] = t
+        s = specified / self.length
+        return bool(s <= t if self.approach.inclusive else s < t), float(t)
+
+    def _set(self, specified: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """The store's σ, '#'-flags (and strengths, for a dynamic approach: the covered
+        rule at the store's mean) with the covered rule's entries set."""
+        if self.arrays is None:
+            store, strengths = self.store, None
+            if self.approach.admission is not None:
+                strengths = store.strength.copy()
+                strengths[self.victim] = self.strength
+            self.arrays = store.specificity.copy(), store.has_hash.copy(), strengths
+        spec, has_hash, strengths = self.arrays
+        spec[self.victim] = float(specified) / self.length
+        has_hash[self.victim] = specified < self.length
+        return spec, has_hash, strengths
+
+    def _asked(self, specified: int) -> tuple[bool, float]:
+        spec, has_hash, strengths = self._set(specified)
+        return admits(self.approach, spec, has_hash, self.x, self.victim, strengths)
+
+    def _threshold(self, specified: int):
+        spec, has_hash, _ = self._set(specified)
+        return self.approach.threshold(spec, has_hash, self.x)
+
+
 def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
           p_cover_hash: float, rng: np.random.Generator) -> Cover:
     """Replace the weakest rule by one that matches ``message`` and that ``approach``
@@ -91,29 +163,22 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     codes = _condition_codes(message, length, p_cover_hash, rng)
     action = rng.integers(0, 2, size=store.action_length, dtype=np.int8)
     strength = float(np.add.reduce(store.strength)) / store.n  # the mean, as ndarray.mean()
-    victim = int(np.argmin(store.strength))
-    spec, has_hash = store.specificity.copy(), store.has_hash.copy()
-    strengths = None
-    if approach.admission is not None:
-        strengths = store.strength.copy()
-        strengths[victim] = strength
+    victim = int(store.strength.argmin())
+    admitted = Admission(store, victim, strength, approach, x)
     order = rng.permutation(length).tolist()  # plain lists: the loop reads single positions
     generalised = 0
     while True:
         specified = [k for k in order if codes[k] != HASH]
-        spec[victim] = float(len(specified)) / length
-        has_hash[victim] = len(specified) < length
-        ok, threshold = admits(approach, spec, has_hash, x, victim, strengths)
+        ok, threshold = admitted(len(specified))
         if ok or not specified:
             break
         codes[specified[0]] = HASH
         generalised += 1
-    condition = np.array(codes, dtype=np.int8)
     if not ok:
         return Cover(-1, None, 0.0, generalised, threshold,
                      f"approach {approach.name} refuses even the all-'#' rule "
                      f"(threshold {threshold:g})")
-    store.symbols[victim] = condition
+    store.symbols[victim] = codes
     store.actions[victim] = action
     store.strength[victim] = strength
     store.refresh(victim)
