@@ -110,7 +110,7 @@ class Admission:
         self.arrays: tuple | None = None
         self.counts: list[int] | None = None
         if SYMMETRIC.get(approach.name) is approach:
-            specified = np.count_nonzero(store.symbols != HASH, axis=1)
+            specified = (store.specificity * self.length + 0.5).astype(np.intp)  # σ·L
             self.counts = np.bincount(specified, minlength=self.length + 1).tolist()
             self.counts[int(specified[victim])] -= 1  # the histogram of the others
         self.strength = strength

@@ -10,9 +10,10 @@ holds, one row per system, what the batch calls the step functions of
   a view of its row, so the single-run functions of the rare events (covering, the GA)
   change the stack in place, and nothing is copied back and forth;
 * the data derived from the rules: the bid coefficients and action codes (R, N) and,
-  per :class:`Group` of systems reading messages of one length, the tables of steps
-  2, 3 and 5's rates for every message (a memo of the pure steps, refreshed for a row
-  after its rules change);
+  per :class:`Group` of systems reading messages of one length, the table of step 2
+  for every message and each system's step-2 statistics (a memo of the pure steps,
+  refreshed for a row after its rules change: after a cover, in the new rule's
+  column only), from which step 3 and step 5's rates follow for a cycle's messages;
 * each row's blocks of tie-breaks and bid noise, drawn from its own system's streams
   (by a second thread, a block ahead, when the stack is told its ``steps``);
 * the previous winners (R,).
@@ -103,77 +104,86 @@ def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
 
 class Group:
     """Systems of a stack that read messages of one length, in consecutive ``rows``:
-    their tables of steps 2, 3 and 5's rates for every message (``matched``,
-    ``admitted``, ``rates``: (b, M, N)), their thresholds (b,) and eligible masks (b, N)."""
+    their table of step 2 for every message (``matched``: (b, M, N)), their thresholds
+    (b,) and eligible masks (b, N). Step 3 and step 5's rates follow from these by the
+    step functions, for the b messages of a cycle at once (:meth:`take`)."""
 
     def __init__(self, systems: Sequence[ClassifierSystem], rows: slice):
         self.systems, self.rows = list(systems), rows
         b, n = len(self.systems), self.systems[0].store.n
+        self.params = self.systems[0].params  # all but the approach are shared
         self.every_message = np.arange(1 << self.systems[0].store.condition_length)
         m = len(self.every_message)
         self.matched = np.zeros((b, m, n), dtype=bool)
-        self.admitted = np.zeros((b, m, n), dtype=bool)
-        self.rates = np.zeros((b, m, n))
         self.threshold = np.zeros(b)
         self.eligible = np.zeros((b, n), dtype=bool)
         self.members = np.arange(b)  # row k of a per-group array is member k
-        self.admitted_rows = self.admitted.reshape(b * m, n)  # views: row k·M + message
-        self.rates_rows = self.rates.reshape(b * m, n)        # is member k's message
-        self.row_start = self.members * m
-        self.dynamic = [k for k, cs in enumerate(self.systems) if cs.approach.admission]
+        self.matched_rows = self.matched.reshape(b * m, n)  # a view: row k·M + message
+        self.row_start = self.members * m                   # is member k's message
+        self.is_dynamic = np.array([cs.approach.admission is not None for cs in self.systems])
         """The members whose approach has an admission function (a student's, which
-        reads the strengths): their pools are taken every cycle, not from the tables."""
+        reads the strengths): their pools are taken every cycle through it."""
 
-    def tabulate(self, k: int, changed: int | None = None) -> None:
-        """Member k's rules changed: take its tables again, whole, or (``changed``:
-        covering replaced that one rule) only the columns that can differ: the new
-        rule's, and those of the rules whose eligibility the new threshold flipped.
-        Every column depends on its own rule only (step 3's ``empty_pool =
-        "all_matched"`` is the exception, and is always taken whole)."""
+    def tabulate(self, k: int) -> None:
+        """Member k's rules changed: take its table and statistics again, whole."""
         cs = self.systems[k]
-        p, stats = cs.params, cs.compute_statistics()
+        stats = cs.compute_statistics()
         self.threshold[k] = stats.threshold
-        if changed is None or p.empty_pool != "no_winner":
-            self.matched[k], self.admitted[k], self.rates[k] = tables(cs, self.every_message)
-            self.eligible[k] = stats.eligible
-            return
-        flipped = stats.eligible != self.eligible[k]
-        flipped[changed] = True
-        columns = flipped.nonzero()[0]
-        store = cs.store
-        matched = match(store.care[columns], store.value[columns], self.every_message)
-        admitted = matched & stats.eligible[columns]  # admission_table's "no_winner"
-        self.matched[k][:, columns] = matched
-        self.admitted[k][:, columns] = admitted
-        self.rates[k][:, columns] = cycle.tax_rates(matched, admitted, p)
+        self.matched[k] = match(cs.store.care, cs.store.value, self.every_message)
         self.eligible[k] = stats.eligible
 
+    def tabulate_covered(self, covered: Sequence[tuple[int, int]]) -> None:
+        """Members whose one rule covering replaced (``covered``: pairs (k, rule)): their
+        statistics again, and their tables in that rule's column only (a rule's matches
+        are its own), all in one go."""
+        members = [k for k, _ in covered]
+        stats = [self.systems[k].compute_statistics() for k in members]
+        self.threshold[members] = [s.threshold for s in stats]
+        self.eligible[members] = [s.eligible for s in stats]
+        stores = [self.systems[k].store for k in members]
+        rules = [rule for _, rule in covered]
+        care = np.array([store.care[rule] for store, rule in zip(stores, rules, strict=True)])
+        value = np.array([store.value[rule] for store, rule in zip(stores, rules, strict=True)])
+        self.matched[members, :, rules] = match(care, value, self.every_message).T
 
-    def pool(self, k: int, message: int) -> tuple[np.ndarray, np.ndarray]:
-        """Member k's step 3 (its pool) and step 5's rates for ``message``: from the
-        tables, or (an approach with an admission function) through the approach's
-        own :meth:`~dhlcs_edu.engine.approaches.Approach.admit` on the strengths now,
-        as a single run takes it."""
+    def table(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Member k's ``matched``, ``admitted`` and ``rates`` for every message (M, N):
+        what :func:`tables` takes over its store, from the group's table."""
+        matched = self.matched[k]
+        stats = self.systems[k].compute_statistics()
+        admitted = cycle.admission_table(matched, stats, self.params.empty_pool)
+        return matched, admitted, cycle.tax_rates(matched, admitted, self.params)
+
+    def take(self, messages: np.ndarray, admitted: np.ndarray, rates: np.ndarray | None = None,
+             matched: np.ndarray | None = None, members: np.ndarray | None = None) -> None:
+        """Each member's matches, pool and pre-winner tax rates for its message
+        (``messages``: (b,), or one per given ``members``), into ``matched``, ``admitted``
+        and ``rates`` (b, N; ``matched`` and ``rates`` if given): one table look-up for
+        all; step 3 for all at once (:func:`~dhlcs_edu.engine.cycle.admission` row by
+        row: matched and eligible, or with ``empty_pool = "all_matched"`` every match if
+        none is; a member whose approach has an admission function through its
+        :meth:`~dhlcs_edu.engine.approaches.Approach.admit` on the strengths now, as a
+        single run takes it), and step 5's rates."""
+        members = self.members if members is None else members
+        matches = self.matched_rows.take(self.row_start[members] + messages, axis=0,
+                                         out=matched)
+        np.logical_and(matches, self.eligible[members], out=admitted)
+        if self.params.empty_pool == "all_matched":
+            empty = ~admitted.any(axis=1)
+            admitted[empty] = matches[empty]
+        for i in np.flatnonzero(self.is_dynamic[members]).tolist():
+            admitted[i] = self._dynamic_pool(int(members[i]), matches[i])
+        if rates is not None:
+            rates[:] = cycle.tax_rates(matches, admitted, self.params)
+
+    def _dynamic_pool(self, k: int, matched: np.ndarray) -> np.ndarray:
+        """Member k's pool through its approach's admission function, as a single run."""
         cs = self.systems[k]
-        if cs.approach.admission is None:
-            return self.admitted[k, message], self.rates[k, message]
-        store, p = cs.store, cs.params
-        matched = self.matched[k, message]
+        store = cs.store
         dynamic = cs.approach.admit(store.specificity, store.has_hash, matched,
                                     store.strength.copy())
-        admitted = cycle.admission(matched, cs.compute_statistics(), p.empty_pool,
-                                   dynamic).admitted
-        return admitted, cycle.tax_rates(matched, admitted, p)
-
-    def take(self, messages: np.ndarray, admitted: np.ndarray, rates: np.ndarray) -> None:
-        """Every member's pool and pre-winner tax rates for its message (``messages``:
-        (b,)), into ``admitted`` and ``rates`` (b, N): one table look-up for all, then
-        :meth:`pool` for the dynamic members."""
-        at = self.row_start + messages
-        self.admitted_rows.take(at, axis=0, out=admitted)
-        self.rates_rows.take(at, axis=0, out=rates)
-        for k in self.dynamic:
-            admitted[k], rates[k] = self.pool(k, int(messages[k]))
+        return cycle.admission(matched, cs.compute_statistics(), self.params.empty_pool,
+                               dynamic).admitted
 
 
 class Stack:
@@ -209,14 +219,29 @@ class Stack:
         self._by_row = (np.empty((rows, BLOCK)), np.empty((rows, BLOCK, n)) if self.noisy
                         else None)
 
-    def refresh(self, r: int, changed: int | None = None) -> None:
-        """Row r's rules changed (or are new; ``changed``: only that rule, after a
-        cover): take its derived data again."""
+    def refresh(self, r: int) -> None:
+        """Row r's rules changed (or are new): take its derived data again."""
         group, k = self.place[r]
-        cs = self.systems[r]
-        group.tabulate(k, changed)
-        self.coefficient[r] = cs.compute_statistics().coefficient
-        self.action_code[r] = cs.store.action_code
+        group.tabulate(k)
+        self._rows_changed([r])
+
+    def refresh_covered(self, covered: Sequence[tuple[int, int]]) -> None:
+        """Rows whose one rule covering replaced (``covered``: pairs (row, rule)): take
+        their derived data again, each group's in one go (:meth:`Group.tabulate_covered`)."""
+        by_group: dict[Group, list[tuple[int, int]]] = {}
+        for r, rule in covered:
+            group, k = self.place[r]
+            by_group.setdefault(group, []).append((k, rule))
+        for group, members in by_group.items():
+            group.tabulate_covered(members)
+        self._rows_changed([r for r, _ in covered])
+
+    def _rows_changed(self, rows: Sequence[int]) -> None:
+        """The bid coefficients and action codes of ``rows``, taken again."""
+        for r in rows:
+            cs = self.systems[r]
+            self.coefficient[r] = cs.compute_statistics().coefficient
+            self.action_code[r] = cs.store.action_code
 
     def draw(self, t: int) -> tuple[np.ndarray, np.ndarray | None]:
         """Cycle ``t``'s tie-breaks (R,) and bid noise (R, N; None without noise), each
@@ -236,15 +261,16 @@ class Stack:
         return self.ties[i], None if self.noise is None else self.noise[i]
 
     def cover(self, rows: slice, messages: np.ndarray, admitted: np.ndarray,
-              rates: np.ndarray | None = None) -> bool:
+              rates: np.ndarray | None = None, matched: np.ndarray | None = None) -> bool:
         """Step 3b for the systems of ``rows``, given their ``messages`` and pools
-        ``admitted`` (and, if given, their pre-winner tax ``rates``; both changed in
-        place): :func:`covering.may_need` marks the rows that may need a cover, and those
-        ask :func:`covering.needed` itself, as a single run does; a row covered takes its
-        tables and then steps 2-3 again over the changed store (:meth:`Group.pool`).
-        Returns whether any rule changed."""
+        ``admitted`` (and, if given, their pre-winner tax ``rates`` and ``matched``
+        masks; all changed in place): :func:`covering.may_need` marks the rows that may
+        need a cover, and those ask :func:`covering.needed` itself, as a single run does;
+        the rows covered take their tables again (:meth:`refresh_covered`, all at once:
+        each row's tables are its own) and then steps 2-3 over the changed store
+        (:meth:`Group.take`). Returns whether any rule changed."""
         p = self.params
-        changed = False
+        covered = []
         ask = covering.may_need(admitted, self.strength[rows], p.cover_below)
         for i in np.flatnonzero(ask).tolist():
             r = rows.start + i
@@ -255,14 +281,23 @@ class Stack:
                                                    cs.rngs["cover"], int(self.previous[r]))
             if record.replaced >= 0:
                 cs.rules_changed()
-                self.refresh(r, record.replaced)
-                group, k = self.place[r]
-                pool, pool_rates = group.pool(k, message)
-                admitted[i] = pool
-                if rates is not None:
-                    rates[i] = pool_rates
-                changed = True
-        return changed
+                covered.append((i, r, record.replaced))
+        if not covered:
+            return False
+        self.refresh_covered([(r, rule) for _, r, rule in covered])
+        by_group: dict[Group, list[tuple[int, int]]] = {}
+        for i, r, _ in covered:
+            group, k = self.place[r]
+            by_group.setdefault(group, []).append((i, k))
+        n = admitted.shape[1]
+        for group, pairs in by_group.items():
+            at, members = (np.array(column) for column in zip(*pairs, strict=True))
+            taken = [np.empty((len(at), n), dtype=dtype) for dtype in (bool, float, bool)]
+            group.take(messages[at], *taken, members=members)
+            for array, new in zip((admitted, rates, matched), taken, strict=True):
+                if array is not None:
+                    array[at] = new
+        return True
 
     def advance(self, t: int, winner: np.ndarray) -> None:
         """Step 9 for every row: this cycle's ``winner`` (R,) becomes the previous

@@ -125,9 +125,12 @@ def test_the_tables_after_covering_and_the_ga_are_the_whole_tables(variant):
                     matched = match(cs.store.care, cs.store.value, node.group.every_message)
                     admitted = cycle.admission_table(matched, cs.compute_statistics(),
                                                      cs.params.empty_pool)
+                    table = node.group.table(k)
                     assert np.array_equal(node.group.matched[k], matched)
-                    assert np.array_equal(node.group.admitted[k], admitted)
-                    assert np.array_equal(node.group.rates[k],
+                    assert np.array_equal(node.group.eligible[k],
+                                          cs.compute_statistics().eligible)
+                    assert np.array_equal(table[1], admitted)
+                    assert np.array_equal(table[2],
                                           cycle.tax_rates(matched, admitted, cs.params))
     finally:
         batch.release()
@@ -286,10 +289,11 @@ def test_changing_a_trainer_setting_takes_its_own_verdicts():
     assert c.tolerance == 0
 
 
-def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
+def test_a_cover_that_moves_the_threshold_flips_every_rule_it_makes_eligible():
     """B-intended admits σ < Mean(σ): with every rule at σ = 0.5 none is eligible; one
     rule made fully specific raises the mean, and every other rule becomes eligible.
-    The columns the stack takes again must then be all of them, not only the new rule's."""
+    The stack takes only the new rule's column of matches again, so its pools must come
+    from the new eligibility of all of them, not only the new rule's."""
     from dhlcs_edu.engine import cycle
     from dhlcs_edu.engine.rules import match
     from dhlcs_edu.engine.stack import Stack
@@ -306,13 +310,18 @@ def test_a_cover_that_moves_the_threshold_retakes_every_flipped_column():
         cs.store.symbols[7] = [0, 1, 1, 0]          # as covering would: one rule changes
         cs.store.refresh(7)
         cs.rules_changed()
-        stack.refresh(0, 7)
+        stack.refresh_covered([(0, 7)])
         assert cs.compute_statistics().eligible.sum() == cs.store.n - 1
         matched = match(cs.store.care, cs.store.value, group.every_message)
         admitted = cycle.admission_table(matched, cs.compute_statistics(), "no_winner")
+        table = group.table(0)
         assert np.array_equal(group.matched[0], matched)
-        assert np.array_equal(group.admitted[0], admitted)
-        assert np.array_equal(group.rates[0], cycle.tax_rates(matched, admitted, cs.params))
+        assert np.array_equal(table[1], admitted)
+        assert np.array_equal(table[2], cycle.tax_rates(matched, admitted, cs.params))
+        admitted_now, rates_now = np.zeros((2, cs.store.n), bool), np.zeros((2, cs.store.n))
+        group.take(np.array([5, 5]), admitted_now, rates_now)
+        assert np.array_equal(admitted_now[0], admitted[5])
+        assert np.array_equal(rates_now[0], table[2][5])
     finally:
         stack.release()
 

@@ -168,8 +168,8 @@ class _Batch:
         self.params = self.stack.params  # all but the approach are shared
         self.strength = self.stack.strength
         rows, n = len(self.systems), self.systems[0].store.n
+        self.matched = np.zeros((rows, n), dtype=bool)
         self.admitted = np.zeros((rows, n), dtype=bool)
-        self.rates = np.zeros((rows, n))
         self.bids = np.zeros((rows, n))
         self.winner = np.full(rows, -1)
         self.ok = np.zeros(rows, dtype=bool)
@@ -195,7 +195,8 @@ class _Batch:
                 values[j], node.message = node_input(node.plan, message, outputs)
             self._decide(level, draws, values, outputs, choices)
         p, winners = self.params, cycle.winners(self.winner)        # steps 5-6
-        cycle.taxation_batch(self.strength, self.rates, winners, p.tax_scheme)
+        rates = cycle.tax_rates(self.matched, self.admitted, p)     # every row at once
+        cycle.taxation_batch(self.strength, rates, winners, p.tax_scheme)
         cycle.clearinghouse_batch(self.strength, self.bids, winners, stack.previous,
                                   p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, choices, values)
@@ -210,11 +211,12 @@ class _Batch:
         p, stack = self.params, self.stack
         for j in level:
             node = self.nodes[j]
-            node.group.take(node.message, self.admitted[node.rows], self.rates[node.rows])
+            node.group.take(node.message, self.admitted[node.rows],
+                            matched=self.matched[node.rows])
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
         if p.covering:  # step 3b, each row as a single run decides
             messages = np.concatenate([self.nodes[j].message for j in level])
-            stack.cover(rows, messages, self.admitted[rows], self.rates[rows])
+            stack.cover(rows, messages, self.admitted[rows], matched=self.matched[rows])
         ties, noise = draws
         auction = cycle.auction_batch(stack.coefficient[rows], self.strength[rows],
                                       self.admitted[rows], None if noise is None else
