@@ -95,6 +95,25 @@ _MEMO_LIMIT = 1 << 16
 """Thresholds of :data:`SYMMETRIC` approaches by (name, X, histogram); emptied when full."""
 
 
+def histogram(specificity: np.ndarray, length: int) -> list[int]:
+    """How many rules have 0, 1, ... ``length`` specified positions (σ·L)."""
+    specified = (specificity * length + 0.5).astype(np.intp)
+    return np.bincount(specified, minlength=length + 1).tolist()
+
+
+def remembered(approach: Approach, x: float, counts: list[int], compute):
+    """A :data:`SYMMETRIC` approach's threshold over a store with this σ ``histogram``:
+    remembered, or ``compute()`` (its threshold over any such store) the first time."""
+    key = (approach.name, x, tuple(counts))
+    t = _MEMO.get(key)
+    if t is None:
+        t = compute()
+        if len(_MEMO) >= _MEMO_LIMIT:
+            _MEMO.clear()
+        _MEMO[key] = t
+    return t
+
+
 class Admission:
     """Step 3's test of the covered rule while it is generalised: does ``approach``
     admit the store's rule ``victim`` when it has ``specified`` non-'#' positions
@@ -110,9 +129,8 @@ class Admission:
         self.arrays: tuple | None = None
         self.counts: list[int] | None = None
         if SYMMETRIC.get(approach.name) is approach:
-            specified = (store.specificity * self.length + 0.5).astype(np.intp)  # σ·L
-            self.counts = np.bincount(specified, minlength=self.length + 1).tolist()
-            self.counts[int(specified[victim])] -= 1  # the histogram of the others
+            self.counts = histogram(store.specificity, self.length)
+            self.counts[int(store.specificity[victim] * self.length + 0.5)] -= 1  # others
         self.strength = strength
 
     def __call__(self, specified: int) -> tuple[bool, float]:
@@ -121,14 +139,8 @@ class Admission:
             return self._asked(specified)
         counts = self.counts
         counts[specified] += 1
-        key = (self.approach.name, self.x, tuple(counts))
+        t = remembered(self.approach, self.x, counts, lambda: self._threshold(specified))
         counts[specified] -= 1
-        t = _MEMO.get(key)
-        if t is None:
-            t = self._threshold(specified)
-            if len(_MEMO) >= _MEMO_LIMIT:
-                _MEMO.clear()
-            _MEMO[key] = t
         s = specified / self.length
         return bool(s <= t if self.approach.inclusive else s < t), float(t)
 

@@ -32,21 +32,28 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from dhlcs_edu.engine import auction as bidding
 from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
 
 
-def tables(cs: ClassifierSystem, messages: np.ndarray
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Steps 2, 3 and 5's rates of system ``cs`` for every message in ``messages`` at
-    once: the ``matched`` and ``admitted`` masks and the pre-winner tax ``rates``, each
-    (M, N), the same step functions a single run calls per message."""
-    p, store = cs.params, cs.store
-    matched = match(store.care, store.value, messages)  # one row per message
-    admitted = cycle.admission_table(matched, cs.compute_statistics(), p.empty_pool)
-    return matched, admitted, cycle.tax_rates(matched, admitted, p)
+def statistics(cs: ClassifierSystem) -> cycle.Statistics:
+    """Step 2's statistics of system ``cs``, exactly as
+    :func:`~dhlcs_edu.engine.cycle.compute_statistics` takes them, the threshold of a
+    :data:`~dhlcs_edu.engine.covering.SYMMETRIC` approach remembered by its σ histogram
+    (:func:`covering.remembered`: a covered store has just been met by covering)."""
+    store, approach, p = cs.store, cs.approach, cs.params
+    spec, has_hash = store.specificity, store.has_hash
+    if covering.SYMMETRIC.get(approach.name) is approach:
+        t = covering.remembered(approach, p.x, covering.histogram(spec, store.condition_length),
+                                lambda: approach.threshold(spec, has_hash, p.x))
+    else:
+        t = approach.threshold(spec, has_hash, p.x)
+    eligible = spec <= t if approach.inclusive else spec < t
+    coefficient = bidding.bid_coefficient(spec, p.c_bid, p.bid_b1, p.bid_b2)
+    return cycle.Statistics(float(t), eligible, coefficient)
 
 
 def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
@@ -124,31 +131,31 @@ class Group:
         """The members whose approach has an admission function (a student's, which
         reads the strengths): their pools are taken every cycle through it."""
 
-    def tabulate(self, k: int) -> None:
-        """Member k's rules changed: take its table and statistics again, whole."""
+    def tabulate(self, k: int, stats: cycle.Statistics) -> None:
+        """Member k's rules changed: take its table again, whole, and its statistics
+        ``stats``."""
         cs = self.systems[k]
-        stats = cs.compute_statistics()
         self.threshold[k] = stats.threshold
         self.matched[k] = match(cs.store.care, cs.store.value, self.every_message)
         self.eligible[k] = stats.eligible
 
-    def tabulate_covered(self, covered: Sequence[tuple[int, int]]) -> None:
-        """Members whose one rule covering replaced (``covered``: pairs (k, rule)): their
-        statistics again, and their tables in that rule's column only (a rule's matches
-        are its own), all in one go."""
-        members = [k for k, _ in covered]
-        stats = [self.systems[k].compute_statistics() for k in members]
-        self.threshold[members] = [s.threshold for s in stats]
-        self.eligible[members] = [s.eligible for s in stats]
+    def tabulate_covered(self, covered: Sequence[tuple[int, int, cycle.Statistics]]
+                         ) -> None:
+        """Members whose one rule covering replaced (``covered``: (k, rule, statistics
+        now)): their statistics, and their tables in that rule's column only (a rule's
+        matches are its own), all in one go."""
+        members = [k for k, _, _ in covered]
+        rules = [rule for _, rule, _ in covered]
+        self.threshold[members] = [stats.threshold for _, _, stats in covered]
+        self.eligible[members] = [stats.eligible for _, _, stats in covered]
         stores = [self.systems[k].store for k in members]
-        rules = [rule for _, rule in covered]
         care = np.array([store.care[rule] for store, rule in zip(stores, rules, strict=True)])
         value = np.array([store.value[rule] for store, rule in zip(stores, rules, strict=True)])
         self.matched[members, :, rules] = match(care, value, self.every_message).T
 
     def table(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Member k's ``matched``, ``admitted`` and ``rates`` for every message (M, N):
-        what :func:`tables` takes over its store, from the group's table."""
+        """Member k's ``matched``, ``admitted`` and ``rates`` for every message (M, N),
+        from the group's table, by the step functions a single run calls per message."""
         matched = self.matched[k]
         stats = self.systems[k].compute_statistics()
         admitted = cycle.admission_table(matched, stats, self.params.empty_pool)
@@ -222,26 +229,26 @@ class Stack:
     def refresh(self, r: int) -> None:
         """Row r's rules changed (or are new): take its derived data again."""
         group, k = self.place[r]
-        group.tabulate(k)
-        self._rows_changed([r])
+        cs = self.systems[r]
+        stats = cs.compute_statistics()
+        group.tabulate(k, stats)
+        self.coefficient[r] = stats.coefficient
+        self.action_code[r] = cs.store.action_code
 
     def refresh_covered(self, covered: Sequence[tuple[int, int]]) -> None:
         """Rows whose one rule covering replaced (``covered``: pairs (row, rule)): take
-        their derived data again, each group's in one go (:meth:`Group.tabulate_covered`)."""
-        by_group: dict[Group, list[tuple[int, int]]] = {}
+        their derived data again (:func:`statistics`), each group's tables in one go
+        (:meth:`Group.tabulate_covered`)."""
+        by_group: dict[Group, list[tuple[int, int, cycle.Statistics]]] = {}
         for r, rule in covered:
             group, k = self.place[r]
-            by_group.setdefault(group, []).append((k, rule))
+            cs = self.systems[r]
+            stats = statistics(cs)
+            by_group.setdefault(group, []).append((k, rule, stats))
+            self.coefficient[r] = stats.coefficient
+            self.action_code[r] = cs.store.action_code
         for group, members in by_group.items():
             group.tabulate_covered(members)
-        self._rows_changed([r for r, _ in covered])
-
-    def _rows_changed(self, rows: Sequence[int]) -> None:
-        """The bid coefficients and action codes of ``rows``, taken again."""
-        for r in rows:
-            cs = self.systems[r]
-            self.coefficient[r] = cs.compute_statistics().coefficient
-            self.action_code[r] = cs.store.action_code
 
     def draw(self, t: int) -> tuple[np.ndarray, np.ndarray | None]:
         """Cycle ``t``'s tie-breaks (R,) and bid noise (R, N; None without noise), each
