@@ -41,8 +41,8 @@ TABLE_BUDGET = 384 * 2**20
 """A lockstep job's tables of every message (:mod:`~dhlcs_edu.environments.robot.batch`)
 stay within 384 MiB: a wiring whose LCSs read 12 bits (flat, monolithic) runs fewer
 seeds per job."""
-TABLE_BYTES = 10
-"""Bytes per (message, rule) entry of those tables: two masks and a float."""
+TABLE_BYTES = 1
+"""Bytes per (message, rule) entry of those tables: one mask (which rules match)."""
 _REPORTS = None
 """In a worker of :func:`compare`'s own pool: the queue its jobs report progress to."""
 

@@ -30,7 +30,7 @@ def test_every_run_is_in_exactly_one_job_and_the_workers_share_them():
 def test_a_wiring_whose_tables_are_large_runs_fewer_seeds_per_job(monkeypatch):
     exp = load_robot_experiment("experiments/paper.toml")
     exp = dataclasses.replace(exp, wirings=("hierarchical", "flat"))
-    monkeypatch.setattr(job_plans, "TABLE_BUDGET", 100 * 2**20)
+    monkeypatch.setattr(job_plans, "TABLE_BUDGET", 10 * 2**20)
     sizes = {}
     for (_, wiring, _, seeds), _ in batch_jobs(exp, 1):
         sizes.setdefault(wiring, set()).add(len(seeds))

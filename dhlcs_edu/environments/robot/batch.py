@@ -34,10 +34,11 @@ vectorised shortcut cannot decide) and the GA
 (:func:`~dhlcs_edu.engine.cycle.advance`). While the batch runs, each store's
 strength is a row of the batch's array, so those functions change it in place.
 
-Step 3 comes from tables of every message (the match, the admission and the
-pre-winner tax rates depend only on the message and the rules), except for a
-system whose approach has an ``admission`` function (a student's, which reads the
-strengths): its pool is taken every step through that function
+Step 2 comes from a table of every message (the match depends only on the message
+and the rules; after a cover only the new rule's column is taken again), and step 3
+and step 5's rates follow by the step functions from each system's statistics, for
+every robot at once; a system whose approach has an ``admission`` function (a
+student's, which reads the strengths) takes its pool every step through that function
 (:meth:`~dhlcs_edu.engine.approaches.Approach.admit`), as a single run takes it.
 """
 
