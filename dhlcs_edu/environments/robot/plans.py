@@ -43,6 +43,7 @@ from dhlcs_edu.environments.robot.wiring import (
     env_slice,
     subtree_behaviours,
 )
+from dhlcs_edu.environments.robot.world import move_of
 
 NO_OUTPUT = -1
 """The output (and the choice) of a node whose matching pool was empty."""
@@ -145,5 +146,6 @@ def node_output(plan: NodePlan, action, values) -> tuple:
 
 def move(final: int) -> tuple[int, bool] | None:
     """The robot's move from the top node's output: (heading octant, move bit), or
-    None (no winner: the robot stands still)."""
-    return None if final < 0 else (final >> 1, bool(final & 1))
+    None (no winner: the robot stands still); decoded by
+    :func:`~dhlcs_edu.environments.robot.world.move_of`."""
+    return None if final < 0 else move_of(final)

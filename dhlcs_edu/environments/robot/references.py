@@ -51,7 +51,7 @@ from dhlcs_edu.environments.robot.plans import (
 )
 from dhlcs_edu.environments.robot.sensors import DEFAULT_ENCODING, encode, slice_lengths
 from dhlcs_edu.environments.robot.wiring import HIERARCHICAL, Wiring
-from dhlcs_edu.environments.robot.world import Layout, Percept, World
+from dhlcs_edu.environments.robot.world import Layout, Percept, World, move_of
 from dhlcs_edu.errors import check_choice
 
 REFERENCES = ("random", "perfect", "lookup", "octant-off", "wrong")
@@ -117,7 +117,7 @@ def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
         for name, answer in answers.items():
             counts[name].setdefault(inputs[name], Counter())[answer] += 1
         move = trainer.correct_move(p)[0]
-        world.step(move >> 1, True)
+        world.step(*move_of(move))  # the correct move: its move bit is 1
     return {name: {key: min(c, key=lambda a: (-c[a], a)) for key, c in table.items()}
             for name, table in counts.items()}
 
@@ -158,7 +158,7 @@ def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = No
             move = moves[message]
         activity[t] = activity_index(percept)
         before = world.catches
-        world.step(move >> 1, bool(move & 1))
+        world.step(*move_of(move))
         final[t] = trainer.is_right(move, (correct, trainer.ALL), tolerance)
         error[t] = trainer.heading_error(move, percept)
         caught[t] = world.catches != before

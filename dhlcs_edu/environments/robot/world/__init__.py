@@ -27,7 +27,7 @@ from dhlcs_edu.environments.robot.world.records import (
     Snapshot,
 )
 from dhlcs_edu.environments.robot.world.render import LEGEND, render_ascii
-from dhlcs_edu.environments.robot.world.world import World, percepts, step_worlds
+from dhlcs_edu.environments.robot.world.world import World, move_of, percepts, step_worlds
 
 __all__ = [
     "EVENT_CAUGHT",
@@ -41,6 +41,7 @@ __all__ = [
     "Zone",
     "default_layout_path",
     "load_layout",
+    "move_of",
     "octant",
     "percepts",
     "render_ascii",

@@ -424,20 +424,24 @@ def percepts(worlds: Sequence[World]) -> list[Percept]:
     return [w.percept() for w in worlds]
 
 
+def move_of(code: int | None) -> tuple[int | None, bool]:
+    """A 4-bit move code (heading octant << 1 | move bit) as :meth:`World.step`'s
+    ``(heading, move)``; None or a negative code (a batch writes -1 for "no winner")
+    is ``(None, False)``: stand still. The one decoder of the code."""
+    if code is None or code < 0:
+        return None, False
+    return code >> 1, bool(code & 1)
+
+
 def step_worlds(worlds: Sequence[World], moves: Sequence[int | None]) -> list[bool]:
-    """Step every world one tick with its 4-bit move code (heading octant << 1 |
-    move bit; None or a negative code, as a batch writes "no winner": stand still),
-    exactly as ``world.step(code >> 1, bool(code & 1))`` (or ``world.step(None,
-    False)``) one by one gives, and say which robots caught the object on this tick
-    (``world.catches`` went up)."""
+    """Step every world one tick with its 4-bit move code (:func:`move_of`), exactly as
+    ``world.step(*move_of(code))`` one by one gives, and say which robots caught the
+    object on this tick (``world.catches`` went up)."""
     if len(moves) != len(worlds):
         raise ValueError(f"moves must have one code per world ({len(worlds)}), "
                          f"got {len(moves)}")
     caught = []
     for world, code in zip(worlds, moves, strict=True):
-        if code is None or code < 0:
-            world.step(None, False)
-        else:
-            world.step(code >> 1, bool(code & 1))
+        world.step(*move_of(code))
         caught.append(world.last_event == EVENT_CAUGHT)
     return caught
