@@ -39,16 +39,18 @@ from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
 
 
-def statistics(cs: ClassifierSystem) -> cycle.Statistics:
+def statistics(cs: ClassifierSystem, found: float | None = None) -> cycle.Statistics:
     """Step 2's statistics of system ``cs``, exactly as
     :func:`~dhlcs_edu.engine.cycle.compute_statistics` takes them, the threshold of a
-    :data:`~dhlcs_edu.engine.covering.SYMMETRIC` approach remembered by its σ histogram
-    (:func:`covering.remembered`: a covered store has just been met by covering)."""
+    :data:`~dhlcs_edu.engine.covering.SYMMETRIC` approach not computed again: the one
+    covering ``found`` over this very store (``Cover.threshold``; the built-in
+    thresholds are floats), or remembered by its σ histogram (:func:`covering.remembered`)."""
     store, approach, p = cs.store, cs.approach, cs.params
     spec, has_hash = store.specificity, store.has_hash
     if covering.SYMMETRIC.get(approach.name) is approach:
-        t = covering.remembered(approach, p.x, covering.histogram(spec, store.condition_length),
-                                lambda: approach.threshold(spec, has_hash, p.x))
+        t = found if found is not None else covering.remembered(
+            approach, p.x, covering.histogram(spec, store.condition_length),
+            lambda: approach.threshold(spec, has_hash, p.x))
     else:
         t = approach.threshold(spec, has_hash, p.x)
     eligible = spec <= t if approach.inclusive else spec < t
@@ -235,15 +237,15 @@ class Stack:
         self.coefficient[r] = stats.coefficient
         self.action_code[r] = cs.store.action_code
 
-    def refresh_covered(self, covered: Sequence[tuple[int, int]]) -> None:
-        """Rows whose one rule covering replaced (``covered``: pairs (row, rule)): take
-        their derived data again (:func:`statistics`), each group's tables in one go
-        (:meth:`Group.tabulate_covered`)."""
+    def refresh_covered(self, covered: Sequence[tuple[int, int, float]]) -> None:
+        """Rows whose one rule covering replaced (``covered``: (row, rule, the threshold
+        covering found)): take their derived data again (:func:`statistics`), each
+        group's tables in one go (:meth:`Group.tabulate_covered`)."""
         by_group: dict[Group, list[tuple[int, int, cycle.Statistics]]] = {}
-        for r, rule in covered:
+        for r, rule, found in covered:
             group, k = self.place[r]
             cs = self.systems[r]
-            stats = statistics(cs)
+            stats = statistics(cs, found)
             by_group.setdefault(group, []).append((k, rule, stats))
             self.coefficient[r] = stats.coefficient
             self.action_code[r] = cs.store.action_code
@@ -288,12 +290,12 @@ class Stack:
                                                    cs.rngs["cover"], int(self.previous[r]))
             if record.replaced >= 0:
                 cs.rules_changed()
-                covered.append((i, r, record.replaced))
+                covered.append((i, r, record.replaced, record.threshold))
         if not covered:
             return False
-        self.refresh_covered([(r, rule) for _, r, rule in covered])
+        self.refresh_covered([(r, rule, found) for _, r, rule, found in covered])
         by_group: dict[Group, list[tuple[int, int]]] = {}
-        for i, r, _ in covered:
+        for i, r, _, _ in covered:
             group, k = self.place[r]
             by_group.setdefault(group, []).append((i, k))
         n = admitted.shape[1]

@@ -61,3 +61,6 @@ def test_the_stack_statistics_are_compute_statistics(seed, name):
         assert _same(got.threshold, want.threshold)
         assert np.array_equal(got.eligible, want.eligible)
         assert np.array_equal(got.coefficient, want.coefficient)
+        found = statistics(cs, want.threshold)  # as covering found it
+        assert _same(found.threshold, want.threshold)
+        assert np.array_equal(found.eligible, want.eligible)

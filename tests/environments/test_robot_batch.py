@@ -310,7 +310,7 @@ def test_a_cover_that_moves_the_threshold_flips_every_rule_it_makes_eligible():
         cs.store.symbols[7] = [0, 1, 1, 0]          # as covering would: one rule changes
         cs.store.refresh(7)
         cs.rules_changed()
-        stack.refresh_covered([(0, 7)])
+        stack.refresh_covered([(0, 7, None)])
         assert cs.compute_statistics().eligible.sum() == cs.store.n - 1
         matched = match(cs.store.care, cs.store.value, group.every_message)
         admitted = cycle.admission_table(matched, cs.compute_statistics(), "no_winner")
