@@ -132,6 +132,7 @@ class Group:
         self.is_dynamic = np.array([cs.approach.admission is not None for cs in self.systems])
         """The members whose approach has an admission function (a student's, which
         reads the strengths): their pools are taken every cycle through it."""
+        self.dynamic = np.flatnonzero(self.is_dynamic).tolist()
 
     def tabulate(self, k: int, stats: cycle.Statistics) -> None:
         """Member k's rules changed: take its table again, whole, and its statistics
@@ -173,14 +174,18 @@ class Group:
         none is; a member whose approach has an admission function through its
         :meth:`~dhlcs_edu.engine.approaches.Approach.admit` on the strengths now, as a
         single run takes it), and step 5's rates."""
-        members = self.members if members is None else members
-        matches = self.matched_rows.take(self.row_start[members] + messages, axis=0,
-                                         out=matched)
-        np.logical_and(matches, self.eligible[members], out=admitted)
+        if members is None:  # every member, in order
+            members, start, eligible, dynamic = (self.members, self.row_start,
+                                                 self.eligible, self.dynamic)
+        else:
+            start, eligible = self.row_start[members], self.eligible[members]
+            dynamic = np.flatnonzero(self.is_dynamic[members]).tolist()
+        matches = self.matched_rows.take(start + messages, axis=0, out=matched)
+        np.logical_and(matches, eligible, out=admitted)
         if self.params.empty_pool == "all_matched":
             empty = ~admitted.any(axis=1)
             admitted[empty] = matches[empty]
-        for i in np.flatnonzero(self.is_dynamic[members]).tolist():
+        for i in dynamic:
             admitted[i] = self._dynamic_pool(int(members[i]), matches[i])
         if rates is not None:
             rates[:] = cycle.tax_rates(matches, admitted, self.params)
