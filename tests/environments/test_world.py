@@ -347,3 +347,17 @@ def test_the_package_docstring_example_runs():
     import dhlcs_edu.environments.robot.world
 
     assert doctest.testmod(dhlcs_edu.environments.robot.world).failed == 0
+
+
+def test_sense_vectors_is_a_named_record_of_the_percept():
+    from dhlcs_edu.environments.robot.world import World
+    from dhlcs_edu.environments.robot.world.world import SenseVectors
+
+    world = World(seed=3)
+    world.step(heading=1, move=True)
+    v = world.sense_vectors()
+    assert isinstance(v, SenseVectors) and len(v) == 10
+    rx, ry = world.robot_position
+    ox, oy = world.object_position
+    assert (v.object_dx, v.object_dy) == (ox - rx, oy - ry)
+    assert v.gap == world.percept().obstacle_distance

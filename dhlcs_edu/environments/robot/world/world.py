@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from itertools import chain
+from typing import NamedTuple
 
 import numpy as np
 
@@ -60,7 +61,30 @@ MAX_START_TRIES = 10_000
 _AT_REST: Point = (0.0, 0.0)
 _hypot = math.hypot
 _OCTANT_AT = (0, 2, 4, 6)
-"""Where the object, goal, lair and blocker vectors start in ``World.sense_vectors()``."""
+"""Where the object, goal, lair and blocker vectors start in a :class:`SenseVectors`."""
+
+
+class SenseVectors(NamedTuple):
+    """The numbers a percept is made of (:meth:`World.sense_vectors`): the vectors from
+    the robot's centre to the object, the goal, the lair and the nearest obstacle or
+    wall point ((0, 0) if none: octant 0), the rim ``gap`` to that point and the
+    object's distance to the goal. A tuple, so many of them make one numpy table."""
+
+    object_dx: float
+    object_dy: float
+    goal_dx: float
+    goal_dy: float
+    lair_dx: float
+    lair_dy: float
+    blocker_dx: float
+    blocker_dy: float
+    gap: float
+    object_goal: float
+
+
+_vectors = tuple.__new__
+"""``_vectors(SenseVectors, values)`` is ``SenseVectors(*values)`` without the argument
+machinery (one record per robot per tick)."""
 
 
 def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
@@ -235,11 +259,8 @@ class World:
         vectors = self.sense_vectors()
         return self.percept_of(vectors, [octant(vectors[i], vectors[i + 1]) for i in _OCTANT_AT])
 
-    def sense_vectors(self) -> tuple[float, ...]:
-        """The numbers a percept is made of: the vectors (dx, dy) from the robot's
-        centre to the object, the goal, the lair and the nearest obstacle or wall
-        point ((0, 0) if none: octant 0), then the rim gap to that point and the
-        object's distance to the goal."""
+    def sense_vectors(self) -> SenseVectors:
+        """The numbers a percept is made of (see :class:`SenseVectors`)."""
         rx, ry = robot = self._robot_xy
         ox, oy = self._object_xy
         gx, gy = self._goal_xy
@@ -250,10 +271,10 @@ class World:
         else:
             hx, hy, hit_distance = hit
             gap = max(0.0, hit_distance - self._robot_radius)
-        return (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry, hx - rx, hy - ry,
-                gap, self._object_goal)
+        return _vectors(SenseVectors, (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry,
+                                       hx - rx, hy - ry, gap, self._object_goal))
 
-    def percept_of(self, vectors: tuple[float, ...], sectors: list[int]) -> Percept:
+    def percept_of(self, vectors: SenseVectors, sectors: list[int]) -> Percept:
         """The percept from :meth:`sense_vectors` and the octants of its four vectors,
         ``sectors`` (cached until the world changes)."""
         odx, ody, gdx, gdy, ldx, ldy, _, _, gap, object_goal = vectors
