@@ -34,10 +34,11 @@ vectorised shortcut cannot decide) and the GA
 (:func:`~dhlcs_edu.engine.cycle.advance`). While the batch runs, each store's
 strength is a row of the batch's array, so those functions change it in place.
 
-Step 3 comes from tables of every message (the match, the admission and the
-pre-winner tax rates depend only on the message and the rules), except for a
-system whose approach has an ``admission`` function (a student's, which reads the
-strengths): its pool is taken every step through that function
+Step 2 comes from a table of every message (the match depends only on the message
+and the rules; after a cover only the new rule's column is taken again), and step 3
+and step 5's rates follow by the step functions from each system's statistics, for
+every robot at once; a system whose approach has an ``admission`` function (a
+student's, which reads the strengths) takes its pool every step through that function
 (:meth:`~dhlcs_edu.engine.approaches.Approach.admit`), as a single run takes it.
 """
 
@@ -168,8 +169,8 @@ class _Batch:
         self.params = self.stack.params  # all but the approach are shared
         self.strength = self.stack.strength
         rows, n = len(self.systems), self.systems[0].store.n
+        self.matched = np.zeros((rows, n), dtype=bool)
         self.admitted = np.zeros((rows, n), dtype=bool)
-        self.rates = np.zeros((rows, n))
         self.bids = np.zeros((rows, n))
         self.winner = np.full(rows, -1)
         self.ok = np.zeros(rows, dtype=bool)
@@ -195,7 +196,8 @@ class _Batch:
                 values[j], node.message = node_input(node.plan, message, outputs)
             self._decide(level, draws, values, outputs, choices)
         p, winners = self.params, cycle.winners(self.winner)        # steps 5-6
-        cycle.taxation_batch(self.strength, self.rates, winners, p.tax_scheme)
+        rates = cycle.tax_rates(self.matched, self.admitted, p)     # every row at once
+        cycle.taxation_batch(self.strength, rates, winners, p.tax_scheme)
         cycle.clearinghouse_batch(self.strength, self.bids, winners, stack.previous,
                                   p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, choices, values)
@@ -210,11 +212,12 @@ class _Batch:
         p, stack = self.params, self.stack
         for j in level:
             node = self.nodes[j]
-            node.group.take(node.message, self.admitted[node.rows], self.rates[node.rows])
+            node.group.take(node.message, self.admitted[node.rows],
+                            matched=self.matched[node.rows])
         rows = slice(self.nodes[level[0]].rows.start, self.nodes[level[-1]].rows.stop)
         if p.covering:  # step 3b, each row as a single run decides
             messages = np.concatenate([self.nodes[j].message for j in level])
-            stack.cover(rows, messages, self.admitted[rows], self.rates[rows])
+            stack.cover(rows, messages, self.admitted[rows], matched=self.matched[rows])
         ties, noise = draws
         auction = cycle.auction_batch(stack.coefficient[rows], self.strength[rows],
                                       self.admitted[rows], None if noise is None else
