@@ -321,8 +321,8 @@ def register(name: str, threshold: Callable[[np.ndarray, np.ndarray, float], flo
     one is refused, the earlier one is **removed** too, so no old numbers can be
     reported under the name. The built-in names (:data:`BUILT_IN`) are refused. The
     registry lives in this process only: run experiments with your approach in the
-    same process (``dhlcs_edu.experiments.paired`` does); batched multiplexer runs
-    refuse a dynamic approach, and robot lockstep runs it one robot at a time.
+    same process (``dhlcs_edu.experiments.paired`` does); batched and lockstep runs
+    call a dynamic approach run by run, in every cycle, as a single run does.
     """
     if not isinstance(name, str) or not name.strip():
         raise ValueError(f"approach name = {name!r}: give a non-empty string")

@@ -7,7 +7,8 @@ single run calls, in their batch forms (``cycle.auction_batch`` and so on: (B, N
 arrays, the batch's :class:`~dhlcs_edu.engine.cycle.Winners`). As in a
 single run, the match, the admission and the pre-winner tax rates depend only
 on the message and the rules, so they are tabulated per message (a memo,
-refreshed after each GA event). The random draws come from each run's own
+refreshed after each GA event); an approach with an admission function (a student's)
+takes its pool from the strengths in every cycle, run by run, as a single run does. The random draws come from each run's own
 generators in the same blocks, so **run k of a batch gives exactly the result
 of a single run with seed k** (tests check strengths, rules, moves and the whole
 state).
@@ -88,10 +89,6 @@ def _check(systems: Sequence[ClassifierSystem]) -> Params:
         if cs.cycle != 0:
             raise ParameterError("systems", cs.seed, "a batch starts from fresh systems "
                                  f"(cycle 0), not cycle {cs.cycle}")
-    if systems[0].approach.admission is not None:
-        raise ParameterError("approach", p.approach, "an approach with an admission "
-                             "function decides the pool from the strengths in every cycle, "
-                             "which batched mode tabulates in advance: run it single")
     if systems[0].message_length > MAX_MESSAGE_BITS:
         raise ParameterError("message length", systems[0].message_length,
                              f"batched mode allows at most {MAX_MESSAGE_BITS} bits")

@@ -138,20 +138,27 @@ class ClassifierSystem:
         hit = self._memo.get(message)
         if hit is None:
             matching = cycle.match(self.store, message)
-            dynamic = None
-            if self.approach.admission is not None:  # a student's: it reads the strengths
-                store = self.store
-                dynamic = self.approach.admit(store.specificity, store.has_hash,
-                                              matching.matched, store.strength.copy())
-            admission = cycle.admission(matching.matched, self.compute_statistics(),
-                                        self.params.empty_pool, dynamic)
+            admission = self.pool_of(matching.matched)
             rates = cycle.tax_rates(matching.matched, admission.admitted, self.params)
             for array in (matching.matched, admission.admitted, rates):
                 array.flags.writeable = False  # shared by the memo and the traces
             hit = matching, admission, rates, {}
-            if len(self._memo) < _CACHE_LIMIT and dynamic is None:
-                self._memo[message] = hit
+            if len(self._memo) < _CACHE_LIMIT and self.approach.admission is None:
+                self._memo[message] = hit  # a student's admission reads the strengths
         return hit
+
+    def pool_of(self, matched: np.ndarray) -> cycle.Admission:
+        """Step 3 for the rules ``matched`` (a mask) as this system stands: the approach's
+        σ threshold, or an approach's admission function (a student's,
+        :meth:`~dhlcs_edu.engine.approaches.Approach.admit`) on the strengths now. A single
+        run and the batch core (:mod:`~dhlcs_edu.engine.stack`) both take it here."""
+        dynamic = None
+        if self.approach.admission is not None:
+            store = self.store
+            dynamic = self.approach.admit(store.specificity, store.has_hash, matched,
+                                          store.strength.copy())
+        return cycle.admission(matched, self.compute_statistics(), self.params.empty_pool,
+                               dynamic)
 
     def _out_of_order(self, step: int, before: int) -> StepOrderError:
         return StepOrderError(STEPS[step], STEPS[before], STEPS[self._stage])

@@ -186,18 +186,9 @@ class Group:
             empty = ~admitted.any(axis=1)
             admitted[empty] = matches[empty]
         for i in dynamic:
-            admitted[i] = self._dynamic_pool(int(members[i]), matches[i])
+            admitted[i] = self.systems[int(members[i])].pool_of(matches[i]).admitted
         if rates is not None:
             rates[:] = cycle.tax_rates(matches, admitted, self.params)
-
-    def _dynamic_pool(self, k: int, matched: np.ndarray) -> np.ndarray:
-        """Member k's pool through its approach's admission function, as a single run."""
-        cs = self.systems[k]
-        store = cs.store
-        dynamic = cs.approach.admit(store.specificity, store.has_hash, matched,
-                                    store.strength.copy())
-        return cycle.admission(matched, cs.compute_statistics(), self.params.empty_pool,
-                               dynamic).admitted
 
 
 class Stack:

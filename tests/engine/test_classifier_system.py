@@ -296,3 +296,28 @@ def test_build_trace_of_the_last_records_is_the_trace_a_cycle_returns():
                             last.taxation, last.clearinghouse, last.effector,
                             last.reinforcement, last.advance.births, trace.winner_rule)
         assert built == trace and type(built) is type(trace)
+
+
+@pytest.mark.parametrize("empty_pool", ["no_winner", "all_matched"])
+def test_a_dynamic_approach_in_a_multiplexer_batch_is_each_run_alone(empty_pool):
+    """A student's admission function reads the strengths in every cycle: a batch asks it
+    run by run, so run k of the batch is still exactly the single run k."""
+    from dhlcs_edu.engine import approaches
+    from dhlcs_edu.experiments.bench import WORKLOAD
+
+    name = "test-strong-or-specific"
+    approaches.register(name, admission=lambda s, h, m, S: m & ((s >= 0.5) | (S > 10.5)))
+    try:
+        p = WORKLOAD.replace(approach=name, empty_pool=empty_pool, ga_period=400,
+                             covering=True)
+        seeds = [2, 5]
+        batch = run_batch(p, seeds, 1200)
+        for k, seed in enumerate(seeds):
+            cs, env = make_run(p, seed)
+            assert cs.run(env, 1200).tolist() == batch.correct[k].tolist()
+            assert cs.state_dict() == batch.systems[k].state_dict()
+        plain = run_batch(WORKLOAD.replace(empty_pool=empty_pool, ga_period=400,
+                                           covering=True), seeds, 1200)
+        assert plain.correct.tolist() != batch.correct.tolist()  # the function mattered
+    finally:
+        approaches.unregister(name)

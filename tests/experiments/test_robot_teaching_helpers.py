@@ -151,13 +151,14 @@ def test_a_failed_re_registration_removes_the_old_one(dynamic):
         approaches.register(dynamic, lambda s, h, x: 0.5, admission=keep_specific)
 
 
-def test_batched_multiplexer_refuses_a_dynamic_approach_robots_run_it_singly(dynamic):
-    from dhlcs_edu.environments.multiplexer import run_batch
-    from dhlcs_edu.errors import ParameterError
+def test_a_dynamic_approach_runs_batched_on_the_multiplexer_and_with_robots(dynamic):
+    from dhlcs_edu.environments.multiplexer import make_run, run_batch
 
     approaches.register(dynamic, admission=lambda s, h, m, S: s <= 0.5)
-    with pytest.raises(ParameterError, match="admission function"):
-        run_batch(Params(approach=dynamic), [0, 1], 10)
+    batch = run_batch(Params(approach=dynamic, n_rules=30), [0, 1], 40)
+    for k in (0, 1):
+        cs, env = make_run(Params(approach=dynamic, n_rules=30), k)
+        assert cs.run(env, 40).tolist() == batch.correct[k].tolist()
     out = run_variants([dynamic], [0, 1], 30)
     assert out[dynamic]["final"].shape == (2, 30)
 

@@ -239,8 +239,9 @@ class _Batch:
         for c, percept, f in zip(self.controllers, percepts, top, strict=True):
             j = c.judgement(percept)
             judged.append(j)
-            final.append(j.final_ok[f])  # f = -1: the tables' last entry, no winner
-            error.append(j.final_error[f])
+            ok, off = j.of_final(f)
+            final.append(ok)
+            error.append(off)
             activity.append(activity_index(percept))
         self.final[:, t], self.error[:, t] = final, error
         self.activity[:, t], self.caught[:, t] = activity, caught

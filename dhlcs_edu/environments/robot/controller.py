@@ -203,10 +203,9 @@ class Controller:
             self.world.step(*action)
         settings = self._settings
         judged = judgement(self._tables, self._plans, settings, percept)  # self.judgement
-        correct = judged.final_ok[final]  # final -1 (no winner): the tables' last entry
+        correct, self.last_heading_error = judged.of_final(final)
         self.performance.record(correct)
         self.last_correct = correct
-        self.last_heading_error = judged.final_error[final]
         self.last_activity = activity_index(percept)
         node_correct, traces, targets = {}, {}, {}
         for (plan, name, cs), verdict in zip(self._nodes, judged.nodes, strict=True):

@@ -64,6 +64,11 @@ class Judgement(NamedTuple):
     final_error: tuple[int, ...]
     nodes: tuple[NodeVerdict, ...]
 
+    def of_final(self, final: int) -> tuple[bool, int]:
+        """The final output's verdict, eq. (1)'s correct move, and its heading error;
+        ``final`` -1 (the top LCS had no winner) reads the tables' last entry."""
+        return self.final_ok[final], self.final_error[final]
+
 
 JUDGEMENTS: dict[Settings, dict[tuple, Judgement]] = {}
 """The trainer's verdicts by situation, shared by every controller with the same
