@@ -285,7 +285,7 @@ def auction_batch(coefficient: np.ndarray, strength: np.ndarray, admitted: np.nd
 def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params) -> np.ndarray:
     """Step 5's rates before the winner is known (see :mod:`~dhlcs_edu.engine.taxes`)."""
     if p.tax_scheme == "paper":
-        return taxes.paper_rates(matched, admitted, np.zeros_like(matched), p.tax_bid,
+        return taxes.paper_rates(matched, admitted, None, p.tax_bid,
                                  p.tax_life)
     return taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
 

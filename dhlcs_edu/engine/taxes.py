@@ -25,11 +25,12 @@ import numpy as np
 SCHEMES = ("paper", "goldberg")
 
 
-def paper_rates(matched: np.ndarray, admitted: np.ndarray, winner_mask: np.ndarray,
+def paper_rates(matched: np.ndarray, admitted: np.ndarray, winner_mask: np.ndarray | None,
                 tax_bid: float, tax_life: float) -> np.ndarray:
-    """Tax_bid on the pool minus the winner, Tax_life on the non-matching."""
-    pool_rate = np.where(admitted & ~winner_mask, tax_bid, 0.0)
-    return np.where(matched, pool_rate, tax_life)
+    """Tax_bid on the pool minus the winner, Tax_life on the non-matching.
+    ``winner_mask`` None: before the winner is known (no one exempt yet)."""
+    taxed = admitted if winner_mask is None else admitted & ~winner_mask
+    return np.where(matched, np.where(taxed, tax_bid, 0.0), tax_life)
 
 
 def goldberg_rates(matched: np.ndarray, tax_bid: float, tax_life: float) -> np.ndarray:
