@@ -38,14 +38,14 @@ def state_digest(controller) -> str:
         h.update(json.dumps(cs.state_dict(), sort_keys=True, default=str).encode())
         h.update(repr(cs.record).encode())
         for array in (cs.store.strength, cs.store.symbols, cs.store.actions,
-                      cs.performance._recent):
+                      np.array(cs.performance.state()["recent"])):
             h.update(np.ascontiguousarray(array).tobytes())
         h.update(repr((cs.cycle, cs.previous_winner, cs.performance.moves,
                        cs.performance.correct, cs.tie.position, cs.noise.position,
                        cs.rngs["ga"].bit_generator.state, cs.rngs["cover"].bit_generator.state,
                        cs.tie.rng.bit_generator.state)).encode())
     perf = controller.performance
-    h.update(repr((controller.cycle, perf.moves, perf.correct, perf._recent.tobytes(),
+    h.update(repr((controller.cycle, perf.moves, perf.correct, perf.state()["recent"],
                    controller.last_correct, controller.last_heading_error,
                    controller.last_activity, controller.world.snapshot())).encode())
     return h.hexdigest()
