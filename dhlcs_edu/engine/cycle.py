@@ -199,11 +199,21 @@ _record = tuple.__new__
 the keyword-argument machinery: twice as fast, and these records are built every cycle."""
 
 
-def compute_statistics(store: ClassifierStore, approach: Approach, p: Params) -> Statistics:
+def compute_statistics(store: ClassifierStore, approach: Approach, p: Params,
+                       threshold: float | None = None) -> Statistics:
     """The approach's statistic of σ over the whole store and its threshold (the
-    paper's step 2 of each approach), and the bid coefficients."""
-    spec = store.specificity
-    threshold = approach.threshold(spec, store.has_hash, p.x)
+    paper's step 2 of each approach), and the bid coefficients. A built-in approach's
+    threshold depends on the store's σ only through their multiset
+    (:data:`~dhlcs_edu.engine.covering.SYMMETRIC`), so it is remembered by the σ
+    histogram (:func:`~dhlcs_edu.engine.covering.remembered`), or given as
+    ``threshold`` when it was just found over this very store (``Cover.threshold``)."""
+    spec, has_hash = store.specificity, store.has_hash
+    if covering.SYMMETRIC.get(approach.name) is not approach:
+        threshold = approach.threshold(spec, has_hash, p.x)
+    elif threshold is None:
+        threshold = covering.remembered(
+            approach, p.x, covering.histogram(spec, store.condition_length),
+            lambda: approach.threshold(spec, has_hash, p.x))
     eligible = spec <= threshold if approach.inclusive else spec < threshold
     coefficient = bidding.bid_coefficient(spec, p.c_bid, p.bid_b1, p.bid_b2)
     return Statistics(float(threshold), eligible, coefficient)

@@ -32,30 +32,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from dhlcs_edu.engine import auction as bidding
 from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
-
-
-def statistics(cs: ClassifierSystem, found: float | None = None) -> cycle.Statistics:
-    """Step 2's statistics of system ``cs``, exactly as
-    :func:`~dhlcs_edu.engine.cycle.compute_statistics` takes them, the threshold of a
-    :data:`~dhlcs_edu.engine.covering.SYMMETRIC` approach not computed again: the one
-    covering ``found`` over this very store (``Cover.threshold``; the built-in
-    thresholds are floats), or remembered by its σ histogram (:func:`covering.remembered`)."""
-    store, approach, p = cs.store, cs.approach, cs.params
-    spec, has_hash = store.specificity, store.has_hash
-    if covering.SYMMETRIC.get(approach.name) is approach:
-        t = found if found is not None else covering.remembered(
-            approach, p.x, covering.histogram(spec, store.condition_length),
-            lambda: approach.threshold(spec, has_hash, p.x))
-    else:
-        t = approach.threshold(spec, has_hash, p.x)
-    eligible = spec <= t if approach.inclusive else spec < t
-    coefficient = bidding.bid_coefficient(spec, p.c_bid, p.bid_b1, p.bid_b2)
-    return cycle.Statistics(float(t), eligible, coefficient)
 
 
 def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
@@ -235,13 +215,14 @@ class Stack:
 
     def refresh_covered(self, covered: Sequence[tuple[int, int, float]]) -> None:
         """Rows whose one rule covering replaced (``covered``: (row, rule, the threshold
-        covering found)): take their derived data again (:func:`statistics`), each
+        covering found)): take their derived data again
+        (:func:`~dhlcs_edu.engine.cycle.compute_statistics`, given that threshold), each
         group's tables in one go (:meth:`Group.tabulate_covered`)."""
         by_group: dict[Group, list[tuple[int, int, cycle.Statistics]]] = {}
         for r, rule, found in covered:
             group, k = self.place[r]
             cs = self.systems[r]
-            stats = statistics(cs, found)
+            stats = cycle.compute_statistics(cs.store, cs.approach, cs.params, found)
             by_group.setdefault(group, []).append((k, rule, stats))
             self.coefficient[r] = stats.coefficient
             self.action_code[r] = cs.store.action_code

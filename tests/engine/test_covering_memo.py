@@ -10,7 +10,6 @@ from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.approaches import APPROACHES, BUILT_IN
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
-from dhlcs_edu.engine.stack import statistics
 from dhlcs_edu.engine.store import random_store
 
 
@@ -53,14 +52,17 @@ def test_the_remembered_admission_test_is_the_plain_one(seed, length, p_hash, na
 
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 10_000), name=st.sampled_from(BUILT_IN))
-def test_the_stack_statistics_are_compute_statistics(seed, name):
+def test_remembered_statistics_are_the_plain_threshold(seed, name):
+    """Step 2 through the memo (and given a threshold covering found) is step 2 taken
+    plainly: the approach's threshold over the store, then eligible and coefficients."""
     p = Params(n_rules=30, approach=name, p_hash=0.4)
     cs = ClassifierSystem(p, seed=seed, condition_lengths=[6], action_length=1)
+    spec, approach = cs.store.specificity, cs.approach
+    t = approach.threshold(spec, cs.store.has_hash, p.x)
+    eligible = spec <= t if approach.inclusive else spec < t
     for _ in range(2):  # the second time from the memo
-        got, want = statistics(cs), cycle.compute_statistics(cs.store, cs.approach, p)
-        assert _same(got.threshold, want.threshold)
-        assert np.array_equal(got.eligible, want.eligible)
-        assert np.array_equal(got.coefficient, want.coefficient)
-        found = statistics(cs, want.threshold)  # as covering found it
-        assert _same(found.threshold, want.threshold)
-        assert np.array_equal(found.eligible, want.eligible)
+        for found in (None, t):  # as covering found it
+            got = cycle.compute_statistics(cs.store, approach, p, found)
+            assert _same(got.threshold, float(t))
+            assert np.array_equal(got.eligible, eligible)
+            assert np.array_equal(got.coefficient, p.c_bid * (p.bid_b1 + p.bid_b2 * spec))
