@@ -30,14 +30,13 @@ import numpy as np
 from dhlcs_edu.engine import cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.params import Params
-from dhlcs_edu.engine.stack import Stack
+from dhlcs_edu.engine.stack import STOPPED, Stack, check_fresh
 from dhlcs_edu.errors import ParameterError
 
-STOPPED = -1
-"""The cycle of a system whose batch stopped part-way (an error or an interrupt): its
-state is that of no single run, and a batch refuses it."""
 MAX_MESSAGE_BITS = 16
-"""The batch tabulates every message; 2**16 of them is the practical limit."""
+"""The batch tabulates every message (a byte per message and rule, per run): 2**16 of
+them is the practical limit. The robot's lockstep, five systems per robot, stops at 12
+(:data:`dhlcs_edu.environments.robot.batch.MAX_MESSAGE_BITS`)."""
 
 
 @dataclass
@@ -77,22 +76,14 @@ class _EachRun:
 
 
 def _check(systems: Sequence[ClassifierSystem]) -> Params:
-    p = systems[0].params
-    for cs in systems:
-        if cs.params != p or cs.store.n != systems[0].store.n or cs.store.split != \
-                systems[0].store.split:
-            raise ParameterError("systems", cs.seed, "every run of a batch needs the same "
-                                 "parameters and rule layout")
-        if cs.cycle == STOPPED:
-            raise ParameterError("systems", cs.seed, "this system was in a batch that "
-                                 "stopped part-way; make a new one")
-        if cs.cycle != 0:
-            raise ParameterError("systems", cs.seed, "a batch starts from fresh systems "
-                                 f"(cycle 0), not cycle {cs.cycle}")
-    if systems[0].message_length > MAX_MESSAGE_BITS:
-        raise ParameterError("message length", systems[0].message_length,
+    first = systems[0]
+    check_fresh("systems", systems, lambda cs: cs.params == first.params and
+                cs.store.n == first.store.n and cs.store.split == first.store.split,
+                "every run of a batch needs the same parameters and rule layout")
+    if first.message_length > MAX_MESSAGE_BITS:
+        raise ParameterError("message length", first.message_length,
                              f"batched mode allows at most {MAX_MESSAGE_BITS} bits")
-    return p
+    return first.params
 
 
 def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, steps: int

@@ -36,6 +36,7 @@ from dhlcs_edu.engine import covering, cycle
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
+from dhlcs_edu.errors import ParameterError
 
 
 def draw_blocks(systems: Sequence[ClassifierSystem], ties: np.ndarray,
@@ -89,6 +90,28 @@ def leave_as_single(cs: ClassifierSystem, steps: int, previous_winner: int,
         if stream.block is not None:
             stream.position = position
     cs.performance.record_many(correct)
+
+
+STOPPED = -1
+"""The cycle of a system (or robot controller) whose batch stopped part-way (an error or
+an interrupt): its state is that of no single run, and a batch refuses it."""
+
+
+def check_fresh(name: str, items: Sequence, alike, what: str) -> None:
+    """Refuse a batch of ``items`` (systems or controllers, each with ``seed`` and
+    ``cycle``) unless each is given once, is fresh (cycle 0, not :data:`STOPPED`) and
+    ``alike(item)``; ``what`` says what alike means. Both batch modes check here."""
+    if len({id(x) for x in items}) != len(items):
+        raise ParameterError(name, [x.seed for x in items], "each at most once in a batch")
+    for x in items:
+        if x.cycle == STOPPED:
+            raise ParameterError(name, x.seed, "this one was in a batch that stopped "
+                                 "part-way; make a new one")
+        if x.cycle != 0:
+            raise ParameterError(name, x.seed, f"a batch starts from fresh ones (cycle 0), "
+                                 f"not cycle {x.cycle}")
+        if not alike(x):
+            raise ParameterError(name, x.seed, what)
 
 
 class Group:

@@ -139,6 +139,7 @@ def test_a_batch_that_stops_part_way_marks_its_systems():
     from dhlcs_edu.engine.params import Params
     from dhlcs_edu.environments.multiplexer import make_run
     from dhlcs_edu.errors import ParameterError
+    from dhlcs_edu.errors import ParameterError
 
     class Stop:  # one multiplexer per run, interrupted at its fifth judgement
         def __init__(self, mux):
@@ -160,3 +161,16 @@ def test_a_batch_that_stops_part_way_marks_its_systems():
     assert all(cs.cycle == batch.STOPPED for cs in systems)
     with pytest.raises(ParameterError, match="stopped part-way"):
         batch.run_systems(systems, [m for _, m in runs], 10)
+
+
+def test_both_batch_modes_refuse_a_system_given_twice_in_one_line():
+    """One check for both batch modes (engine.stack.check_fresh): a run given twice
+    would share its strengths with itself; the error names the parameter and seeds."""
+    from dhlcs_edu.engine.batch import run_systems
+    from dhlcs_edu.environments.multiplexer import make_run
+    from dhlcs_edu.errors import ParameterError
+
+    cs, env = make_run(Params(n_rules=20), 4)
+    with pytest.raises(ParameterError, match=r"systems = \[4, 4\].*at most once"):
+        run_systems([cs, cs], [env, env], 5)
+    assert cs.cycle == 0  # refused before anything ran

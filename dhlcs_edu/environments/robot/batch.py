@@ -49,7 +49,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from dhlcs_edu.engine import cycle
-from dhlcs_edu.engine.stack import Group, Stack
+from dhlcs_edu.engine.stack import STOPPED, Group, Stack, check_fresh
 from dhlcs_edu.environments.robot import trainer, world
 from dhlcs_edu.environments.robot.controller import Controller
 from dhlcs_edu.environments.robot.judging import activity_index, node_verdicts
@@ -62,12 +62,10 @@ from dhlcs_edu.environments.robot.plans import (
 from dhlcs_edu.environments.robot.records import run_arrays
 from dhlcs_edu.environments.robot.sensors import encode_all
 from dhlcs_edu.environments.robot.wiring import levels
-from dhlcs_edu.errors import ParameterError, check_int
+from dhlcs_edu.errors import check_int
 
 __all__ = ["run_controllers"]
 
-STOPPED = -1
-"""The cycle of a controller whose batch stopped part-way (see :func:`run_controllers`)."""
 MAX_MESSAGE_BITS = 12
 """Every system's tables hold every message it can read: 2**12 of them (the flat
 coordinator and the monolithic LCS read 12 bits) is the limit. A wiring that reads
@@ -109,24 +107,14 @@ def run_controllers(controllers: Sequence[Controller], steps: int,
 
 
 def _check(controllers: Sequence[Controller]) -> None:
-    first = controllers[0] if controllers else None
-    if len({id(c) for c in controllers}) != len(controllers):
-        raise ParameterError("controllers", [c.seed for c in controllers],
-                             "each controller at most once (one robot, one world)")
-    for c in controllers:
-        if c.cycle == STOPPED:
-            raise ParameterError("controllers", c.seed, "this controller was in a batch that "
-                                 "stopped part-way; make a new one")
-        if c.cycle != 0:
-            raise ParameterError("controllers", c.seed, "a batch starts from fresh "
-                                 f"controllers (cycle 0), not cycle {c.cycle}")
-        same = (c.params.replace(approach=first.params.approach) == first.params
-                and c.settings == first.settings and c.encoding == first.encoding
-                and c.world.layout == first.world.layout)
-        if not same:
-            raise ParameterError("controllers", c.seed, "every controller of a batch needs "
-                                 "the same parameters (the approach may differ), wiring, "
-                                 "layout and trainer settings")
+    if controllers:
+        first = controllers[0]
+        check_fresh("controllers", controllers, lambda c: (
+            c.params.replace(approach=first.params.approach) == first.params
+            and c.settings == first.settings and c.encoding == first.encoding
+            and c.world.layout == first.world.layout),
+            "every controller of a batch needs the same parameters (the approach may "
+            "differ), wiring, layout and trainer settings")
 
 
 class _Node:
