@@ -139,7 +139,6 @@ def test_a_batch_that_stops_part_way_marks_its_systems():
     from dhlcs_edu.engine.params import Params
     from dhlcs_edu.environments.multiplexer import make_run
     from dhlcs_edu.errors import ParameterError
-    from dhlcs_edu.errors import ParameterError
 
     class Stop:  # one multiplexer per run, interrupted at its fifth judgement
         def __init__(self, mux):
