@@ -29,7 +29,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from dhlcs_edu.environments.robot.batch import run_controllers
-from dhlcs_edu.environments.robot.references import run_reference
+from dhlcs_edu.environments.robot.references import run_references
 from dhlcs_edu.environments.robot.wiring import WIRINGS
 from dhlcs_edu.experiments.comparison import Comparison
 from dhlcs_edu.experiments.progress import Interrupted, Progress
@@ -91,20 +91,25 @@ def batch_jobs(exp: RobotExperiment, workers: int) -> list[tuple[tuple, int]]:
     return jobs
 
 
-def reference_job(exp: RobotExperiment, policy: str,
+def reference_job(exp: RobotExperiment, policies: Sequence[str],
                   seed: int) -> list[tuple[str, int, dict[str, np.ndarray]]]:
-    """One run of a reference policy on the experiment's layout and seed (a list of
-    one, like :func:`batch_job`'s)."""
-    return [(policy, seed, run_reference(policy, seed, exp.steps, exp.load_layout(),
-                                         exp.heading_tolerance, WIRINGS[exp.wiring]))]
+    """The runs of the reference ``policies`` on the experiment's layout and ``seed``
+    (:func:`~dhlcs_edu.environments.robot.references.run_references`: "lookup"
+    tabulates on, and where it provably can, reuses, the perfect robot's path), in
+    the order of ``policies``, like :func:`batch_job`'s."""
+    runs = run_references(policies, seed, exp.steps, exp.load_layout(),
+                          exp.heading_tolerance, WIRINGS[exp.wiring])
+    return [(policy, seed, runs[policy]) for policy in policies]
 
 
 def plan_jobs(exp: RobotExperiment, workers: int = 1) -> list[tuple[Callable, tuple, int]]:
     """Every job of ``exp`` as ``(function, arguments, runs)``: per wiring, every
     variant in lockstep on chunks of seeds (:func:`batch_jobs`, :func:`batch_job`), then
-    one :func:`reference_job` per reference policy and seed."""
+    one :func:`reference_job` per seed with every reference policy."""
     jobs = [(batch_job, fargs, n) for fargs, n in batch_jobs(exp, workers)]
-    jobs += [(reference_job, (exp, p, s), 1) for p in exp.references for s in exp.seeds]
+    if exp.references:
+        jobs += [(reference_job, (exp, exp.references, s), len(exp.references))
+                 for s in exp.seeds]
     return jobs
 
 
@@ -120,6 +125,7 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
     with the number of runs finished."""
     own = executor is None
     reports = None
+    others = frozenset(multiprocessing.active_children())  # not the pool's workers
     workers = exp.workers or os.cpu_count() or 1
     if own:
         context = multiprocessing.get_context()
@@ -161,7 +167,7 @@ def compare(exp: RobotExperiment, executor: Executor | None = None,
             future.cancel()
         if own:
             with _no_interrupts():  # a second Ctrl-C must not leave workers behind
-                _end_pool(executor)
+                _end_pool(executor, others)
             own = False
         if isinstance(err, KeyboardInterrupt):
             raise Interrupted(len(results) + len(refs), total, "runs") from None
@@ -198,12 +204,14 @@ def _no_interrupts():
         signal.signal(signal.SIGINT, previous)
 
 
-def _end_pool(executor: ProcessPoolExecutor) -> None:
+def _end_pool(executor: ProcessPoolExecutor, others: frozenset = frozenset()) -> None:
     """Cancel the pool's queued jobs and end its worker processes now (SIGTERM, then
-    SIGKILL after a second), without waiting for the running jobs. Python 3.14 has
-    ``terminate_workers()`` for this; before it, the pool's process table is the way."""
-    processes = list((getattr(executor, "_processes", None) or {}).values())
+    SIGKILL after a second), without waiting for the running jobs. The workers are
+    this process's live :mod:`multiprocessing` children
+    (:func:`multiprocessing.active_children`) other than ``others``, those alive before
+    the pool was made."""
     executor.shutdown(wait=False, cancel_futures=True)
+    processes = [p for p in multiprocessing.active_children() if p not in others]
     for p in processes:
         if p.is_alive():
             p.terminate()

@@ -21,6 +21,7 @@ from numbers import Integral
 import numpy as np
 
 from dhlcs_edu.engine.performance import moving_window
+from dhlcs_edu.environments.robot.references import REFERENCES
 from dhlcs_edu.environments.robot.wiring import WIRINGS
 from dhlcs_edu.errors import ParameterError, check_choice, check_int, suggestion
 from dhlcs_edu.experiments.robot import DEFAULT_BATCH, RobotExperiment
@@ -75,13 +76,13 @@ def run_variants(variants: Sequence[str], seeds: Sequence[int], steps: int,
     ``(n_seeds, steps)`` array of :meth:`Controller.run`'s per-step results
     (``"final"``: the move was correct, one array per LCS, ...). ``experiment``
     gives everything else (default: the shipped robot defaults). A variant's seeds
-    run in lockstep (:func:`~dhlcs_edu.environments.robot.batch.run_controllers`):
-    the results of one run per seed, faster."""
-    from dhlcs_edu.environments.robot.batch import run_controllers
+    run in lockstep (:func:`~dhlcs_edu.experiments.jobs.batch_job`, the paper
+    experiment's job): the results of one run per seed, faster."""
+    from dhlcs_edu.experiments.jobs import batch_job
 
     exp = _experiment(experiment, wiring, seeds, steps)
-    return _run_jobs(variants, seeds, lambda v, group: run_controllers(
-        [exp.controller(v, s) for s in group], steps), "runs", progress)
+    return _run_jobs(variants, seeds, lambda v, group: batch_job(
+        exp, exp.wiring, ((v, v),), group), "runs", progress)
 
 
 def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
@@ -91,23 +92,32 @@ def run_references(policies: Sequence[str], seeds: Sequence[int], steps: int,
     ``"octant-off"``: always 45° off, ``"wrong"``: always 90° off) on the same layout
     and seeds as :func:`run_variants`; ``out[policy][key]`` is an ``(n_seeds, steps)``
     array. ``experiment`` and ``wiring`` as for :func:`run_variants`: give both the same
-    ``wiring`` (the "lookup" policy imitates that controller)."""
-    from dhlcs_edu.environments.robot.references import run_reference
+    ``wiring`` (the "lookup" policy imitates that controller). Each seed's policies run
+    as one :func:`~dhlcs_edu.experiments.jobs.reference_job`, the paper experiment's."""
+    from dhlcs_edu.experiments.jobs import reference_job
 
     exp = _experiment(experiment, wiring, seeds, steps)
-    layout = exp.load_layout()
-    return _run_jobs(policies, seeds, lambda p, group: [run_reference(
-        p, s, steps, layout, exp.heading_tolerance, WIRINGS[exp.wiring]) for s in group],
-        "references", progress)
+    for policy in policies:
+        check_choice("reference", policy, REFERENCES)
+    policies = tuple(policies)
+    bar = _bar(progress, len(policies) * len(seeds), "references")
+    results: dict[str, list[dict[str, np.ndarray]]] = {p: [] for p in policies}
+    for seed in seeds:
+        for policy, _, arrays in reference_job(exp, policies, seed):
+            results[policy].append(arrays)
+        if bar is not None:
+            bar.update(len(policies))
+    return _stacked(results, bar)
 
 
 def _experiment(experiment: RobotExperiment | None, wiring: str | None,
                 seeds: Sequence[int], steps: int) -> RobotExperiment:
-    """``experiment`` (default: the shipped robot defaults) with ``wiring`` in place of
-    its own wirings, once ``seeds``, ``steps`` and ``wiring`` are checked."""
+    """``experiment`` (default: the shipped robot defaults) with ``steps`` and with
+    ``wiring`` in place of its own wirings, once ``seeds``, ``steps`` and ``wiring`` are
+    checked."""
     _check_seeds(seeds)
     check_int("steps", steps, 1)
-    exp = experiment or RobotExperiment()
+    exp = dataclasses.replace(experiment or RobotExperiment(), steps=steps)
     if wiring is None:
         return exp
     check_choice("wiring", wiring, list(WIRINGS))
@@ -125,21 +135,33 @@ def _check_seeds(seeds: Sequence[int]) -> list[int]:
 
 def _run_jobs(names: Sequence[str], seeds: Sequence[int], run, desc: str,
               progress: bool) -> dict[str, dict[str, np.ndarray]]:
-    """``run(name, seeds)`` (a list of per-step arrays, one per seed) for every name, in
-    groups of :data:`~dhlcs_edu.experiments.robot.DEFAULT_BATCH` seeds, with an optional
-    progress bar; the per-step arrays of each name stacked over the seeds."""
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-        bar = tqdm(total=len(names) * len(seeds), desc=desc, unit="run")
+    """``run(name, seeds)`` (a list of ``(name, seed, per-step arrays)``, one per seed)
+    for every name, in groups of :data:`~dhlcs_edu.experiments.robot.DEFAULT_BATCH`
+    seeds, with an optional progress bar; the per-step arrays of each name stacked over
+    the seeds."""
+    bar = _bar(progress, len(names) * len(seeds), desc)
     seeds = list(seeds)
     results: dict[str, list[dict[str, np.ndarray]]] = {n: [] for n in names}
     for name in names:
         for start in range(0, len(seeds), DEFAULT_BATCH):
             group = seeds[start:start + DEFAULT_BATCH]
-            results[name].extend(run(name, group))
+            results[name].extend(arrays for _, _, arrays in run(name, group))
             if bar is not None:
                 bar.update(len(group))
+    return _stacked(results, bar)
+
+
+def _bar(progress: bool, total: int, desc: str):
+    """A progress bar of ``total`` runs, or None."""
+    if not progress:
+        return None
+    from tqdm.auto import tqdm
+    return tqdm(total=total, desc=desc, unit="run")
+
+
+def _stacked(results: dict[str, list[dict[str, np.ndarray]]],
+             bar) -> dict[str, dict[str, np.ndarray]]:
+    """Each name's per-step arrays stacked over its seeds (the bar closed)."""
     if bar is not None:
         bar.close()
     return {n: {key: np.stack([r[key] for r in runs]) for key in runs[0]}

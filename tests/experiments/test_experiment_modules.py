@@ -48,7 +48,7 @@ def test_plan_jobs_lists_every_run_once():
     assert batches == [("hierarchical", runs, (0, 1)), ("hierarchical", runs, (2, 3)),
                        ("hierarchical", runs, (4,))]
     refs = [args[1:] for fn, args, _ in plan if fn is jobs.reference_job]
-    assert refs == [(p, s) for p in ("random", "perfect") for s in range(5)]
+    assert refs == [(("random", "perfect"), s) for s in range(5)]  # a seed's policies
     assert sum(n for _, _, n in plan) == 2 * 5 + 2 * 5
 
 
@@ -75,11 +75,11 @@ def test_run_references_runs_the_wiring_it_is_given(monkeypatch):
     seen = []
     real = references.run_reference
 
-    def recording(policy, seed, steps, layout, tolerance, wiring):
+    def recording(policies, seed, steps, layout, tolerance, wiring):
         seen.append(wiring)
-        return real(policy, seed, steps, layout, tolerance, wiring)
+        return references.run_references(policies, seed, steps, layout, tolerance, wiring)
 
-    monkeypatch.setattr(references, "run_reference", recording)
+    monkeypatch.setattr(jobs, "run_references", recording)
     flat = paired.run_references(["lookup"], [0], 40, wiring="flat")
     assert seen == [WIRINGS["flat"]]
     exp = RobotExperiment(wiring="monolithic", wirings=("monolithic",))

@@ -37,6 +37,8 @@ per-LCS ones.
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -99,16 +101,64 @@ def _right_outputs(wiring: Wiring, p: Percept, message: int) -> tuple[dict, dict
     return answers, inputs
 
 
-def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
-                  wiring: Wiring = HIERARCHICAL) -> dict[str, dict[int, int]]:
-    """Per LCS of ``wiring``: input → the trainer's most frequent answer for it, over
-    ``steps`` steps of the perfect robot in the world of ``seed`` (ties: the smaller
-    answer)."""
+class Path(NamedTuple):
+    """One robot's run in the world of a seed: per step the percept it sensed, the
+    4-bit move it made and whether it caught the object on that step."""
+
+    percepts: list[Percept]
+    moves: list[int]
+    caught: list[bool]
+
+
+def drive(seed: int, steps: int, layout: Layout | None,
+          choose: Callable[[Percept], int]) -> Path:
+    """``steps`` steps in the world of ``seed`` (:func:`world_seed`), each the move
+    ``choose(percept)``. The world is a function of its seed and of the moves it is
+    given, so two policies whose moves agree on every step of one path have that path."""
     world = World(layout, seed=np.random.default_rng(world_seed(seed)))
+    percepts: list[Percept] = []
+    moves: list[int] = []
+    caught: list[bool] = []
+    for _ in range(steps):
+        percept = world.percept()
+        move = choose(percept)
+        before = world.catches
+        world.step(*move_of(move))
+        percepts.append(percept)
+        moves.append(move)
+        caught.append(world.catches != before)
+    return Path(percepts, moves, caught)
+
+
+def run_arrays(path: Path, tolerance: int = trainer.HEADING_TOLERANCE
+               ) -> dict[str, np.ndarray]:
+    """A reference's per-step arrays from its path, the one place they are built:
+    ``final`` (bool, :func:`trainer.is_right` against the correct move), ``heading_error``
+    (int8, :func:`trainer.heading_error`), ``activity`` (int8, :func:`activity_index`)
+    and ``caught`` (bool), as :meth:`Controller.run` names them."""
+    steps = len(path.moves)
+    correct = np.fromiter((trainer.correct_move(p)[0] for p in path.percepts),
+                          dtype=np.int64, count=steps)
+    moves = np.asarray(path.moves, dtype=np.int64).reshape(steps)
+    d = ((moves >> 1) - (correct >> 1)) % 8  # trainer.octant_difference
+    off = np.minimum(d, 8 - d)
+    moved = (moves & 1) == 1  # the correct move's move bit is 1
+    return {"final": moved & (off <= tolerance),
+            "heading_error": np.where(moved, off, trainer.NO_MOVE).astype(np.int8),
+            "activity": np.fromiter(map(activity_index, path.percepts), dtype=np.int8,
+                                    count=steps),
+            "caught": np.asarray(path.caught, dtype=bool).reshape(steps)}
+
+
+def _perfect_move(percept: Percept) -> int:
+    return trainer.correct_move(percept)[0]
+
+
+def _tables(path: Path, wiring: Wiring) -> dict[str, dict[int, int]]:
+    """:func:`lookup_tables` from the perfect robot's path."""
     counts: dict[str, dict[int, Counter]] = {n.name: {} for n in wiring.nodes}
     seen: dict[tuple, tuple[dict, dict]] = {}  # the answers depend on these alone
-    for _ in range(steps):
-        p = world.percept()
+    for p in path.percepts:
         message = encode(p)
         key = (trainer.situation(p), message)
         if key not in seen:
@@ -116,10 +166,16 @@ def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
         answers, inputs = seen[key]
         for name, answer in answers.items():
             counts[name].setdefault(inputs[name], Counter())[answer] += 1
-        move = trainer.correct_move(p)[0]
-        world.step(*move_of(move))  # the correct move: its move bit is 1
     return {name: {key: min(c, key=lambda a: (-c[a], a)) for key, c in table.items()}
             for name, table in counts.items()}
+
+
+def lookup_tables(seed: int, steps: int, layout: Layout | None = None,
+                  wiring: Wiring = HIERARCHICAL) -> dict[str, dict[int, int]]:
+    """Per LCS of ``wiring``: input → the trainer's most frequent answer for it, over
+    ``steps`` steps of the perfect robot in the world of ``seed`` (ties: the smaller
+    answer)."""
+    return _tables(drive(seed, steps, layout, _perfect_move), wiring)
 
 
 def lookup_move(tables: dict[str, dict[int, int]], wiring: Wiring, message: int) -> int:
@@ -132,34 +188,67 @@ def lookup_move(tables: dict[str, dict[int, int]], wiring: Wiring, message: int)
     return outputs[wiring.top.name]
 
 
+def _lookup_policy(tables: dict[str, dict[int, int]], wiring: Wiring
+                   ) -> Callable[[Percept], int]:
+    """The lookup controller as a policy (a function of the message, memoised by it)."""
+    moves: dict[int, int] = {}
+
+    def choose(percept: Percept) -> int:
+        message = encode(percept)
+        move = moves.get(message)
+        if move is None:
+            move = moves[message] = lookup_move(tables, wiring, message)
+        return move
+
+    return choose
+
+
+def _policy(policy: str, seed: int) -> Callable[[Percept], int]:
+    """The move of ``policy`` (not "lookup") as a function of the percept."""
+    if policy == "perfect":
+        return _perfect_move
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
+    return lambda percept: policy_move(policy, trainer.correct_move(percept)[0], rng)
+
+
+def run_references(policies: Sequence[str], seed: int, steps: int,
+                   layout: Layout | None = None,
+                   tolerance: int = trainer.HEADING_TOLERANCE,
+                   wiring: Wiring = HIERARCHICAL) -> dict[str, dict[str, np.ndarray]]:
+    """:func:`run_reference` of every policy of ``policies`` on ``seed``, each exactly
+    as alone, with one world run less: "lookup" tabulates on the perfect robot's own
+    path, and where the lookup controller makes the perfect move on every step of
+    that path, that path is its own (:func:`drive`) and is not run again."""
+    for policy in policies:
+        check_choice("reference", policy, REFERENCES)
+    paths: dict[str, Path] = {}
+    if "perfect" in policies or "lookup" in policies:
+        paths["perfect"] = drive(seed, steps, layout, _perfect_move)
+    for policy in policies:
+        if policy in paths:
+            continue
+        if policy == "lookup":
+            perfect = paths["perfect"]
+            choose = _lookup_policy(_tables(perfect, wiring), wiring)
+            same = all(choose(p) == m for p, m in zip(perfect.percepts, perfect.moves,
+                                                       strict=True))
+            paths[policy] = perfect if same else drive(seed, steps, layout, choose)
+        else:
+            paths[policy] = drive(seed, steps, layout, _policy(policy, seed))
+    arrays: dict[int, dict[str, np.ndarray]] = {}  # a shared path: its arrays once
+    out = {}
+    for policy in policies:
+        path = paths[policy]
+        if id(path) not in arrays:
+            arrays[id(path)] = run_arrays(path, tolerance)
+        out[policy] = {k: v.copy() for k, v in arrays[id(path)].items()}
+    return out
+
+
 def run_reference(policy: str, seed: int, steps: int, layout: Layout | None = None,
                   tolerance: int = trainer.HEADING_TOLERANCE,
                   wiring: Wiring = HIERARCHICAL) -> dict[str, np.ndarray]:
     """``steps`` steps of a reference ``policy`` in the world of ``seed`` (``wiring``:
     the controller the "lookup" policy imitates)."""
     check_choice("reference", policy, REFERENCES)
-    tables = lookup_tables(seed, steps, layout, wiring) if policy == "lookup" else None
-    moves: dict[int, int] = {}  # the lookup controller is a function of the message
-    world = World(layout, seed=np.random.default_rng(world_seed(seed)))
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,)))
-    final = np.zeros(steps, dtype=bool)
-    error = np.zeros(steps, dtype=np.int8)
-    activity = np.zeros(steps, dtype=np.int8)
-    caught = np.zeros(steps, dtype=bool)
-    for t in range(steps):
-        percept = world.percept()
-        correct, _ = trainer.correct_move(percept)
-        if tables is None:
-            move = policy_move(policy, correct, rng)
-        else:
-            message = encode(percept)
-            if message not in moves:
-                moves[message] = lookup_move(tables, wiring, message)
-            move = moves[message]
-        activity[t] = activity_index(percept)
-        before = world.catches
-        world.step(*move_of(move))
-        final[t] = trainer.is_right(move, (correct, trainer.ALL), tolerance)
-        error[t] = trainer.heading_error(move, percept)
-        caught[t] = world.catches != before
-    return {"final": final, "heading_error": error, "activity": activity, "caught": caught}
+    return run_references((policy,), seed, steps, layout, tolerance, wiring)[policy]
