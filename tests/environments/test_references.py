@@ -127,3 +127,95 @@ def test_a_lookup_controller_with_a_broken_table_is_not_perfect():
         wrong += move != trainer.correct_move(p)[0]
         world.step(move >> 1, bool(move & 1))
     assert wrong > 0
+
+
+def _step_by_step(seed, steps, choose, tolerance):
+    """A reference run written out step by step, as the kit first wrote it: the
+    definition :func:`references.run_arrays` and the shared paths are checked against."""
+    world = World(seed=np.random.default_rng(world_seed(seed)))
+    out = {"final": np.zeros(steps, dtype=bool), "heading_error": np.zeros(steps, np.int8),
+           "activity": np.zeros(steps, np.int8), "caught": np.zeros(steps, dtype=bool)}
+    for t in range(steps):
+        p = world.percept()
+        correct, _ = trainer.correct_move(p)
+        move = choose(p, correct)
+        out["activity"][t] = trainer.ACTIVITIES.index(trainer.activity(p))
+        before = world.catches
+        world.step(move >> 1, bool(move & 1))
+        out["final"][t] = trainer.is_right(move, (correct, trainer.ALL), tolerance)
+        out["heading_error"][t] = trainer.heading_error(move, p)
+        out["caught"][t] = world.catches != before
+    return out
+
+
+def _assert_same_run(got, want):
+    assert list(got) == list(want)
+    for key, array in want.items():
+        assert got[key].dtype == array.dtype, key
+        np.testing.assert_array_equal(got[key], array, err_msg=key)
+
+
+@pytest.mark.parametrize("tolerance", [0, 1])
+@pytest.mark.parametrize("policy", ["random", "perfect", "octant-off", "wrong"])
+def test_a_reference_is_its_step_by_step_run(policy, tolerance):
+    from dhlcs_edu.environments.robot import references
+
+    rng = np.random.default_rng(np.random.SeedSequence(4, spawn_key=(1,)))
+    want = _step_by_step(4, 400, lambda p, correct: references.policy_move(
+        policy, correct, rng), tolerance)
+    _assert_same_run(run_reference(policy, 4, 400, tolerance=tolerance), want)
+
+
+def test_all_policies_of_a_seed_together_are_each_alone():
+    from dhlcs_edu.environments.robot.references import run_references
+
+    together = run_references(REFERENCES, 2, 500, tolerance=0)
+    assert list(together) == list(REFERENCES)
+    for policy in REFERENCES:
+        _assert_same_run(together[policy], run_reference(policy, 2, 500, tolerance=0))
+    assert together["lookup"]["final"] is not together["perfect"]["final"]  # own arrays
+
+
+def test_a_lookup_robot_that_leaves_the_perfect_path_is_run_on_its_own(monkeypatch):
+    """Where the lookup controller's move differs from the perfect one on the perfect
+    robot's path, its own path is driven (here a table that never passes up escape)."""
+    from dhlcs_edu.environments.robot import references
+
+    real = references._tables
+
+    def broken(path, wiring):
+        tables = real(path, wiring)
+        tables["coordinator3"] = dict.fromkeys(tables["coordinator3"], 0)
+        return tables
+
+    monkeypatch.setattr(references, "_tables", broken)
+    tables = broken(references.drive(3, STEPS, None, references._perfect_move),
+                    references.HIERARCHICAL)
+    want = _step_by_step(3, STEPS, lambda p, _: references.lookup_move(
+        tables, references.HIERARCHICAL, references.encode(p)), 0)
+    got = references.run_references(("perfect", "lookup"), 3, STEPS, tolerance=0)
+    _assert_same_run(got["lookup"], want)
+    assert not want["final"].all()  # it did leave the path
+    _assert_same_run(got["perfect"], run_reference("perfect", 3, STEPS, tolerance=0))
+
+
+@pytest.mark.parametrize("wiring", ["hierarchical", "flat", "monolithic"])
+def test_the_lookup_tables_count_every_step(wiring):
+    """Per LCS and input: the trainer's most frequent answer over the perfect robot's
+    steps, counted here one step at a time (ties: the smaller answer)."""
+    from collections import Counter
+
+    from dhlcs_edu.environments.robot import references
+    from dhlcs_edu.environments.robot.hierarchy import WIRINGS
+
+    w = WIRINGS[wiring]
+    path = references.drive(5, 900, None, references._perfect_move)
+    counts = {}
+    for p in path.percepts:
+        answers, inputs = references._right_outputs(w, p, references.encode(p))
+        for name, answer in answers.items():
+            counts.setdefault(name, {}).setdefault(inputs[name], Counter())[answer] += 1
+    want = {name: {key: min(c, key=lambda a: (-c[a], a)) for key, c in table.items()}
+            for name, table in counts.items()}
+    got = references.lookup_tables(5, 900, wiring=w)
+    assert got == want and all(list(got[n]) == list(want[n]) for n in want)

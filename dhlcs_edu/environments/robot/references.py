@@ -157,15 +157,16 @@ def _perfect_move(percept: Percept) -> int:
 def _tables(path: Path, wiring: Wiring) -> dict[str, dict[int, int]]:
     """:func:`lookup_tables` from the perfect robot's path."""
     counts: dict[str, dict[int, Counter]] = {n.name: {} for n in wiring.nodes}
-    seen: dict[tuple, tuple[dict, dict]] = {}  # the answers depend on these alone
+    steps: Counter = Counter()  # the answers depend on (situation, message) alone
+    first: dict[tuple, Percept] = {}
     for p in path.percepts:
-        message = encode(p)
-        key = (trainer.situation(p), message)
-        if key not in seen:
-            seen[key] = _right_outputs(wiring, p, message)
-        answers, inputs = seen[key]
+        key = (trainer.situation(p), encode(p))
+        steps[key] += 1
+        first.setdefault(key, p)
+    for key, n in steps.items():  # in the order first seen, so each table's too
+        answers, inputs = _right_outputs(wiring, first[key], key[1])
         for name, answer in answers.items():
-            counts[name].setdefault(inputs[name], Counter())[answer] += 1
+            counts[name].setdefault(inputs[name], Counter())[answer] += n
     return {name: {key: min(c, key=lambda a: (-c[a], a)) for key, c in table.items()}
             for name, table in counts.items()}
 
