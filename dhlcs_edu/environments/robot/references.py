@@ -31,7 +31,13 @@ Each reference is run on the world of :func:`~dhlcs_edu.environments.robot.contr
 (the same object starts a controller with that seed sees, as long as the
 robot's moves agree) and returns the arrays of
 :meth:`~dhlcs_edu.environments.robot.controller.Controller.run` without the
-per-LCS ones.
+per-LCS ones, built in one place from the robot's :class:`Path` (:func:`run_arrays`).
+:func:`run_references` runs every policy of a seed, each exactly as alone: the world
+is a function of its seed and of the moves it is given, so the lookup robot, which
+tabulates on the perfect robot's path, drives that path again only where its move
+differs from the perfect move somewhere on it (checked, never assumed; for the
+hierarchical, flat and monolithic wirings on seeds 0-9 × 20,000 steps it never does:
+its path is the perfect robot's, and so are its arrays).
 """
 
 from __future__ import annotations
