@@ -65,6 +65,8 @@ def engine_rows(steps: int, batch_steps: int) -> list[tuple[str, float, str, str
     ):
         unit = "run-cycles/s" if "batched" in label else "cycles/s"
         rows.append((label, value, unit, target))
+    rows.append(("naive reference again, after these rows", bench_naive(steps), "cycles/s",
+                 "(the host's drift within the run)"))
     return [(label, v, unit, target, v / naive) for label, v, unit, target in rows]
 
 
@@ -148,8 +150,11 @@ can drift within one bench run, so the experiment's work is stated against both.
 
 def robot_rows(steps: int, naive: float) -> list[tuple]:
     """The robot's rows; ``naive``: the naive reference's cycles/s of the same run, so
-    each speed is also stated as a multiple of it (hosts of one kind differ by up to 2x)."""
-    rows = [(label, v, "steps/s", target, v / naive) for label, v, target in (
+    each speed is also stated as a multiple of it (hosts of one kind differ by up to 2x;
+    it is measured again just before these rows, since a host drifts within a run)."""
+    rows = [("naive pure-Python reference, just before these rows", naive, "cycles/s", "",
+             1.0)]
+    rows += [(label, v, "steps/s", target, v / naive) for label, v, target in (
         ("full step (world + 5 LCSs), no records, best of 3",
          bench_controller(steps, False), ">= 1.0x naive"),
         ("full step (world + 5 LCSs), StepRecord each, best of 3",
@@ -175,7 +180,7 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
 def print_table(rows) -> None:
     print(f"{'benchmark':<54} {'value':>12} {'unit':<13} {'x naive':>8}  target")
     for label, value, unit, target, *ratio in rows:
-        r = f"{ratio[0]:8.1f}" if ratio else " " * 8
+        r = f"{ratio[0]:8.2f}" if ratio else " " * 8  # 0.99 must not read as 1.0
         number = f"{value:12,.1f}" if unit.startswith("s ") else f"{value:12,.0f}"
         print(f"{label:<54} {number} {unit:<13} {r}  {target}")
 
@@ -202,7 +207,7 @@ def main(argv: list[str] | None = None) -> int:
         print()
         print("robot: the paper's hierarchical controller on the default layout "
               "(experiments/paper.toml)")
-        print_table(robot_rows(10000, rows[0][1]))
+        print_table(robot_rows(10000, bench_naive(args.steps)))
     return 0
 
 
