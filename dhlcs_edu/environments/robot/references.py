@@ -136,21 +136,32 @@ def drive(seed: int, steps: int, layout: Layout | None,
     return Path(percepts, moves, caught)
 
 
+def verdict_table(tolerance: int = trainer.HEADING_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
+    """The trainer's verdicts on every 4-bit move given every correct move, as two
+    (16, 16) tables indexed ``[correct, move]``: eq. (1)'s "correct move"
+    (:func:`trainer.is_right`, the heading within ``tolerance`` octants) and the heading
+    error (:func:`trainer.heading_error`). A reference's path is judged by looking its
+    moves up here, so the trainer stays the one judge."""
+    codes = range(16)
+    ok = np.array([[trainer.is_right(m, (c, trainer.ALL), tolerance) for m in codes]
+                   for c in codes], dtype=bool)
+    error = np.array([[trainer.heading_error(m, None, c) for m in codes] for c in codes],
+                     dtype=np.int8)
+    return ok, error
+
+
 def run_arrays(path: Path, tolerance: int = trainer.HEADING_TOLERANCE
                ) -> dict[str, np.ndarray]:
     """A reference's per-step arrays from its path, the one place they are built:
-    ``final`` (bool, :func:`trainer.is_right` against the correct move), ``heading_error``
-    (int8, :func:`trainer.heading_error`), ``activity`` (int8, :func:`activity_index`)
-    and ``caught`` (bool), as :meth:`Controller.run` names them."""
+    ``final`` (bool) and ``heading_error`` (int8) by the trainer's verdicts on each move
+    against the correct move (:func:`verdict_table`), ``activity`` (int8,
+    :func:`activity_index`) and ``caught`` (bool), as :meth:`Controller.run` names them."""
     steps = len(path.moves)
     correct = np.fromiter((trainer.correct_move(p)[0] for p in path.percepts),
                           dtype=np.int64, count=steps)
     moves = np.asarray(path.moves, dtype=np.int64).reshape(steps)
-    d = ((moves >> 1) - (correct >> 1)) % 8  # trainer.octant_difference
-    off = np.minimum(d, 8 - d)
-    moved = (moves & 1) == 1  # the correct move's move bit is 1
-    return {"final": moved & (off <= tolerance),
-            "heading_error": np.where(moved, off, trainer.NO_MOVE).astype(np.int8),
+    ok, error = verdict_table(tolerance)
+    return {"final": ok[correct, moves], "heading_error": error[correct, moves],
             "activity": np.fromiter(map(activity_index, path.percepts), dtype=np.int8,
                                     count=steps),
             "caught": np.asarray(path.caught, dtype=bool).reshape(steps)}

@@ -165,10 +165,10 @@ def is_right(output: int | None, target: tuple[int, int],
     return care == ACTIVE_ONLY or octant_difference(output >> 1, value >> 1) <= tolerance
 
 
-def heading_error(final: int | None, p: Percept, correct: int | None = None) -> int:
+def heading_error(final: int | None, p: Percept | None, correct: int | None = None) -> int:
     """Octants between the robot's move and the correct move (0..4), or
     :data:`NO_MOVE` when the robot did not move. ``correct``: the correct move's
-    code when the caller has it already."""
+    code when the caller has it already (then ``p`` is not read and may be None)."""
     if final is None or not final & 1:
         return NO_MOVE
     return octant_difference(final >> 1, (correct_move(p)[0] if correct is None else correct) >> 1)
