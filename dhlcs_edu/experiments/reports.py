@@ -70,6 +70,18 @@ def identical_to(comparison: Comparison) -> dict[str, str]:
     return same
 
 
+PLOT_POINTS = 2000
+"""At most about this many points of each curve are drawn (every k-th step, the first and
+the last always): a figure 1,000 pixels wide shows no more, and drawing all 20,000 steps of
+some hundred curves and bands took seconds. The CSV and the tables keep every step."""
+
+
+def plotted_steps(steps: int) -> np.ndarray:
+    """The 0-based steps drawn of a ``steps``-step curve (:data:`PLOT_POINTS`)."""
+    every = max(1, steps // PLOT_POINTS)
+    return np.unique(np.r_[0, np.arange(every - 1, steps, every), steps - 1])
+
+
 def _figure(size):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -86,19 +98,20 @@ def write_png(comparison: Comparison, path: Path) -> None:
     same = identical_to(comparison)
     fig = _figure((9, 10.5))
     ax, ax2, ax3 = fig.subplots(3, 1, sharex=True)
-    x = np.arange(1, exp.steps + 1)
+    at = plotted_steps(exp.steps)
+    x = at + 1
     for v in exp.labels:
         style = (0, (2, 3)) if v in same else ("--" if v.endswith("-intended") else "-")
         label = f"{v} (identical to {same[v]})" if v in same else v
-        curves = comparison.curves(v)
+        curves = comparison.curves(v)[:, at]
         lo, hi = band(curves)
         (line,) = ax.plot(x, curves.mean(axis=0), linestyle=style, lw=1.4, label=label)
         ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.12, lw=0)
-        windows = comparison.windows(v)
+        windows = comparison.windows(v)[:, at]
         lo, hi = band(windows)
         ax2.plot(x, windows.mean(axis=0), linestyle=style, lw=1.0, color=line.get_color())
         ax2.fill_between(x, lo, hi, color=line.get_color(), alpha=0.10, lw=0)
-        exact = comparison.exact_windows(v)
+        exact = comparison.exact_windows(v)[:, at]
         lo, hi = band(exact)
         ax3.plot(x, exact.mean(axis=0), linestyle=style, lw=1.0, color=line.get_color())
         ax3.fill_between(x, lo, hi, color=line.get_color(), alpha=0.10, lw=0)
@@ -109,7 +122,7 @@ def write_png(comparison: Comparison, path: Path) -> None:
         values = (comparison.curves(policy), comparison.windows(policy),
                   comparison.exact_windows(policy))
         for a, v in zip((ax, ax2, ax3), values, strict=True):
-            a.plot(x, v.mean(axis=0), color=greys.get(policy, "0.5"), lw=0.9,
+            a.plot(x, v[:, at].mean(axis=0), color=greys.get(policy, "0.5"), lw=0.9,
                    linestyle=dashes.get(policy, ":"),
                    label=f"reference: {policy}" if a is ax else None)
     ax.set_ylabel("eq. (1): correct moves / total moves")
@@ -135,11 +148,12 @@ def write_lcs_png(comparison: Comparison, path: Path) -> None:
     rows = math.ceil(len(labels) / cols)
     fig = _figure((4 * cols, 2.6 * rows))
     axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, sharey=True, squeeze=False))
-    x = np.arange(1, exp.steps + 1)
+    at = plotted_steps(exp.steps)
+    x = at + 1
     for ax, label in zip(axes.ravel(), labels, strict=False):
         for name in comparison.lcs_names(label):
-            ax.plot(x, comparison.windows(label, name).mean(axis=0), lw=0.9, label=name)
-        ax.plot(x, comparison.windows(label).mean(axis=0), lw=1.2, color="black",
+            ax.plot(x, comparison.windows(label, name).mean(axis=0)[at], lw=0.9, label=name)
+        ax.plot(x, comparison.windows(label).mean(axis=0)[at], lw=1.2, color="black",
                 linestyle="--", label="final move")
         ax.set_title(label, fontsize=9)
         ax.set_ylim(-0.02, 1.02)
