@@ -74,6 +74,7 @@ class Approach:
     summary: str
     admission: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray] | None \
         = None
+    decides_as: str | None = None
 
     def admit(self, specificity: np.ndarray, has_hash: np.ndarray, matched: np.ndarray,
               strength: np.ndarray) -> np.ndarray:
@@ -222,7 +223,8 @@ A_INTENDED = Approach(
 B = Approach(
     "B", "If mclassifier & (σ < (Mean(σ) / nclassifier)), Mean over all classifiers",
     _b_literal, False,
-    "As printed: like A, degenerate; the threshold Mean(σ)/n admits only σ = 0 rules.")
+    "As printed: like A, degenerate; the threshold Mean(σ)/n admits only σ = 0 rules.",
+    decides_as="A")
 
 B_INTENDED = Approach(
     "B-intended", "our reading of B: σ < Mean(σ), Mean over all classifiers", _b_intended, False,
@@ -243,7 +245,7 @@ E = Approach(
     "As printed the threshold is (M + S)/(M + S) = 1 and σ ≤ 1 always holds: E admits every "
     "matching classifier, exactly the baseline (VAR(σ) is computed and never used). "
     "Edge case: if every rule is all-'#', M + S = 0, the threshold is 0/0 = NaN and nothing "
-    "is admitted.")
+    "is admitted.", decides_as="baseline")
 
 E_INTENDED = Approach(
     "E-intended", "our reading of E: σ ≤ Mean(σ) + STDEV(σ), over all classifiers",

@@ -197,6 +197,28 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     return Cover(victim, store.rule_text(victim), strength, generalised, threshold)
 
 
+def decides_alike(record: Cover, store: ClassifierStore, approach: Approach, x: float
+                  ) -> bool:
+    """Would ``approach`` have decided every admission test of the cover ``record``
+    (made on ``store``, as it stands now, after the cover) the way that cover's own
+    approach did? The test's answers are all a cover reads of its approach: given the
+    same draws, the same answers give the same rule (only the record's ``threshold``
+    and ``reason`` would differ). The cover tried the rule with s0, s0 - 1, ... specified
+    positions (s0 = the new rule's + ``generalised``) and was refused at all but the
+    last, which it admitted if it covered; a dynamic ``approach`` is never judged alike."""
+    if approach.admission is not None:
+        return False
+    length = store.condition_length
+    if record.replaced >= 0:
+        victim = record.replaced
+        final = length - store.symbols[victim].tolist().count(HASH)
+    else:  # no cover: the store is as it was, the victim its weakest rule again
+        victim, final = int(store.strength.argmin()), 0
+    test = Admission(store, victim, record.strength, approach, x)
+    tried = range(final + record.generalised, final - 1, -1)
+    return all(test(s)[0] == (s == final and record.replaced >= 0) for s in tried)
+
+
 def needed(pool: np.ndarray, strength: np.ndarray, cover_below: float = 0.0) -> bool:
     """Does the pool need a cover? When it is empty; and, with ``cover_below`` = φ > 0
     (Wilson's ZCS), when its total strength is below φ times the store's mean strength:

@@ -33,6 +33,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from dhlcs_edu.engine import covering, cycle
+from dhlcs_edu.engine.approaches import Approach
 from dhlcs_edu.engine.classifier_system import ClassifierSystem
 from dhlcs_edu.engine.randomness import BLOCK
 from dhlcs_edu.engine.rules import match
@@ -217,6 +218,8 @@ class Stack:
             cs.store.strength = self.strength[r]  # a view: single-run steps change the stack
         self.coefficient = np.empty((rows, n))
         self.action_code = np.empty((rows, n), dtype=np.int64)
+        self.twins: list[list[Approach]] = [[] for _ in range(rows)]
+        """Per row, the approaches it stands in for (:meth:`stand_in`)."""
         for r in range(rows):
             self.refresh(r)
         self.previous = np.array([cs.previous_winner for cs in self.systems])
@@ -227,11 +230,32 @@ class Stack:
         self._by_row = (np.empty((rows, BLOCK)), np.empty((rows, BLOCK, n)) if self.noisy
                         else None)
 
+    def stand_in(self, r: int, approaches: Sequence[Approach]) -> None:
+        """Let row r stand in for systems that differ from it only in their (built-in or
+        threshold) ``approaches``, as long as each would decide as row r's does: such a
+        system, with the same rules, strengths and streams, takes exactly row r's steps
+        while every test that reads the approach answers alike, and the approach is read
+        only by the eligible mask after each change of rules (step 3's threshold test)
+        and by covering's admission tests. Both are checked at every such moment
+        (:meth:`refresh`, :meth:`refresh_covered`, :meth:`cover`); an approach that
+        would once decide otherwise leaves :attr:`twins` ``[r]`` for good, so a twin
+        still listed at the end would have run exactly as row r ran. Row r's eligible
+        mask must be that approach's now (the caller checks it before the first step)."""
+        self.twins[r] = list(approaches)
+
+    def _twins_agree(self, r: int, eligible: np.ndarray) -> None:
+        """Keep the twins of row r whose eligible mask over its store now is ``eligible``."""
+        cs = self.systems[r]
+        self.twins[r] = [a for a in self.twins[r] if np.array_equal(
+            cycle.compute_statistics(cs.store, a, cs.params).eligible, eligible)]
+
     def refresh(self, r: int) -> None:
         """Row r's rules changed (or are new): take its derived data again."""
         group, k = self.place[r]
         cs = self.systems[r]
         stats = cs.compute_statistics()
+        if self.twins[r]:
+            self._twins_agree(r, stats.eligible)
         group.tabulate(k, stats)
         self.coefficient[r] = stats.coefficient
         self.action_code[r] = cs.store.action_code
@@ -246,6 +270,8 @@ class Stack:
             group, k = self.place[r]
             cs = self.systems[r]
             stats = cycle.compute_statistics(cs.store, cs.approach, cs.params, found)
+            if self.twins[r]:
+                self._twins_agree(r, stats.eligible)
             by_group.setdefault(group, []).append((k, rule, stats))
             self.coefficient[r] = stats.coefficient
             self.action_code[r] = cs.store.action_code
@@ -288,6 +314,9 @@ class Stack:
             cs, message = self.systems[r], int(messages[i])
             record, self.previous[r] = cycle.cover(cs.store, message, cs.approach, p,
                                                    cs.rngs["cover"], int(self.previous[r]))
+            if self.twins[r]:
+                self.twins[r] = [a for a in self.twins[r]
+                                 if covering.decides_alike(record, cs.store, a, p.x)]
             if record.replaced >= 0:
                 cs.rules_changed()
                 covered.append((i, r, record.replaced, record.threshold))

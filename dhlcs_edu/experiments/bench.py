@@ -101,18 +101,23 @@ def bench_lockstep(steps: int, seeds: int = 10, repeats: int = 3) -> float:
     return best
 
 
-def bench_lockstep_variants(steps: int, seeds: int = 5, repeats: int = 2) -> float:
+def bench_lockstep_variants(steps: int, seeds: int = 5, repeats: int = 2,
+                            arrays_only: bool = False) -> float:
     """Full steps/s per robot when every variant of the paper experiment runs with
     ``seeds`` seeds in one lockstep batch (9 variants x 5 seeds = 45 robots: one worker
-    process's share of the experiment on two cores): the best of ``repeats``."""
-    from dhlcs_edu.environments.robot.batch import run_controllers
+    process's share of the experiment on two cores): the best of ``repeats``.
+    ``arrays_only``: as the experiment runs them
+    (:func:`~dhlcs_edu.environments.robot.batch.run_results`: B and E as printed are
+    checked, not run), so the speed counts the runs' results, not the robots simulated."""
+    from dhlcs_edu.environments.robot.batch import run_controllers, run_results
     from dhlcs_edu.experiments.robot import DEFAULT_VARIANTS, RobotExperiment
 
     best = 0.0
+    run = run_results if arrays_only else run_controllers
     for _ in range(repeats):
         exp = RobotExperiment()
         controllers = [exp.controller(v, s) for v in DEFAULT_VARIANTS for s in range(seeds)]
-        seconds = _timed(lambda c=controllers: run_controllers(c, steps))
+        seconds = _timed(lambda c=controllers: run(c, steps))
         best = max(best, len(controllers) * steps / seconds)
     return best
 
@@ -162,7 +167,10 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
         ("full step, 10 robots in lockstep, per robot",
          bench_lockstep(steps), ">= 2.5x naive"),
         ("full step, 9 variants x 5 seeds in lockstep, per robot",
-         bench_lockstep_variants(steps // 4), ""))]
+         bench_lockstep_variants(steps // 4), ""),
+        ("the same 45 runs' arrays as the experiment takes them, per run",
+         bench_lockstep_variants(steps // 4, arrays_only=True),
+         "B and E as printed checked, not run"))]
     seconds, writing, peak_mib, runs, steps, refs = bench_paper_experiment()
     after = bench_naive(NAIVE_AFTER)
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",

@@ -28,7 +28,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from dhlcs_edu.environments.robot.batch import run_controllers
+from dhlcs_edu.environments.robot.batch import run_results
 from dhlcs_edu.environments.robot.references import run_references
 from dhlcs_edu.environments.robot.wiring import WIRINGS
 from dhlcs_edu.experiments.comparison import Comparison
@@ -59,7 +59,8 @@ def batch_job(exp: RobotExperiment, wiring: str, runs: Sequence[tuple[str, str]]
               seeds: Sequence[int], job: int = -1
               ) -> list[tuple[str, int, dict[str, np.ndarray]]]:
     """The runs of every ``(label, variant)`` of ``runs`` with every seed, all in one
-    lockstep batch (:func:`run_controllers`: the approaches may differ): for each, exactly
+    lockstep batch (:func:`run_results`: the approaches may differ, and a variant whose
+    approach decides as another's is checked rather than run): for each, exactly
     ``exp.controller(variant, seed, wiring).run(exp.steps)``, computed faster (a
     top-level function, so process pools and dask workers can import it). In a worker
     of :func:`compare`'s pool, ``(job, steps done)`` goes to its progress queue every
@@ -69,7 +70,7 @@ def batch_job(exp: RobotExperiment, wiring: str, runs: Sequence[tuple[str, str]]
     reports = _REPORTS
     progress = None if reports is None else (lambda t: reports.put((job, t)))
     return [(label, s, arrays) for (label, s), arrays in zip(
-        keys, run_controllers(controllers, exp.steps, progress, PROGRESS_EVERY),
+        keys, run_results(controllers, exp.steps, progress, PROGRESS_EVERY),
         strict=True)]
 
 

@@ -64,7 +64,7 @@ from dhlcs_edu.environments.robot.sensors import encode_all
 from dhlcs_edu.environments.robot.wiring import levels
 from dhlcs_edu.errors import check_int
 
-__all__ = ["run_controllers"]
+__all__ = ["run_controllers", "run_results"]
 
 MAX_MESSAGE_BITS = 12
 """Every system's tables hold every message it can read: 2**12 of them (the flat
@@ -104,6 +104,95 @@ def run_controllers(controllers: Sequence[Controller], steps: int,
     finally:
         batch.release()
     return batch.results(steps)
+
+
+def run_results(controllers: Sequence[Controller], steps: int,
+                progress: Callable[[int], None] | None = None, every: int = 100
+                ) -> list[dict[str, np.ndarray]]:
+    """What :func:`run_controllers` returns (item k exactly ``controllers[k].run(steps)``'s
+    arrays), for a caller that keeps only the arrays: a controller whose approach
+    ``decides_as`` another's (:class:`~dhlcs_edu.engine.approaches.Approach`: B as printed
+    decides as A, E as printed as the baseline) and that is otherwise an earlier
+    controller of the batch (the same seed, hence the same rules, strengths, streams and
+    world) is not run while that one's run stands in for it: every test that reads the
+    approach, along the whole run, is checked to answer alike
+    (:meth:`~dhlcs_edu.engine.stack.Stack.stand_in`). Where a test would once answer
+    otherwise, that controller is run after the batch, as a batch of its own. So the
+    arrays are always a single run's (tested). A controller that was not run is marked
+    as in a stopped batch (:data:`STOPPED`), so no batch takes it for a fresh one; every
+    other is left as its run leaves it."""
+    check_int("steps", steps, 0)
+    _check(controllers)
+    leaders: list[int] = []
+    twin_of: dict[int, int] = {}  # controller -> the leader standing in for it
+    for k, c in enumerate(controllers):
+        lead = next((j for j in leaders if _alike(controllers[j], c)), None)
+        if lead is None:
+            leaders.append(k)
+        else:
+            twin_of[k] = lead
+    out: list[dict[str, np.ndarray] | None] = [None] * len(controllers)
+    if not twin_of or steps == 0 or any(cs.store.condition_length > MAX_MESSAGE_BITS
+                                       for cs in controllers[0].systems.values()):
+        return run_controllers(controllers, steps, progress, every)
+    batch = _Batch([controllers[j] for j in leaders], steps)
+    row_of = {j: i for i, j in enumerate(leaders)}
+    for k, lead in twin_of.items():
+        for node in batch.nodes:
+            r = node.rows.start + row_of[lead]
+            batch.stack.stand_in(r, [*batch.stack.twins[r],
+                                     controllers[k].systems[node.name].approach])
+    try:
+        for t in range(steps):
+            batch.step(t)
+            if progress is not None and ((t + 1) % every == 0 or t + 1 == steps):
+                progress(t + 1)
+    except BaseException:
+        for c in controllers:
+            c.cycle = STOPPED
+        raise
+    finally:
+        batch.release()
+    for j, arrays in zip(leaders, batch.results(steps), strict=True):
+        out[j] = arrays
+    diverged = []
+    for k, lead in twin_of.items():
+        held = all(controllers[k].systems[node.name].approach in
+                   batch.stack.twins[node.rows.start + row_of[lead]] for node in batch.nodes)
+        if held:
+            out[k] = {name: a.copy() for name, a in out[lead].items()}
+            controllers[k].cycle = STOPPED
+        else:
+            diverged.append(k)
+    if diverged:
+        for k, arrays in zip(diverged, run_controllers([controllers[k] for k in diverged],
+                                                       steps), strict=True):
+            out[k] = arrays
+    return out
+
+
+def _alike(lead: Controller, c: Controller) -> bool:
+    """May ``lead``'s run stand in for ``c``'s: is ``c`` ``lead`` but for an approach that
+    ``decides_as`` ``lead``'s, with the same seed, the same rules, strengths and streams
+    in every system, and every system's eligible mask the same now (a batch's
+    controllers share all else)?"""
+    if c.seed != lead.seed:
+        return False
+    for name, cs in c.systems.items():
+        other = lead.systems[name]
+        if (cs.approach.decides_as != other.approach.name
+                or cs.approach.admission is not None or other.approach.admission is not None):
+            return False
+        same = (np.array_equal(cs.store.symbols, other.store.symbols)
+                and np.array_equal(cs.store.actions, other.store.actions)
+                and np.array_equal(cs.store.strength, other.store.strength)
+                and all(g.bit_generator.state == other.rngs[key].bit_generator.state
+                        for key, g in cs.rngs.items())
+                and np.array_equal(cs.compute_statistics().eligible,
+                                   other.compute_statistics().eligible))
+        if not same:
+            return False
+    return True
 
 
 def _check(controllers: Sequence[Controller]) -> None:
