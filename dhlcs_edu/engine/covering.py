@@ -33,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from dhlcs_edu.engine.approaches import APPROACHES, BUILT_IN, Approach
+from dhlcs_edu.engine.randomness import coin_flips, permutation_list
 from dhlcs_edu.engine.rules import HASH
 from dhlcs_edu.engine.store import ClassifierStore
 
@@ -64,10 +65,10 @@ def condition_for(message: int, length: int, p_cover_hash: float,
 
 def _condition_codes(message: int, length: int, p_cover_hash: float,
                      rng: np.random.Generator) -> list[int]:
-    """:func:`condition_for` as a plain list (one draw of ``length`` uniforms)."""
-    hashes = rng.random(length) < p_cover_hash
-    return [HASH if h else (message >> (length - 1 - k)) & 1
-            for k, h in enumerate(hashes.tolist())]
+    """:func:`condition_for` as a plain list (one draw of ``length`` uniforms, each
+    compared with ``p_cover_hash`` as a Python float: the same comparison)."""
+    return [HASH if u < p_cover_hash else (message >> (length - 1 - k)) & 1
+            for k, u in enumerate(rng.random(length).tolist())]
 
 
 def admits(approach: Approach, specificity: np.ndarray, has_hash: np.ndarray, x: float,
@@ -92,7 +93,9 @@ the store's histogram of specified positions (tested against the plain call)."""
 
 _MEMO: dict[tuple, object] = {}
 _MEMO_LIMIT = 1 << 16
-"""Thresholds of :data:`SYMMETRIC` approaches by (name, X, histogram); emptied when full."""
+"""Thresholds of :data:`SYMMETRIC` approaches by (name, X, histogram), and the outcomes
+of covering's generalisation by (name, X, the other rules' histogram, the new rule's
+specified positions); emptied when full."""
 
 
 def histogram(specificity: np.ndarray, length: int) -> list[int]:
@@ -104,14 +107,17 @@ def histogram(specificity: np.ndarray, length: int) -> list[int]:
 def remembered(approach: Approach, x: float, counts: list[int], compute):
     """A :data:`SYMMETRIC` approach's threshold over a store with this σ ``histogram``:
     remembered, or ``compute()`` (its threshold over any such store) the first time."""
-    key = (approach.name, x, tuple(counts))
-    t = _MEMO.get(key)
-    if t is None:
-        t = compute()
+    return _remembered((approach.name, x, tuple(counts)), compute)
+
+
+def _remembered(key: tuple, compute):
+    found = _MEMO.get(key)
+    if found is None:
+        found = compute()
         if len(_MEMO) >= _MEMO_LIMIT:
             _MEMO.clear()
-        _MEMO[key] = t
-    return t
+        _MEMO[key] = found
+    return found
 
 
 class Admission:
@@ -129,7 +135,7 @@ class Admission:
         self.arrays: tuple | None = None
         self.counts: list[int] | None = None
         if SYMMETRIC.get(approach.name) is approach:
-            self.counts = histogram(store.specificity, self.length)
+            self.counts = store.histogram.copy()
             self.counts[int(store.specificity[victim] * self.length + 0.5)] -= 1  # others
         self.strength = strength
 
@@ -143,6 +149,25 @@ class Admission:
         counts[specified] -= 1
         s = specified / self.length
         return bool(s <= t if self.approach.inclusive else s < t), float(t)
+
+    def generalise(self, specified: int) -> tuple[int, bool, float]:
+        """Step 4 of covering for a rule with ``specified`` positions: (how many of them
+        become '#', admitted, the threshold then). One more becomes '#' while the
+        approach refuses the rule and some position is still specified. For a
+        :data:`SYMMETRIC` approach the outcome, a function of the other rules' histogram
+        alone, is remembered as well."""
+        if self.counts is None:
+            return self._generalised(specified)
+        key = ("generalise", self.approach.name, self.x, tuple(self.counts), specified)
+        return _remembered(key, lambda: self._generalised(specified))
+
+    def _generalised(self, specified: int) -> tuple[int, bool, float]:
+        generalised = 0
+        while True:
+            ok, threshold = self(specified - generalised)
+            if ok or generalised == specified:
+                return generalised, ok, threshold
+            generalised += 1
 
     def _set(self, specified: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """The store's σ, '#'-flags (and strengths, for a dynamic approach: the covered
@@ -170,22 +195,23 @@ class Admission:
 def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
           p_cover_hash: float, rng: np.random.Generator) -> Cover:
     """Replace the weakest rule by one that matches ``message`` and that ``approach``
-    admits (generalised as far as needed); changes ``store`` in place."""
+    admits (generalised as far as needed); changes ``store`` in place.
+
+    The draws, in order: ``length`` uniforms (the '#'s), the action bits
+    (``rng.integers(0, 2, size=A, dtype=np.int8)``) and the order in which positions
+    become '#' (``rng.permutation(length)``); taken by cheaper calls that give the same
+    numbers and leave ``rng`` in the same state (:func:`~dhlcs_edu.engine.randomness.coin_flips`,
+    :func:`~dhlcs_edu.engine.randomness.permutation_list`)."""
     length = store.condition_length
     codes = _condition_codes(message, length, p_cover_hash, rng)
-    action = rng.integers(0, 2, size=store.action_length, dtype=np.int8)
+    action = coin_flips(rng, store.action_length)
     strength = float(np.add.reduce(store.strength)) / store.n  # the mean, as ndarray.mean()
     victim = int(store.strength.argmin())
     admitted = Admission(store, victim, strength, approach, x)
-    order = rng.permutation(length).tolist()  # plain lists: the loop reads single positions
-    generalised = 0
-    while True:
-        specified = [k for k in order if codes[k] != HASH]
-        ok, threshold = admitted(len(specified))
-        if ok or not specified:
-            break
-        codes[specified[0]] = HASH
-        generalised += 1
+    specified = [k for k in permutation_list(rng, length) if codes[k] != HASH]
+    generalised, ok, threshold = admitted.generalise(len(specified))
+    for k in specified[:generalised]:  # in the drawn order
+        codes[k] = HASH
     if not ok:
         return Cover(-1, None, 0.0, generalised, threshold,
                      f"approach {approach.name} refuses even the all-'#' rule "
@@ -194,7 +220,8 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     store.actions[victim] = action
     store.strength[victim] = strength
     store.refresh(victim)
-    return Cover(victim, store.rule_text(victim), strength, generalised, threshold)
+    return Cover(victim, str(store.rule_of(codes, int(store.action_code[victim]))), strength,
+                 generalised, threshold)
 
 
 def needed(pool: np.ndarray, strength: np.ndarray, cover_below: float = 0.0) -> bool:

@@ -24,6 +24,42 @@ def generators(seed: int) -> dict[str, np.random.Generator]:
     return {name: np.random.Generator(np.random.PCG64(s)) for name, s in zip(PURPOSES, children, strict=True)}
 
 
+def coin_flips(rng: np.random.Generator, n: int) -> list[int]:
+    """``rng.integers(0, 2, size=n, dtype=np.int8).tolist()``: the same n fair bits, and
+    ``rng`` left in the same state, without the call's fixed cost (about 10 µs; a cover
+    draws its action bits here).
+
+    numpy draws each int8 in [0, 2) from one byte of a 32-bit draw, low byte first, four
+    bytes per draw, the last draw's unused bytes thrown away; Lemire's method with a
+    range of 2 keeps the byte's top bit and never rejects. The 32-bit draws are the bit
+    generator's own ``next_uint32`` (for PCG64: half of a 64-bit output, the other half
+    kept for the next 32-bit draw of any call), called here through numpy's ctypes
+    interface, under the bit generator's lock as numpy's own calls are. Tested against
+    numpy's call, bits and generator state."""
+    bits: list[int] = []
+    if n <= 0:
+        rng.integers(0, 2, size=n, dtype=np.int8)  # numpy's own answer to n = 0 (or error)
+        return bits
+    bit_generator = rng.bit_generator
+    raw = bit_generator.ctypes
+    with bit_generator.lock:
+        for _ in range(-(-n // 4)):
+            word = raw.next_uint32(raw.state)
+            bits += (word >> 7 & 1, word >> 15 & 1, word >> 23 & 1, word >> 31 & 1)
+    del bits[n:]
+    return bits
+
+
+def permutation_list(rng: np.random.Generator, n: int) -> list[int]:
+    """``rng.permutation(n).tolist()``: the same order, ``rng`` left in the same state.
+    ``Generator.permutation(n)`` shuffles ``arange(n)``; ``Generator.shuffle`` of a list
+    takes the same draws (one bounded draw per position, from the last down) and swaps
+    the same items, without the array's cost. Tested against numpy's call."""
+    order = list(range(n))
+    rng.shuffle(order)
+    return order
+
+
 class BlockStream:
     """Per-cycle random draws taken ``BLOCK`` cycles at a time.
 

@@ -161,8 +161,9 @@ def bits_to_str(value: int, length: int) -> str:
 
 
 def symbols_to_str(row: np.ndarray) -> str:
-    """A row of condition codes as text."""
-    return "".join([SYMBOLS[s] for s in np.asarray(row).tolist()])
+    """A row of condition codes (an array, or a list of ints) as text."""
+    codes = row if isinstance(row, list) else np.asarray(row).tolist()
+    return "".join([SYMBOLS[s] for s in codes])
 
 
 def encode_message(messages, lengths: tuple[int, ...]) -> int:

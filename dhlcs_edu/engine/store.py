@@ -5,8 +5,8 @@ consists of 164 rules", each with "initial strength equal to 50".
 
 The canonical data are two small integer arrays, ``symbols`` (N, L) with codes
 0, 1, 2 (= '#') and ``actions`` (N, A) of bits, plus ``strength`` (N,). Every
-other array (the match masks, σ, the '#'-flags) is derived by :meth:`refresh`,
-which the GA calls after it changes rules.
+other array (the match masks, σ, the '#'-flags) and the σ histogram are derived by
+:meth:`refresh`, which the GA calls after it changes rules (covering: for its one rule).
 """
 
 from __future__ import annotations
@@ -42,6 +42,9 @@ class ClassifierStore:
     action_code: np.ndarray = field(init=False, repr=False)
     specificity: np.ndarray = field(init=False, repr=False)
     has_hash: np.ndarray = field(init=False, repr=False)
+    histogram: list[int] = field(init=False, repr=False)
+    """σ's histogram: ``histogram[s]`` rules have s specified (non-'#') positions, σ = s/L
+    (what a built-in approach's threshold depends on; kept by :meth:`refresh`)."""
 
     def __post_init__(self) -> None:
         self.symbols = np.ascontiguousarray(self.symbols, dtype=np.int8)
@@ -51,7 +54,8 @@ class ClassifierStore:
 
     def refresh(self, row: int | None = None) -> None:
         """Recompute the derived arrays after the rules changed (``row``: only that rule
-        changed; its entries are computed by the same functions, into new arrays)."""
+        changed; its entries are computed by the same formulas, into new arrays, so a
+        record holding the old arrays keeps them as they were)."""
         if row is not None:
             codes = self.symbols[row].tolist()  # plain ints: one short row
             care = value = action = 0
@@ -59,21 +63,23 @@ class ClassifierStore:
                 care, value = (care << 1) | (c != HASH), (value << 1) | (c == 1)
             for bit in self.actions[row].tolist():
                 action = (action << 1) | bit
-            specified = len(codes) - codes.count(HASH)
-            for name, entry in (("care", care), ("value", value), ("action_code", action),
-                                ("specificity", specified / len(codes)),
-                                ("has_hash", specified < len(codes))):
-                self._set_row(name, row, entry)
+            length = len(codes)
+            specified = length - codes.count(HASH)
+            histogram = self.histogram
+            histogram[int(self.specificity[row] * length + 0.5)] -= 1  # the rule replaced
+            histogram[specified] += 1
+            self.care = _with(self.care, row, care)
+            self.value = _with(self.value, row, value)
+            self.action_code = _with(self.action_code, row, action)
+            self.specificity = _with(self.specificity, row, specified / length)
+            self.has_hash = _with(self.has_hash, row, specified < length)
             return
         self.care, self.value = encode_conditions(self.symbols)
         self.action_code = encode_bits(self.actions)
         self.specificity = specificity(self.symbols)
         self.has_hash = (self.symbols == HASH).any(axis=1)
-
-    def _set_row(self, name: str, row: int, value: np.ndarray) -> None:
-        array = getattr(self, name).copy()
-        array[row] = value
-        setattr(self, name, array)
+        specified = (self.symbols != HASH).sum(axis=1)
+        self.histogram = np.bincount(specified, minlength=self.condition_length + 1).tolist()
 
     @property
     def n(self) -> int:
@@ -90,12 +96,17 @@ class ClassifierStore:
 
     def rule(self, i: int) -> Rule:
         """Classifier i as a :class:`Rule`."""
-        text = symbols_to_str(self.symbols[i])
+        return self.rule_of(self.symbols[i].tolist(), int(self.action_code[i]))
+
+    def rule_of(self, codes: list[int], action_code: int) -> Rule:
+        """The :class:`Rule` with condition ``codes`` (0, 1, 2 = '#') and action
+        ``action_code`` (its bits as one integer), split as this store's conditions."""
+        text = symbols_to_str(codes)
         conds, start = [], 0
         for n in self.split:
             conds.append(text[start:start + n])
             start += n
-        return Rule(tuple(conds), bits_to_str(int(self.action_code[i]), self.action_length))
+        return Rule(tuple(conds), bits_to_str(action_code, self.action_length))
 
     def rule_text(self, i: int) -> str:
         return str(self.rule(i))
@@ -106,6 +117,13 @@ class ClassifierStore:
     def copy(self) -> ClassifierStore:
         return ClassifierStore(self.symbols.copy(), self.actions.copy(), self.strength.copy(),
                                self.split)
+
+
+def _with(array: np.ndarray, row: int, entry) -> np.ndarray:
+    """A copy of ``array`` with ``entry`` at ``row``."""
+    array = array.copy()
+    array[row] = entry
+    return array
 
 
 def store_from_rules(rules: str | list[str] | list[Rule], initial_strength: float
