@@ -251,9 +251,10 @@ def may_need(admitted: np.ndarray, strength: np.ndarray, cover_below: float = 0.
     other run certainly does not (its pool is not empty and, with φ > 0 and no negative
     strength, its strongest member alone reaches φ × the mean). The caller asks
     :func:`needed` itself for the runs marked, so the answers are exactly a single run's."""
-    strongest = np.where(admitted, strength, -np.inf).max(axis=1)  # -inf: an empty pool
     if cover_below == 0:
-        return strongest == -np.inf
+        return ~admitted.any(axis=1)  # the empty pools
     if strength.min() < 0:
         return np.ones(len(strength), dtype=bool)  # never seen: ask every run
+    # each pool's strongest member (-inf: an empty pool), read where admitted
+    strongest = np.maximum.reduce(strength, axis=1, where=admitted, initial=-np.inf)
     return ~(strongest * strength.shape[1] >= cover_below * np.add.reduce(strength, axis=1))

@@ -240,15 +240,16 @@ class Stack:
         """Rows whose one rule covering replaced (``covered``: (row, rule, the threshold
         covering found)): take their derived data again
         (:func:`~dhlcs_edu.engine.cycle.compute_statistics`, given that threshold), each
-        group's tables in one go (:meth:`Group.tabulate_covered`)."""
+        group's tables in one go (:meth:`Group.tabulate_covered`). A cover changes no
+        other rule, so only the rule's own bid coefficient and action code change."""
         by_group: dict[Group, list[tuple[int, int, cycle.Statistics]]] = {}
         for r, rule, found in covered:
             group, k = self.place[r]
             cs = self.systems[r]
             stats = cycle.compute_statistics(cs.store, cs.approach, cs.params, found)
             by_group.setdefault(group, []).append((k, rule, stats))
-            self.coefficient[r] = stats.coefficient
-            self.action_code[r] = cs.store.action_code
+            self.coefficient[r, rule] = stats.coefficient[rule]
+            self.action_code[r, rule] = cs.store.action_code[rule]
         for group, members in by_group.items():
             group.tabulate_covered(members)
 
@@ -301,7 +302,8 @@ class Stack:
         n = admitted.shape[1]
         for group, pairs in by_group.items():
             at, members = (np.array(column) for column in zip(*pairs, strict=True))
-            taken = [np.empty((len(at), n), dtype=dtype) for dtype in (bool, float, bool)]
+            taken = [None if array is None else np.empty((len(at), n), dtype=array.dtype)
+                     for array in (admitted, rates, matched)]  # only what the caller reads
             group.take(messages[at], *taken, members=members)
             for array, new in zip((admitted, rates, matched), taken, strict=True):
                 if array is not None:
