@@ -150,14 +150,16 @@ class Group:
         """Members whose one rule covering replaced (``covered``: (k, rule, statistics
         now)): their statistics, and their tables in that rule's column only (a rule's
         matches are its own), all in one go."""
-        members = [k for k, _, _ in covered]
-        rules = [rule for _, rule, _ in covered]
-        self.threshold[members] = [stats.threshold for _, _, stats in covered]
-        self.eligible[members] = [stats.eligible for _, _, stats in covered]
-        stores = [self.systems[k].store for k in members]
-        care = np.array([store.care[rule] for store, rule in zip(stores, rules, strict=True)])
-        value = np.array([store.value[rule] for store, rule in zip(stores, rules, strict=True)])
-        self.matched[members, :, rules] = match(care, value, self.every_message).T
+        care, value = [], []
+        for k, rule, _ in covered:
+            store = self.systems[k].store
+            care.append(store.care[rule])
+            value.append(store.value[rule])
+        columns = match(np.array(care), np.array(value), self.every_message).T
+        for (k, rule, stats), column in zip(covered, columns, strict=True):
+            self.threshold[k] = stats.threshold
+            self.eligible[k] = stats.eligible
+            self.matched[k, :, rule] = column
 
     def table(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Member k's ``matched``, ``admitted`` and ``rates`` for every message (M, N),
