@@ -157,7 +157,9 @@ def test_condition_for_matches_the_array_formula(length, data, p, seed):
        negative=st.booleans())
 def test_may_need_never_misses_a_run_that_needs_a_cover(seed, phi, negative):
     """covering.may_need, the batched shortcut, marks every run that needed() says needs
-    a cover (it may mark more: those then ask needed() itself)."""
+    a cover (it may mark more: those then ask needed() itself); with φ = 0 exactly those
+    (the empty pools), and with φ > 0 and no negative strength each run whose strongest
+    pool member (-inf: none) is below φ times the store's total strength over N."""
     from dhlcs_edu.engine.covering import may_need, needed
 
     rng = np.random.default_rng(seed)
@@ -169,3 +171,8 @@ def test_may_need_never_misses_a_run_that_needs_a_cover(seed, phi, negative):
     for k in range(6):
         if needed(admitted[k].nonzero()[0], strength[k], phi):
             assert marked[k]
+    if phi == 0:
+        assert marked.tolist() == (~admitted.any(axis=1)).tolist()
+    elif not negative:
+        strongest = np.where(admitted, strength, -np.inf).max(axis=1)
+        assert marked.tolist() == (strongest * 20 < phi * strength.sum(axis=1)).tolist()

@@ -175,25 +175,3 @@ def test_the_store_keeps_its_sigma_histogram(seed, lengths, rows):
         other = store.copy()
         assert store.histogram == other.histogram == covering.histogram(
             store.specificity, store.condition_length)
-
-
-@settings(max_examples=200, deadline=None)
-@given(seed=st.integers(0, 10_000), phi=st.sampled_from([0.0, 0.2, 0.5]),
-       negative=st.booleans())
-def test_may_need_with_no_phi_marks_exactly_the_runs_that_need_a_cover(seed, phi, negative):
-    """With φ = 0 the mask is exactly needed(): the empty pools. With φ > 0 it marks
-    every run whose strongest pool member is below φ × the mean (-inf: empty)."""
-    from dhlcs_edu.engine.covering import may_need, needed
-
-    rng = np.random.default_rng(seed)
-    strength = rng.random((6, 20)) * rng.choice([1.0, 50.0, 1e-3], size=(6, 1))
-    if negative:
-        strength[rng.integers(6), rng.integers(20)] = -1.0
-    admitted = rng.random((6, 20)) < rng.choice([0.0, 0.05, 0.3], size=(6, 1))
-    marked = may_need(admitted, strength, phi)
-    if phi == 0:
-        assert marked.tolist() == [needed(a.nonzero()[0], s, 0.0)
-                                   for a, s in zip(admitted, strength, strict=True)]
-    elif not negative:
-        strongest = np.where(admitted, strength, -np.inf).max(axis=1)
-        assert marked.tolist() == (strongest * 20 < phi * strength.sum(axis=1)).tolist()
