@@ -220,7 +220,7 @@ def cover(store: ClassifierStore, message: int, approach: Approach, x: float,
     store.actions[victim] = action
     store.strength[victim] = strength
     store.refresh(victim)
-    return Cover(victim, str(store.rule_of(codes, int(store.action_code[victim]))), strength,
+    return Cover(victim, store.text_of(codes, int(store.action_code[victim])), strength,
                  generalised, threshold)
 
 

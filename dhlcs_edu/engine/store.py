@@ -28,6 +28,10 @@ from dhlcs_edu.engine.rules import (
 )
 from dhlcs_edu.errors import ParameterError, check_probability
 
+_TEXTS: dict[tuple, str] = {}
+_TEXTS_LIMIT = 1 << 15
+"""Rule texts by (split, action length, condition codes, action code); emptied when full."""
+
 
 @dataclass
 class ClassifierStore:
@@ -109,7 +113,20 @@ class ClassifierStore:
         return Rule(tuple(conds), bits_to_str(action_code, self.action_length))
 
     def rule_text(self, i: int) -> str:
-        return str(self.rule(i))
+        return self.text_of(self.symbols[i].tolist(), int(self.action_code[i]))
+
+    def text_of(self, codes: list[int], action_code: int) -> str:
+        """``str(self.rule_of(codes, action_code))``, remembered (a cover's record
+        names its new rule: the formatting, done once per distinct rule, cost about a
+        fifth of a cover)."""
+        key = (self.split, self.action_length, tuple(codes), action_code)
+        text = _TEXTS.get(key)
+        if text is None:
+            text = str(self.rule_of(codes, action_code))
+            if len(_TEXTS) >= _TEXTS_LIMIT:
+                _TEXTS.clear()
+            _TEXTS[key] = text
+        return text
 
     def texts(self) -> list[str]:
         return [self.rule_text(i) for i in range(self.n)]

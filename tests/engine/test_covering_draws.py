@@ -89,9 +89,12 @@ def _plain_cover(store, message, approach, x, p_cover_hash, rng):
     store.symbols[victim], store.actions[victim] = codes, action
     store.strength[victim] = strength
     store.refresh()
-    text = symbols_to_str(codes) if len(store.split) == 1 else None
-    return victim, generalised, threshold, text, bits_to_str(int(store.action_code[victim]),
-                                                             store.action_length)
+    condition, parts = symbols_to_str(codes), []
+    for n in store.split:
+        parts.append(condition[:n])
+        condition = condition[n:]
+    action = bits_to_str(int(store.action_code[victim]), store.action_length)
+    return victim, generalised, threshold, ";".join(parts) + ":" + action
 
 
 def _same(a: float, b: float) -> bool:
@@ -136,11 +139,8 @@ def test_cover_is_the_plain_cover(seed, split, actions, p_hash, p_cover, name, c
             continue
         assert record.replaced == expected[0]
         assert record.strength == other.strength[expected[0]]
-        assert record.rule == other.rule_text(expected[0])
-        condition, action = record.rule.split(":")
-        assert action == expected[4]
-        if expected[3] is not None:
-            assert condition == expected[3]
+        assert record.rule == expected[3] == str(other.rule(expected[0]))
+        assert store.rule_text(expected[0]) == expected[3]  # remembered or not
         for field in ("symbols", "actions", "strength", "care", "value", "action_code",
                       "specificity", "has_hash", "histogram"):
             a, b = getattr(store, field), getattr(other, field)
