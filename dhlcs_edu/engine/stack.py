@@ -151,14 +151,16 @@ class Group:
         """Members whose one rule covering replaced (``covered``: (k, rule, statistics
         now)): their statistics, and their tables in that rule's column only (a rule's
         matches are its own), all in one go."""
-        members = [k for k, _, _ in covered]
-        rules = [rule for _, rule, _ in covered]
-        self.threshold[members] = [stats.threshold for _, _, stats in covered]
-        self.eligible[members] = [stats.eligible for _, _, stats in covered]
-        stores = [self.systems[k].store for k in members]
-        care = np.array([store.care[rule] for store, rule in zip(stores, rules, strict=True)])
-        value = np.array([store.value[rule] for store, rule in zip(stores, rules, strict=True)])
-        self.matched[members, :, rules] = match(care, value, self.every_message).T
+        care, value = [], []
+        for k, rule, _ in covered:
+            store = self.systems[k].store
+            care.append(store.care[rule])
+            value.append(store.value[rule])
+        columns = match(np.array(care), np.array(value), self.every_message).T
+        for (k, rule, stats), column in zip(covered, columns, strict=True):
+            self.threshold[k] = stats.threshold
+            self.eligible[k] = stats.eligible
+            self.matched[k, :, rule] = column
 
     def table(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Member k's ``matched``, ``admitted`` and ``rates`` for every message (M, N),
@@ -264,7 +266,8 @@ class Stack:
         """Rows whose one rule covering replaced (``covered``: (row, rule, the threshold
         covering found)): take their derived data again
         (:func:`~dhlcs_edu.engine.cycle.compute_statistics`, given that threshold), each
-        group's tables in one go (:meth:`Group.tabulate_covered`)."""
+        group's tables in one go (:meth:`Group.tabulate_covered`). A cover changes no
+        other rule, so only the rule's own bid coefficient and action code change."""
         by_group: dict[Group, list[tuple[int, int, cycle.Statistics]]] = {}
         for r, rule, found in covered:
             group, k = self.place[r]
@@ -273,8 +276,8 @@ class Stack:
             if self.twins[r]:
                 self._twins_agree(r, stats.eligible)
             by_group.setdefault(group, []).append((k, rule, stats))
-            self.coefficient[r] = stats.coefficient
-            self.action_code[r] = cs.store.action_code
+            self.coefficient[r, rule] = stats.coefficient[rule]
+            self.action_code[r, rule] = cs.store.action_code[rule]
         for group, members in by_group.items():
             group.tabulate_covered(members)
 
@@ -330,7 +333,8 @@ class Stack:
         n = admitted.shape[1]
         for group, pairs in by_group.items():
             at, members = (np.array(column) for column in zip(*pairs, strict=True))
-            taken = [np.empty((len(at), n), dtype=dtype) for dtype in (bool, float, bool)]
+            taken = [None if array is None else np.empty((len(at), n), dtype=array.dtype)
+                     for array in (admitted, rates, matched)]  # only what the caller reads
             group.take(messages[at], *taken, members=members)
             for array, new in zip((admitted, rates, matched), taken, strict=True):
                 if array is not None:
