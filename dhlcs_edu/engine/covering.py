@@ -232,7 +232,9 @@ def decides_alike(record: Cover, store: ClassifierStore, approach: Approach, x: 
     same draws, the same answers give the same rule (only the record's ``threshold``
     and ``reason`` would differ). The cover tried the rule with s0, s0 - 1, ... specified
     positions (s0 = the new rule's + ``generalised``) and was refused at all but the
-    last, which it admitted if it covered; a dynamic ``approach`` is never judged alike."""
+    last, which it admitted if it covered: ``approach`` decides alike when its own
+    generalisation from s0 (:meth:`Admission.generalise`) ends at the same place with the
+    same answer. A dynamic ``approach`` is never judged alike."""
     if approach.admission is not None:
         return False
     length = store.condition_length
@@ -242,8 +244,8 @@ def decides_alike(record: Cover, store: ClassifierStore, approach: Approach, x: 
     else:  # no cover: the store is as it was, the victim its weakest rule again
         victim, final = int(store.strength.argmin()), 0
     test = Admission(store, victim, record.strength, approach, x)
-    tried = range(final + record.generalised, final - 1, -1)
-    return all(test(s)[0] == (s == final and record.replaced >= 0) for s in tried)
+    generalised, admitted, _ = test.generalise(final + record.generalised)
+    return generalised == record.generalised and admitted == (record.replaced >= 0)
 
 
 def needed(pool: np.ndarray, strength: np.ndarray, cover_below: float = 0.0) -> bool:
