@@ -63,27 +63,37 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
     return tied[int(u * k)]
 
 
-_OUTSIDE = np.array([-np.inf, 0.0])
-"""Added to the effective bids: -inf outside the pool (index 0: not admitted), 0 inside."""
+_ROW_STARTS: dict[tuple[int, int], np.ndarray] = {}
+"""``arange(0, B·N, N)`` by shape (B, N): where each row of a flat (B, N) array starts."""
+
+
+def _row_starts(b: int, n: int) -> np.ndarray:
+    starts = _ROW_STARTS.get((b, n))
+    if starts is None:
+        starts = _ROW_STARTS[(b, n)] = np.arange(0, b * n, n)
+    return starts
 
 
 def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
-    # -inf outside the pool; inside, ebid + 0.0, which compares as ebid does (a look-up
-    # and an addition: cheaper than np.where over a mask)
-    masked = ebid + _OUTSIDE.take(np.asarray(admitted, dtype=bool).view(np.uint8))
+    b, n = ebid.shape
+    admitted = np.asarray(admitted, dtype=bool)
+    masked = np.where(admitted, ebid, -np.inf)  # a fresh (B, N) array: -inf outside the pool
     winner = masked.argmax(axis=1)  # the first highest bid
-    b, n = masked.shape
-    best = masked[np.arange(b), winner]
+    starts = _row_starts(b, n)
+    flat, at = masked.reshape(-1), winner + starts
+    best = flat.take(at)
+    flat[at] = -np.inf  # without the first highest bid, is another one as high? (a tie)
+    tie = flat.take(masked.argmax(axis=1) + starts) == best  # an empty pool's row too
     empty = best == -np.inf
-    tied = masked == best[:, None]  # an empty pool's row: all N entries
-    n_empty = int(np.count_nonzero(empty))
-    if n_empty:
+    if empty.any():
         winner[empty] = -1
-    if np.count_nonzero(tied) > b - n_empty + n * n_empty:  # some pool has a tie:
-        k = tied.sum(axis=1)  # the floor(u·k)-th of its k tied rules wins, the first
-        ties = ((k > 1) & ~empty).nonzero()[0]  # whose running count exceeds floor(u·k)
-        nth = (u[ties] * k[ties]).astype(np.int64)
-        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+        tie &= ~empty
+    if tie.any():  # the floor(u·k)-th of a pool's k tied rules wins: the first
+        ties = tie.nonzero()[0]  # whose running count exceeds floor(u·k)
+        tied = admitted[ties] & (ebid[ties] == best[ties, None])
+        k = tied.sum(axis=1)
+        nth = (u[ties] * k).astype(np.int64)
+        winner[ties] = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
     return winner
