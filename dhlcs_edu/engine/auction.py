@@ -21,21 +21,24 @@ def bid_coefficient(specificity: np.ndarray, c_bid: float, b1: float, b2: float)
     return c_bid * (b1 + b2 * specificity)
 
 
-def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
-    """``bid = C_bid · (b1 + b2·σ) · strength`` (the paper's: b1 = 1, b2 = 0)."""
-    return coefficient * strength
+def bids(coefficient: np.ndarray, strength: np.ndarray, out: np.ndarray | None = None
+         ) -> np.ndarray:
+    """``bid = C_bid · (b1 + b2·σ) · strength`` (the paper's: b1 = 1, b2 = 0); into
+    ``out`` if given (a batch's buffer)."""
+    return np.multiply(coefficient, strength, out)
 
 
-def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None
-                   ) -> np.ndarray:
+def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None,
+                   out: np.ndarray | None = None) -> np.ndarray:
     """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws, or (``sigma``
     None) the noise term σ_noise·z itself, already scaled (a single run scales a block of
-    draws at once: :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`)."""
+    draws at once: :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`). Into
+    ``out`` if given (a batch's buffer); without noise the bids themselves."""
     if noise is None or sigma == 0:
         return bid
     if sigma is None:
-        return noise + bid  # = bid + σ_noise·z (addition commutes exactly)
-    ebid = sigma * noise
+        return np.add(noise, bid, out)  # = bid + σ_noise·z (addition commutes exactly)
+    ebid = np.multiply(sigma, noise, out)
     ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
     return ebid
 
@@ -74,23 +77,44 @@ def _row_starts(b: int, n: int) -> np.ndarray:
     return starts
 
 
-def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
-    highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
-    b, n = ebid.shape
-    admitted = np.asarray(admitted, dtype=bool)
-    masked = np.where(admitted, ebid, -np.inf)  # a fresh (B, N) array: -inf outside the pool
-    winner = masked.argmax(axis=1)  # the first highest bid
+def _flat(array: np.ndarray) -> np.ndarray:
+    """A C-contiguous (B, N) array as a flat view of its entries; refused, never copied."""
+    flat = array.view()
+    flat.shape = (-1,)  # AttributeError rather than a silent copy
+    return flat
+
+
+def _highest(masked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per row of ``masked`` (B, N): the index of the first highest entry, that entry, and
+    whether another entry equals it (a tie). Each row's first highest entry is then set
+    to -inf (``masked`` is the caller's scratch)."""
+    b, n = masked.shape
     starts = _row_starts(b, n)
-    flat, at = masked.reshape(-1), winner + starts
+    flat = _flat(masked)
+    winner = masked.argmax(axis=1)
+    at = winner + starts
     best = flat.take(at)
-    flat[at] = -np.inf  # without the first highest bid, is another one as high? (a tie)
-    tie = flat.take(masked.argmax(axis=1) + starts) == best  # an empty pool's row too
-    empty = best == -np.inf
-    if empty.any():
-        winner[empty] = -1
-        tie &= ~empty
-    if tie.any():  # the floor(u·k)-th of a pool's k tied rules wins: the first
+    flat[at] = -np.inf  # without it, is another entry as high?
+    return winner, best, flat.take(masked.argmax(axis=1) + starts) == best
+
+
+def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray,
+                   work: np.ndarray | None = None) -> np.ndarray:
+    """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
+    highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run.
+    ``work``: a (B, N) float array to use as scratch (a batch's buffer), or None."""
+    admitted = np.asarray(admitted, dtype=bool)
+    # The pool's bids, and ±0 (or NaN) outside it: where a pool's highest bid is above 0,
+    # it is the highest entry of its row and every entry as high is in the pool.
+    winner, best, tie = _highest(np.multiply(ebid, admitted, work))
+    above = best > 0
+    if np.count_nonzero(above) < len(above):  # an empty pool, or none of its bids above
+        rows = (~above).nonzero()[0]  # 0: those rows again with -inf outside the pool
+        w, top, t = _highest(np.where(admitted[rows], ebid[rows], -np.inf))
+        empty = top == -np.inf
+        w[empty] = -1
+        winner[rows], best[rows], tie[rows] = w, top, t & ~empty
+    if np.count_nonzero(tie):  # the floor(u·k)-th of a pool's k tied rules wins: the first
         ties = tie.nonzero()[0]  # whose running count exceeds floor(u·k)
         tied = admitted[ties] & (ebid[ties] == best[ties, None])
         k = tied.sum(axis=1)

@@ -97,6 +97,9 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
     stack = Stack([systems], steps, prefetch=True)
     rules, strength = stack.groups[0], stack.strength
     admitted, rates = np.empty_like(strength, dtype=bool), np.empty_like(strength)
+    # buffers the step functions write into every cycle (the records are not kept):
+    # bids, effective bids, the winner selection's scratch, tax amounts
+    bids, ebids, work, amounts = (np.empty_like(strength) for _ in range(4))
     correct = np.zeros((len(systems), steps), dtype=bool)
     everything = slice(0, len(systems))
     try:
@@ -107,9 +110,10 @@ def run_systems(systems: Sequence[ClassifierSystem], environments: Sequence, ste
             if p.covering:                                                 # step 3b
                 stack.cover(everything, msg, admitted, rates)
             auction = cycle.auction_batch(stack.coefficient, strength, admitted,  # step 4
-                                          noise, p.bid_noise, ties)
+                                          noise, p.bid_noise, ties, (bids, ebids, work))
             winners = auction.winners
-            cycle.taxation_batch(strength, rates, winners, p.tax_scheme)   # step 5
+            cycle.taxation_batch(strength, rates, winners, p.tax_scheme,   # step 5
+                                 (rates, amounts))
             cycle.clearinghouse_batch(strength, auction.bids, winners,     # step 6
                                       stack.previous, p.bucket_brigade)
             ok = world.judge(cycle.effector_batch(stack.action_code, winners).action)  # 7

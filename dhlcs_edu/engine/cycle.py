@@ -282,22 +282,28 @@ def auction(coefficient: np.ndarray, strength: np.ndarray, admission: Admission,
 
 
 def auction_batch(coefficient: np.ndarray, strength: np.ndarray, admitted: np.ndarray,
-                  noise: np.ndarray | None, bid_noise: float, u: np.ndarray
+                  noise: np.ndarray | None, bid_noise: float, u: np.ndarray,
+                  out: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                   ) -> BatchAuction:
     """:func:`auction` for B runs: ``admitted`` (B, N) holds each run's matching pool,
-    ``u`` (B,) each run's tie-break."""
-    bids = bidding.bids(coefficient, strength)
-    ebids = bidding.effective_bids(bids, noise, bid_noise)
-    return _record(BatchAuction, (bids, ebids,
-                                  winners(bidding.select_winners(ebids, admitted, u))))
+    ``u`` (B,) each run's tie-break. ``out``: three (B, N) float arrays (a batch's
+    buffers, reused every cycle) for the bids, the effective bids (unused without
+    noise: they are the bids) and the winner selection's scratch; None: new arrays."""
+    bids_out, ebids_out, work = (None, None, None) if out is None else out
+    bids = bidding.bids(coefficient, strength, bids_out)
+    ebids = bidding.effective_bids(bids, noise, bid_noise, ebids_out)
+    return _record(BatchAuction, (bids, ebids, winners(
+        bidding.select_winners(ebids, admitted, u, work))))
 
 
-def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params) -> np.ndarray:
-    """Step 5's rates before the winner is known (see :mod:`~dhlcs_edu.engine.taxes`)."""
+def tax_rates(matched: np.ndarray, admitted: np.ndarray, p: Params,
+              out: np.ndarray | None = None, work: np.ndarray | None = None) -> np.ndarray:
+    """Step 5's rates before the winner is known (see :mod:`~dhlcs_edu.engine.taxes`);
+    into ``out`` if given, ``work`` a float array of its shape as scratch (a batch's
+    buffers)."""
     if p.tax_scheme == "paper":
-        return taxes.paper_rates(matched, admitted, None, p.tax_bid,
-                                 p.tax_life)
-    return taxes.goldberg_rates(matched, p.tax_bid, p.tax_life)
+        return taxes.paper_rates(matched, admitted, None, p.tax_bid, p.tax_life, out, work)
+    return taxes.goldberg_rates(matched, p.tax_bid, p.tax_life, out)
 
 
 def taxation(strength: np.ndarray, rates: np.ndarray, winner: int, scheme: str) -> Taxation:
@@ -309,11 +315,18 @@ def taxation(strength: np.ndarray, rates: np.ndarray, winner: int, scheme: str) 
 
 
 def taxation_batch(strength: np.ndarray, rates: np.ndarray, winners: Winners,
-                   scheme: str) -> BatchTaxation:
-    """:func:`taxation` for B runs: ``strength`` and ``rates`` (B, N)."""
+                   scheme: str, out: tuple[np.ndarray, np.ndarray] | None = None
+                   ) -> BatchTaxation:
+    """:func:`taxation` for B runs: ``strength`` and ``rates`` (B, N). ``out``: two
+    (B, N) float arrays for the record's rates (may be ``rates`` itself, the winners
+    then exempted in place) and amounts (a batch's buffers); None: new arrays."""
+    rates_out, amounts_out = (None, None) if out is None else out
     if scheme == "paper":
-        rates = taxes.exempt_winners(rates, winners.rows, winners.rules)
-    return _record(BatchTaxation, (rates, taxes.collect(strength, rates)))
+        rates = taxes.exempt_winners(rates, winners.rows, winners.rules, rates_out)
+    elif rates_out is not None and rates_out is not rates:
+        np.copyto(rates_out, rates)
+        rates = rates_out
+    return _record(BatchTaxation, (rates, taxes.collect(strength, rates, amounts_out)))
 
 
 def clearinghouse(strength: np.ndarray, bids: np.ndarray, winner: int, previous_winner: int,

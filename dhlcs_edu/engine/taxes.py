@@ -26,16 +26,31 @@ SCHEMES = ("paper", "goldberg")
 
 
 def paper_rates(matched: np.ndarray, admitted: np.ndarray, winner_mask: np.ndarray | None,
-                tax_bid: float, tax_life: float) -> np.ndarray:
+                tax_bid: float, tax_life: float, out: np.ndarray | None = None,
+                work: np.ndarray | None = None) -> np.ndarray:
     """Tax_bid on the pool minus the winner, Tax_life on the non-matching.
-    ``winner_mask`` None: before the winner is known (no one exempt yet)."""
-    taxed = admitted if winner_mask is None else admitted & ~winner_mask
-    return np.where(matched, np.where(taxed, tax_bid, 0.0), tax_life)
+    ``winner_mask`` None: before the winner is known (no one exempt yet). ``out`` and
+    ``work``: float arrays of the same shape for the rates and as scratch (a batch's
+    buffers), or None.
+
+    The rate is Tax_bid·[taxed] + Tax_life·[not matched], with taxed = pool, matched and
+    not the winner: the two groups are disjoint and each rate lies in [0, 1], so every
+    entry is exactly Tax_bid, Tax_life or 0."""
+    taxed = np.logical_and(admitted, matched)
+    if winner_mask is not None:
+        taxed &= ~winner_mask
+    rates = np.multiply(taxed, tax_bid, out)
+    rates += np.multiply(np.logical_not(matched, taxed), tax_life, work)
+    return rates
 
 
-def goldberg_rates(matched: np.ndarray, tax_bid: float, tax_life: float) -> np.ndarray:
-    """Tax_life on everyone, plus Tax_bid on every matching classifier."""
-    return np.where(matched, tax_life + tax_bid, tax_life)
+def goldberg_rates(matched: np.ndarray, tax_bid: float, tax_life: float,
+                   out: np.ndarray | None = None) -> np.ndarray:
+    """Tax_life on everyone, plus Tax_bid on every matching classifier: Tax_bid·[matched]
+    + Tax_life, exactly Tax_life + Tax_bid or Tax_life (into ``out`` if given)."""
+    rates = np.multiply(matched, tax_bid, out)
+    rates += tax_life
+    return rates
 
 
 def exempt_winner(rates: np.ndarray, winner: int) -> np.ndarray:
@@ -47,15 +62,22 @@ def exempt_winner(rates: np.ndarray, winner: int) -> np.ndarray:
     return rates
 
 
-def exempt_winners(rates: np.ndarray, rows: np.ndarray, winners: np.ndarray) -> np.ndarray:
-    """:func:`exempt_winner` for a batch (B, N): run ``rows[j]``'s winner ``winners[j]``."""
-    rates = rates.copy()
-    rates[rows, winners] = 0.0
-    return rates
+def exempt_winners(rates: np.ndarray, rows: np.ndarray, winners: np.ndarray,
+                   out: np.ndarray | None = None) -> np.ndarray:
+    """:func:`exempt_winner` for a batch (B, N): run ``rows[j]``'s winner ``winners[j]``.
+    A copy, or into ``out`` (which may be ``rates`` itself: exempt in place)."""
+    if out is None:
+        out = rates.copy()
+    elif out is not rates:
+        np.copyto(out, rates)
+    out[rows, winners] = 0.0
+    return out
 
 
-def collect(strength: np.ndarray, rates: np.ndarray) -> np.ndarray:
-    """Subtract ``rate · strength`` from each strength in place; return the taxes."""
-    taxes = rates * strength
+def collect(strength: np.ndarray, rates: np.ndarray, out: np.ndarray | None = None
+            ) -> np.ndarray:
+    """Subtract ``rate · strength`` from each strength in place; return the taxes (into
+    ``out`` if given)."""
+    taxes = np.multiply(rates, strength, out)
     strength -= taxes
     return taxes

@@ -160,6 +160,9 @@ class _Batch:
         self.matched = np.zeros((rows, n), dtype=bool)
         self.admitted = np.zeros((rows, n), dtype=bool)
         self.bids = np.zeros((rows, n))
+        # buffers the batch step functions write into every step (their records are not
+        # kept): effective bids, tax rates and amounts, scratch
+        self.ebids, self.rates, self.taxes, self.work = (np.zeros((rows, n)) for _ in range(4))
         self.winner = np.full(rows, -1)
         self.ok = np.zeros(rows, dtype=bool)
         self.reward = np.zeros(rows)
@@ -184,8 +187,9 @@ class _Batch:
                 values[j], node.message = node_input(node.plan, message, outputs)
             self._decide(level, draws, values, outputs, choices)
         p, winners = self.params, cycle.winners(self.winner)        # steps 5-6
-        rates = cycle.tax_rates(self.matched, self.admitted, p)     # every row at once
-        cycle.taxation_batch(self.strength, rates, winners, p.tax_scheme)
+        rates = cycle.tax_rates(self.matched, self.admitted, p,     # every row at once
+                                self.rates, self.work)
+        cycle.taxation_batch(self.strength, rates, winners, p.tax_scheme, (rates, self.taxes))
         cycle.clearinghouse_batch(self.strength, self.bids, winners, stack.previous,
                                   p.bucket_brigade)
         self._act_and_judge(t, percepts, outputs, choices, values)
@@ -209,8 +213,8 @@ class _Batch:
         ties, noise = draws
         auction = cycle.auction_batch(stack.coefficient[rows], self.strength[rows],
                                       self.admitted[rows], None if noise is None else
-                                      noise[rows], p.bid_noise, ties[rows])
-        self.bids[rows] = auction.bids
+                                      noise[rows], p.bid_noise, ties[rows],
+                                      (self.bids[rows], self.ebids[rows], self.work[rows]))
         self.winner[rows] = auction.winners.of_run
         action = cycle.effector_batch(stack.action_code[rows], auction.winners).action
         for j in level:
