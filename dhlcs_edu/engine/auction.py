@@ -25,7 +25,7 @@ def bids(coefficient: np.ndarray, strength: np.ndarray, out: np.ndarray | None =
          ) -> np.ndarray:
     """``bid = C_bid · (b1 + b2·σ) · strength`` (the paper's: b1 = 1, b2 = 0); into
     ``out`` if given (a batch's buffer)."""
-    return np.multiply(coefficient, strength, out)
+    return coefficient * strength if out is None else np.multiply(coefficient, strength, out)
 
 
 def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None,
@@ -37,7 +37,8 @@ def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | Non
     if noise is None or sigma == 0:
         return bid
     if sigma is None:
-        return np.add(noise, bid, out)  # = bid + σ_noise·z (addition commutes exactly)
+        # = bid + σ_noise·z (addition commutes exactly)
+        return noise + bid if out is None else np.add(noise, bid, out)
     ebid = np.multiply(sigma, noise, out)
     ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
     return ebid
@@ -103,7 +104,11 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray,
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
     highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run.
     ``work``: a (B, N) float array to use as scratch (a batch's buffer), or None."""
-    admitted = np.asarray(admitted, dtype=bool)
+    if work is not None and not (work.flags.c_contiguous and work.shape == np.shape(ebid)):
+        raise ValueError(f"work: a scratch array of shape {work.shape} (C-contiguous: "
+                         f"{work.flags.c_contiguous}); allowed: a C-contiguous float array "
+                         f"of the bids' shape {np.shape(ebid)}")
+    ebid, admitted = np.asarray(ebid, dtype=np.float64), np.asarray(admitted, dtype=bool)
     # The pool's bids, and ±0 (or NaN) outside it: where a pool's highest bid is above 0,
     # it is the highest entry of its row and every entry as high is in the pool.
     winner, best, tie = _highest(np.multiply(ebid, admitted, work))

@@ -78,6 +78,6 @@ def collect(strength: np.ndarray, rates: np.ndarray, out: np.ndarray | None = No
             ) -> np.ndarray:
     """Subtract ``rate · strength`` from each strength in place; return the taxes (into
     ``out`` if given)."""
-    taxes = np.multiply(rates, strength, out)
+    taxes = rates * strength if out is None else np.multiply(rates, strength, out)
     strength -= taxes
     return taxes
