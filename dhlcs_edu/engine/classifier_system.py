@@ -46,6 +46,13 @@ __all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS", "StepRecords"]
 
 _CACHE_LIMIT = 4096
 _record = tuple.__new__  # a step record without the keyword machinery (see cycle._record)
+# the mechanisms' functions and the step records that decide() and finish() take every
+# cycle, looked up once (the functions themselves, not copies of their arithmetic)
+_bids, _effective_bids, _select_winner = bidding.bids, bidding.effective_bids, bidding.select_winner
+_collect, _clear, _reinforce, _needed = taxes.collect, house.clear, house.reinforce, covering.needed
+_Detectors, _Auction, _Taxation = cycle.Detectors, cycle.Auction, cycle.Taxation
+_Clearinghouse, _Effector = cycle.Clearinghouse, cycle.Effector
+_Reinforcement, _Advance = cycle.Reinforcement, cycle.Advance
 _Analysis = tuple[cycle.Match, cycle.Admission, np.ndarray, dict[int, np.ndarray]]
 """A message's steps 2 and 3, its pre-winner tax rates and its exempted rates by winner."""
 _READ, _MATCH, _ADMIT, _COVER, _AUCTION, _TAX, _CLEAR, _EFFECT, _REINFORCE, _ADVANCE = range(10)
@@ -343,35 +350,35 @@ class ClassifierSystem:
             message = self.encode(messages)
         last = self.last
         last.cover = last.advance = self._winner_rule = None
-        last.detectors = _record(cycle.Detectors, (self.cycle, message))  # cycle.detectors
+        last.detectors = _record(_Detectors, (self.cycle, message))  # cycle.detectors
         p, strength = self.params, self.store.strength
         hit = self._hit = self._memo.get(message) or self._analysed(message)
         last.match, last.admission = hit[0], hit[1]
-        if p.covering and covering.needed(hit[1].pool, strength, p.cover_below):
+        if p.covering and _needed(hit[1].pool, strength, p.cover_below):
             self._stage = _ADMIT
             self.cover()  # rare: the method, which takes steps 2 and 3 again
             hit = self._hit
         admission = hit[1]
-        bids = bidding.bids((self._statistics or self.compute_statistics()).coefficient,
+        bids = _bids((self._statistics or self.compute_statistics()).coefficient,
                             strength)
-        ebids = bids if p.bid_noise <= 0 else bidding.effective_bids(
+        ebids = bids if p.bid_noise <= 0 else _effective_bids(
             bids, self.noise.next_scaled(p.bid_noise), None)
-        winner = bidding.select_winner(ebids, admission.admitted, self.tie.next(),
+        winner = _select_winner(ebids, admission.admitted, self.tie.next(),
                                        admission.pool)
-        last.auction = _record(cycle.Auction, (bids, ebids, winner))  # cycle.auction
+        last.auction = _record(_Auction, (bids, ebids, winner))  # cycle.auction
         rates = hit[2]  # cycle.taxation: the paper's rates with the winner exempt are kept
         if winner >= 0 and p.tax_scheme == "paper":  # per winner in the memo entry
             exempt = hit[3].get(winner)
             rates = self._exempt(hit, winner) if exempt is None else exempt
-        last.taxation = _record(cycle.Taxation, (rates, taxes.collect(strength, rates)))
+        last.taxation = _record(_Taxation, (rates, _collect(strength, rates)))
         if winner < 0:
             last.clearinghouse, action = cycle.NO_CLEARING, None
         else:
             amount = bids.item(winner)
-            last.clearinghouse = _record(cycle.Clearinghouse, (winner, house.clear(
+            last.clearinghouse = _record(_Clearinghouse, (winner, _clear(
                 strength, winner, amount, self.previous_winner, p.bucket_brigade), amount))
             action = self._actions[winner]
-        last.effector = _record(cycle.Effector, (action,))  # cycle.effector
+        last.effector = _record(_Effector, (action,))  # cycle.effector
         self._stage = _EFFECT
         return action
 
@@ -397,12 +404,12 @@ class ClassifierSystem:
         winner = last.auction.winner
         correct = bool(correct)
         if winner < 0:
-            last.reinforcement = _record(cycle.Reinforcement, (correct, 0.0, None))
+            last.reinforcement = _record(_Reinforcement, (correct, 0.0, None))
         else:  # cycle.reinforcement
             strength = self.store.strength
-            change = house.reinforce(strength, winner, correct, p.reward if reward is None
+            change = _reinforce(strength, winner, correct, p.reward if reward is None
                                      else reward, p.punishment)
-            last.reinforcement = _record(cycle.Reinforcement,
+            last.reinforcement = _record(_Reinforcement,
                                          (correct, change, strength.item(winner)))
         self.performance.record(correct)
         counted = self.cycle + 1
@@ -411,7 +418,7 @@ class ClassifierSystem:
             self.advance()  # the method: it keeps the winner's text before the GA
         else:  # cycle.advance without a GA event
             self.cycle, self.previous_winner, self._stage = counted, winner, _ADVANCE
-            last.advance = _record(cycle.Advance, (counted, winner, ()))
+            last.advance = _record(_Advance, (counted, winner, ()))
         return self._trace() if self.record else None
 
     def step(self, messages: int | str | Sequence[str],

@@ -191,7 +191,7 @@ class Group:
         for i in dynamic:
             admitted[i] = self.systems[int(members[i])].pool_of(matches[i]).admitted
         if rates is not None:
-            rates[:] = cycle.tax_rates(matches, admitted, self.params)
+            cycle.tax_rates(matches, admitted, self.params, rates)
 
 
 class Stack:
