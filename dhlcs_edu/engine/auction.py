@@ -74,6 +74,8 @@ _ROW_STARTS: dict[tuple[int, int], np.ndarray] = {}
 def _row_starts(b: int, n: int) -> np.ndarray:
     starts = _ROW_STARTS.get((b, n))
     if starts is None:
+        if len(_ROW_STARTS) >= 64:  # a few shapes recur (a batch's levels): keep those
+            _ROW_STARTS.clear()
         starts = _ROW_STARTS[(b, n)] = np.arange(0, b * n, n)
     return starts
 
@@ -83,20 +85,6 @@ def _flat(array: np.ndarray) -> np.ndarray:
     flat = array.view()
     flat.shape = (-1,)  # AttributeError rather than a silent copy
     return flat
-
-
-def _highest(masked: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per row of ``masked`` (B, N): the index of the first highest entry, that entry, and
-    whether another entry equals it (a tie). Each row's first highest entry is then set
-    to -inf (``masked`` is the caller's scratch)."""
-    b, n = masked.shape
-    starts = _row_starts(b, n)
-    flat = _flat(masked)
-    winner = masked.argmax(axis=1)
-    at = winner + starts
-    best = flat.take(at)
-    flat[at] = -np.inf  # without it, is another entry as high?
-    return winner, best, flat.take(masked.argmax(axis=1) + starts) == best
 
 
 def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray,
@@ -109,19 +97,31 @@ def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray,
                          f"{work.flags.c_contiguous}); allowed: a C-contiguous float array "
                          f"of the bids' shape {np.shape(ebid)}")
     ebid, admitted = np.asarray(ebid, dtype=np.float64), np.asarray(admitted, dtype=bool)
+    b, n = ebid.shape
     # The pool's bids, and ±0 (or NaN) outside it: where a pool's highest bid is above 0,
-    # it is the highest entry of its row and every entry as high is in the pool.
-    winner, best, tie = _highest(np.multiply(ebid, admitted, work))
+    # it is the highest entry of its row, and every entry as high is in the pool.
+    masked = np.multiply(ebid, admitted, work)
+    flat, starts = _flat(masked), _row_starts(b, n)
+    winner = masked.argmax(axis=1)  # the first highest
+    best = flat.take(winner + starts)
     above = best > 0
-    if np.count_nonzero(above) < len(above):  # an empty pool, or none of its bids above
-        rows = (~above).nonzero()[0]  # 0: those rows again with -inf outside the pool
-        w, top, t = _highest(np.where(admitted[rows], ebid[rows], -np.inf))
-        empty = top == -np.inf
-        w[empty] = -1
-        winner[rows], best[rows], tie[rows] = w, top, t & ~empty
-    if np.count_nonzero(tie):  # the floor(u·k)-th of a pool's k tied rules wins: the first
-        ties = tie.nonzero()[0]  # whose running count exceeds floor(u·k)
-        tied = admitted[ties] & (ebid[ties] == best[ties, None])
+    unsure = np.count_nonzero(above) < b
+    if unsure:  # an empty pool, or none of its bids above 0: -inf outside the pool there
+        rows = (~above).nonzero()[0]
+        masked[rows] = np.where(admitted[rows], ebid[rows], -np.inf)
+        winner[rows] = masked[rows].argmax(axis=1)
+        best[rows] = flat.take(winner[rows] + starts[rows])
+    at = winner + starts
+    flat[at] = -np.inf  # without the first highest, is another entry as high? (a tie)
+    tie = flat.take(masked.argmax(axis=1) + starts) == best
+    if unsure:
+        empty = best == -np.inf  # no pool
+        winner[empty] = -1
+        tie &= ~empty
+    if np.count_nonzero(tie):  # of a pool's k tied highest bids the floor(u·k)-th wins,
+        flat[at] = best  # the first whose running count exceeds floor(u·k)
+        ties = tie.nonzero()[0]
+        tied = masked[ties] == best[ties, None]  # only pool members can equal it
         k = tied.sum(axis=1)
         nth = (u[ties] * k).astype(np.int64)
         winner[ties] = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
