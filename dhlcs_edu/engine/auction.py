@@ -21,21 +21,25 @@ def bid_coefficient(specificity: np.ndarray, c_bid: float, b1: float, b2: float)
     return c_bid * (b1 + b2 * specificity)
 
 
-def bids(coefficient: np.ndarray, strength: np.ndarray) -> np.ndarray:
-    """``bid = C_bid · (b1 + b2·σ) · strength`` (the paper's: b1 = 1, b2 = 0)."""
-    return coefficient * strength
+def bids(coefficient: np.ndarray, strength: np.ndarray, out: np.ndarray | None = None
+         ) -> np.ndarray:
+    """``bid = C_bid · (b1 + b2·σ) · strength`` (the paper's: b1 = 1, b2 = 0); into
+    ``out`` if given (a batch's buffer)."""
+    return coefficient * strength if out is None else np.multiply(coefficient, strength, out)
 
 
-def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None
-                   ) -> np.ndarray:
+def effective_bids(bid: np.ndarray, noise: np.ndarray | None, sigma: float | None,
+                   out: np.ndarray | None = None) -> np.ndarray:
     """``ebid = bid + N(0, σ_noise)``; ``noise`` holds standard normal draws, or (``sigma``
     None) the noise term σ_noise·z itself, already scaled (a single run scales a block of
-    draws at once: :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`)."""
+    draws at once: :meth:`~dhlcs_edu.engine.randomness.BlockStream.next_scaled`). Into
+    ``out`` if given (a batch's buffer); without noise the bids themselves."""
     if noise is None or sigma == 0:
         return bid
     if sigma is None:
-        return noise + bid  # = bid + σ_noise·z (addition commutes exactly)
-    ebid = sigma * noise
+        # = bid + σ_noise·z (addition commutes exactly)
+        return noise + bid if out is None else np.add(noise, bid, out)
+    ebid = np.multiply(sigma, noise, out)
     ebid += bid  # = bid + sigma·noise (one array fewer; addition commutes exactly)
     return ebid
 
@@ -63,27 +67,62 @@ def select_winner(ebid: np.ndarray, admitted: np.ndarray, u: float,
     return tied[int(u * k)]
 
 
-_OUTSIDE = np.array([-np.inf, 0.0])
-"""Added to the effective bids: -inf outside the pool (index 0: not admitted), 0 inside."""
+_ROW_STARTS: dict[tuple[int, int], np.ndarray] = {}
+"""``arange(0, B·N, N)`` by shape (B, N): where each row of a flat (B, N) array starts."""
 
 
-def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray) -> np.ndarray:
+def _row_starts(b: int, n: int) -> np.ndarray:
+    starts = _ROW_STARTS.get((b, n))
+    if starts is None:
+        if len(_ROW_STARTS) >= 64:  # a few shapes recur (a batch's levels): keep those
+            _ROW_STARTS.clear()
+        starts = _ROW_STARTS[(b, n)] = np.arange(0, b * n, n)
+    return starts
+
+
+def _flat(array: np.ndarray) -> np.ndarray:
+    """A C-contiguous (B, N) array as a flat view of its entries; refused, never copied."""
+    flat = array.view()
+    flat.shape = (-1,)  # AttributeError rather than a silent copy
+    return flat
+
+
+def select_winners(ebid: np.ndarray, admitted: np.ndarray, u: np.ndarray,
+                   work: np.ndarray | None = None) -> np.ndarray:
     """:func:`select_winner` for a batch (B, N); -1 where a pool is empty. Of k tied
-    highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run."""
-    # -inf outside the pool; inside, ebid + 0.0, which compares as ebid does (a look-up
-    # and an addition: cheaper than np.where over a mask)
-    masked = ebid + _OUTSIDE.take(np.asarray(admitted, dtype=bool).view(np.uint8))
-    winner = masked.argmax(axis=1)  # the first highest bid
-    b, n = masked.shape
-    best = masked[np.arange(b), winner]
-    empty = best == -np.inf
-    tied = masked == best[:, None]  # an empty pool's row: all N entries
-    n_empty = int(np.count_nonzero(empty))
-    if n_empty:
+    highest bids (in store order) the ``floor(u·k)``-th wins, as in a single run.
+    ``work``: a (B, N) float array to use as scratch (a batch's buffer), or None."""
+    if work is not None and not (work.flags.c_contiguous and work.shape == np.shape(ebid)):
+        raise ValueError(f"work: a scratch array of shape {work.shape} (C-contiguous: "
+                         f"{work.flags.c_contiguous}); allowed: a C-contiguous float array "
+                         f"of the bids' shape {np.shape(ebid)}")
+    ebid, admitted = np.asarray(ebid, dtype=np.float64), np.asarray(admitted, dtype=bool)
+    b, n = ebid.shape
+    # The pool's bids, and ±0 (or NaN) outside it: where a pool's highest bid is above 0,
+    # it is the highest entry of its row, and every entry as high is in the pool.
+    masked = np.multiply(ebid, admitted, work)
+    flat, starts = _flat(masked), _row_starts(b, n)
+    winner = masked.argmax(axis=1)  # the first highest
+    best = flat.take(winner + starts)
+    above = best > 0
+    unsure = np.count_nonzero(above) < b
+    if unsure:  # an empty pool, or none of its bids above 0: -inf outside the pool there
+        rows = (~above).nonzero()[0]
+        masked[rows] = np.where(admitted[rows], ebid[rows], -np.inf)
+        winner[rows] = masked[rows].argmax(axis=1)
+        best[rows] = flat.take(winner[rows] + starts[rows])
+    at = winner + starts
+    flat[at] = -np.inf  # without the first highest, is another entry as high? (a tie)
+    tie = flat.take(masked.argmax(axis=1) + starts) == best
+    if unsure:
+        empty = best == -np.inf  # no pool
         winner[empty] = -1
-    if np.count_nonzero(tied) > b - n_empty + n * n_empty:  # some pool has a tie:
-        k = tied.sum(axis=1)  # the floor(u·k)-th of its k tied rules wins, the first
-        ties = ((k > 1) & ~empty).nonzero()[0]  # whose running count exceeds floor(u·k)
-        nth = (u[ties] * k[ties]).astype(np.int64)
-        winner[ties] = (tied[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+        tie &= ~empty
+    if np.count_nonzero(tie):  # of a pool's k tied highest bids the floor(u·k)-th wins,
+        flat[at] = best  # the first whose running count exceeds floor(u·k)
+        ties = tie.nonzero()[0]
+        tied = masked[ties] == best[ties, None]  # only pool members can equal it
+        k = tied.sum(axis=1)
+        nth = (u[ties] * k).astype(np.int64)
+        winner[ties] = (tied.cumsum(axis=1) > nth[:, None]).argmax(axis=1)
     return winner
