@@ -45,6 +45,10 @@ from dhlcs_edu.files import read_json
 __all__ = ["ClassifierSystem", "Payment", "Trace", "STEPS", "StepRecords"]
 
 _CACHE_LIMIT = 4096
+_EXEMPT_LIMIT = 16
+"""At most this many winners' exempt tax rates are kept per message (a message has few
+winners between rule changes; the entry is emptied when full, so memory stays bounded
+at 4,096 messages x 16 arrays of N rates)."""
 _record = tuple.__new__  # a step record without the keyword machinery (see cycle._record)
 # the mechanisms' functions and the step records that decide() and finish() take every
 # cycle, looked up once (the functions themselves, not copies of their arithmetic)
@@ -386,7 +390,10 @@ class ClassifierSystem:
     def _exempt(hit: _Analysis, winner: int) -> np.ndarray:
         """The paper's rates of the memo entry ``hit`` with ``winner`` exempt, kept in the
         entry: they depend on the message and the winner only."""
-        exempt = hit[3][winner] = taxes.exempt_winner(hit[2], winner)
+        kept = hit[3]
+        if len(kept) >= _EXEMPT_LIMIT:
+            kept.clear()
+        exempt = kept[winner] = taxes.exempt_winner(hit[2], winner)
         exempt.flags.writeable = False  # shared by the memo and the traces
         return exempt
 
