@@ -12,8 +12,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from dhlcs_edu.environments.robot.world import Percept, World, percepts, step_worlds
-from dhlcs_edu.environments.robot.world import world as world_module
-from dhlcs_edu.environments.robot.world.geometry import octant, octant_from_degrees, octants
+from dhlcs_edu.environments.robot.world.geometry import (
+    distance,
+    octant,
+    octant_from_degrees,
+    octants,
+)
 from dhlcs_edu.environments.robot.world.layout import load_layout
 from dhlcs_edu.environments.robot.world.physics import (
     BLOCKERS,
@@ -160,29 +164,23 @@ moves = st.one_of(st.none(), st.integers(0, 15))
 batch_moves = st.one_of(st.none(), st.integers(-1, 15))  # a batch writes -1: no winner
 
 
-@pytest.mark.parametrize("numpy_from", [1, 10**9], ids=["numpy octants", "loop"])
 @given(seeds=st.lists(st.integers(0, 2**32 - 1), min_size=1, max_size=6),
        ticks=st.lists(st.lists(moves, min_size=6, max_size=6), min_size=1, max_size=60),
        reset=st.booleans())
-def test_percepts_of_many_worlds_are_each_worlds_percept(numpy_from, seeds, ticks, reset):
+def test_percepts_of_many_worlds_are_each_worlds_percept(seeds, ticks, reset):
     batch = [World(LAYOUT, seed=s, reset_robot=reset) for s in seeds]
     alone = [World(LAYOUT, seed=s, reset_robot=reset) for s in seeds]
-    saved = world_module.NUMPY_FROM
-    world_module.NUMPY_FROM = numpy_from
-    try:
-        for k, codes in enumerate(ticks):
-            codes = codes[:len(seeds)]
-            expected = [w.percept() for w in alone]
-            if k % 3 == 2:
-                batch[0].percept()  # some worlds have theirs cached already
-            got = percepts(batch)
-            assert repr(got) == repr(expected)  # same values, same types (int, not np.int64)
-            assert got == expected
-            assert [w.percept() for w in batch] == got  # and cached
-            drive(batch, codes)
-            drive(alone, codes)
-    finally:
-        world_module.NUMPY_FROM = saved
+    for k, codes in enumerate(ticks):
+        codes = codes[:len(seeds)]
+        expected = [w.percept() for w in alone]
+        if k % 3 == 2:
+            batch[0].percept()  # some worlds have theirs cached already
+        got = percepts(batch)
+        assert repr(got) == repr(expected)  # same values, same types (int, not np.int64)
+        assert got == expected
+        assert [w.percept() for w in batch] == got  # and cached
+        drive(batch, codes)
+        drive(alone, codes)
 
 
 @given(seeds=st.lists(st.integers(0, 1000), min_size=1, max_size=5),
@@ -200,14 +198,48 @@ def test_step_worlds_is_stepping_each_world(seeds, ticks):
         assert [repr(w.snapshot()) for w in batch] == [repr(w.snapshot()) for w in alone]
 
 
+def defined_percept(world):
+    """The percept as its fields' docstrings define it, from pymunk's own queries."""
+    layout, space = world.layout, world.space
+    (rx, ry), (ox, oy) = robot, moving = world.robot_position, world.object_position
+    (gx, gy), (lx, ly) = layout.goal.centre, layout.lair.centre
+    hit = space.point_query_nearest(robot, math.hypot(layout.arena_width,
+                                                      layout.arena_height), BLOCKERS)
+    gap = max(0.0, hit.distance - layout.robot_radius)
+    seen = distance(robot, moving)
+    return Percept(
+        object_octant=defined_octant(ox - rx, oy - ry), object_distance=seen,
+        object_visible=seen <= layout.sight_range
+        and space.segment_query_first(robot, moving, 0, BLOCKERS) is None,
+        goal_octant=defined_octant(gx - rx, gy - ry), goal_distance=distance(robot, (gx, gy)),
+        nearest_obstacle_octant=defined_octant(hit.point.x - rx, hit.point.y - ry),
+        obstacle_distance=gap, too_close=gap <= layout.too_close_distance,
+        lair_octant=defined_octant(lx - rx, ly - ry), lair_distance=distance(robot, (lx, ly)),
+        emergency=distance(moving, (gx, gy)) <= layout.emergency_distance)
+
+
+@given(seed=st.integers(0, 1000), codes=st.lists(moves, min_size=1, max_size=150),
+       hold=st.integers(1, 20))
+def test_the_percept_is_its_definition(seed, codes, hold):
+    """Along a path that drives, stands still and turns on the spot (the remembered
+    surroundings of a robot that has not moved), into walls and obstacles."""
+    world = World(LAYOUT, seed=seed)
+    for code in codes:
+        for _ in range(hold):
+            expected = defined_percept(world)
+            got = world.percept()
+            assert repr(got) == repr(expected) and got == expected
+            drive([world], [code])
+
+
 def test_step_worlds_wants_one_move_per_world():
     with pytest.raises(ValueError, match="one code per world"):
         step_worlds([World(LAYOUT)], [0, 1])
 
 
 def test_a_long_lockstep_run_catches_and_matches():
-    """Long enough for episodes to end both ways; many worlds take numpy's path."""
-    seeds = range(world_module.NUMPY_FROM)
+    """Long enough for episodes to end both ways, in a paper-sized batch of robots."""
+    seeds = range(96)
     batch = [World(LAYOUT, seed=s) for s in seeds]
     alone = [World(LAYOUT, seed=s) for s in seeds]
     rng = np.random.default_rng(7)

@@ -98,12 +98,15 @@ class Bodies:
         self.segment_info = ffi.new("cpSegmentQueryInfo *")
 
 
-def step_space(bodies: Bodies, dt: float, substeps: int) -> None:
+def step_space(bodies: Bodies, dt: float, substeps: int) -> tuple[float, float]:
     """``substeps`` calls of ``space.step(dt)`` (the world adds and removes nothing
-    while stepping, has no callbacks and checks its bodies' masses when it builds them)."""
+    while stepping, has no callbacks and checks its bodies' masses when it builds them);
+    returns the robot's centre afterwards (``position(bodies.c_robot)``)."""
     space = bodies.c_space
     for _ in range(substeps):
         _cp_step(space, dt)
+    v = _cp_get_position(bodies.c_robot)
+    return (v.x, v.y)
 
 
 def position(handle) -> tuple[float, float]:

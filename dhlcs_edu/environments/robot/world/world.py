@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from itertools import chain
 from typing import NamedTuple
 
 import numpy as np
@@ -28,7 +27,6 @@ from dhlcs_edu.environments.robot.world.geometry import (
     Point,
     distance,
     octant,
-    octants,
 )
 from dhlcs_edu.environments.robot.world.layout import Layout, load_layout
 from dhlcs_edu.environments.robot.world.physics import (
@@ -36,7 +34,6 @@ from dhlcs_edu.environments.robot.world.physics import (
     build_space,
     line_blocked,
     nearest_blocker,
-    position,
     set_position,
     set_velocity,
     step_space,
@@ -82,9 +79,28 @@ class SenseVectors(NamedTuple):
     object_goal: float
 
 
+class _Near(NamedTuple):
+    """What :meth:`World._sense_surroundings` finds around the robot's centre ``robot``:
+    the nearest obstacle or wall point ``hit`` (``(x, y, distance)``, or None) and the
+    percept's fields that depend on the robot's centre alone."""
+
+    robot: Point | None
+    hit: tuple[float, float, float] | None
+    goal_octant: int
+    goal_distance: float
+    lair_octant: int
+    lair_distance: float
+    obstacle_octant: int
+    gap: float
+    too_close: bool
+
+
+_NOWHERE = _Near(None, None, 0, 0.0, 0, 0.0, 0, 0.0, False)
+"""A :class:`_Near` that matches no robot centre (before the first percept)."""
+
 _vectors = tuple.__new__
 """``_vectors(SenseVectors, values)`` is ``SenseVectors(*values)`` without the argument
-machinery (one record per robot per tick)."""
+machinery (one record per robot per tick; the same for :class:`_Near`)."""
 
 
 def hears_emergency(object_goal_distance: float, emergency_distance: float) -> bool:
@@ -148,7 +164,7 @@ class World:
         self.last_event = EVENT_NONE
         self._version = 0  # bumped on every change; keys the percept cache
         self._percept: tuple[int, Percept] | None = None
-        self._last_blocker: tuple[Point, tuple[float, float, float] | None] | None = None
+        self._near = _NOWHERE  # what _sense_surroundings found, and where
         self._start_episode()
 
     def _remember_layout(self, layout: Layout) -> None:
@@ -206,25 +222,42 @@ class World:
         ``heading`` if ``move`` is true; with ``move`` false it turns to face
         ``heading`` but stands still; with ``heading`` None it stands still.
         """
-        heading = check_heading(heading)
-        if heading is not None:
+        if heading.__class__ is not int or not 0 <= heading < OCTANT_COUNT:
+            heading = check_heading(heading)  # None, or an error, or another int type
+        if heading is None:
+            velocity = _AT_REST
+        else:
             self._heading = heading
-        velocity = self._velocities[heading] if move and heading is not None else _AT_REST
+            velocity = self._velocities[heading] if move else _AT_REST
         bodies = self._bodies
-        if velocity != self._command:
+        if velocity is not self._command and velocity != self._command:
             # pymunk moves bodies before it solves joints, so without this the
             # robot would lag one substep behind each new command.
             set_velocity(bodies.c_control, velocity)
             set_velocity(bodies.c_robot, velocity)
             self._command = velocity
-        step_space(bodies, self._dt, self.substeps)
-        self._robot_xy = position(bodies.c_robot)
-        self._advance_object()
+        robot = self._robot_xy = step_space(bodies, self._dt, self.substeps)
+        # the object moves object_speed along its straight line to the goal
+        remaining = self._object_goal
+        step = min(self._object_speed, remaining)
+        if step > 0:
+            gx, gy = self._goal_xy
+            x, y = self._object_xy
+            self._set_object((x + (gx - x) * step / remaining, y + (gy - y) * step / remaining))
         self.cycle += 1
         self._version += 1
-        self.last_event = self._episode_outcome()
-        if self.last_event != EVENT_NONE:
+        # which event, if any, ends the episode now (a catch wins a tie)
+        ox, oy = self._object_xy
+        if _hypot(ox - robot[0], oy - robot[1]) <= self._catch_distance:  # distance(robot, object)
+            self.catches += 1
+            self.last_event = EVENT_CAUGHT
             self._start_episode()
+        elif self._object_goal <= self._goal_radius:
+            self.goals_reached += 1
+            self.last_event = EVENT_GOAL
+            self._start_episode()
+        else:
+            self.last_event = EVENT_NONE
 
     def place_robot(self, x: float, y: float) -> None:
         """Put the robot, at rest, with its centre at ``(x, y)`` (for exercises and tests)."""
@@ -256,8 +289,33 @@ class World:
         cached = self._percept
         if cached is not None and cached[0] == self._version:
             return cached[1]
-        vectors = self.sense_vectors()
-        return self.percept_of(vectors, [octant(vectors[i], vectors[i + 1]) for i in _OCTANT_AT])
+        robot = self._robot_xy
+        near = self._near
+        if near[0] != robot:
+            near = self._sense_surroundings(robot)
+        _, _, goal_octant, goal_distance, lair_octant, lair_distance, obstacle_octant, gap, \
+            too_close = near
+        obj = self._object_xy
+        odx, ody = obj[0] - robot[0], obj[1] - robot[1]
+        object_distance = _hypot(odx, ody)
+        # seen: within sight range and no obstacle on the straight line to it
+        visible = (False if object_distance > self._sight_range
+                   else not line_blocked(self._bodies, robot, obj, 0))
+        result = make_percept({
+            "object_octant": octant(odx, ody),
+            "object_distance": object_distance,
+            "object_visible": visible,
+            "goal_octant": goal_octant,
+            "goal_distance": goal_distance,
+            "nearest_obstacle_octant": obstacle_octant,
+            "obstacle_distance": gap,
+            "too_close": too_close,
+            "lair_octant": lair_octant,
+            "lair_distance": lair_distance,
+            "emergency": hears_emergency(self._object_goal, self._emergency_distance),
+        })
+        self._percept = (self._version, result)
+        return result
 
     def sense_vectors(self) -> SenseVectors:
         """The numbers a percept is made of (see :class:`SenseVectors`)."""
@@ -265,35 +323,33 @@ class World:
         ox, oy = self._object_xy
         gx, gy = self._goal_xy
         lx, ly = self._lair_xy
-        hit = self._nearest_blocker(robot)
+        near = self._near
+        if near[0] != robot:
+            near = self._sense_surroundings(robot)
+        hit = near[1]
+        hx, hy = (rx, ry) if hit is None else hit[:2]
+        return _vectors(SenseVectors, (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry,
+                                       hx - rx, hy - ry, near[7], self._object_goal))
+
+    def _sense_surroundings(self, robot: Point) -> _Near:
+        """The part of the percept that depends only on the robot's centre ``robot``
+        (goal, lair and nearest obstacle or wall), kept in ``self._near`` while the
+        robot stays put: the same inputs give the same floats."""
+        rx, ry = robot
+        hit = nearest_blocker(self._bodies, robot, self._query_range)
         if hit is None:  # cannot happen inside the walls; kept for safety
-            hx, hy, gap = rx, ry, math.inf
+            obstacle_octant, gap = octant(0.0, 0.0), math.inf
         else:
             hx, hy, hit_distance = hit
+            obstacle_octant = octant(hx - rx, hy - ry)
             gap = max(0.0, hit_distance - self._robot_radius)
-        return _vectors(SenseVectors, (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry,
-                                       hx - rx, hy - ry, gap, self._object_goal))
-
-    def percept_of(self, vectors: SenseVectors, sectors: list[int]) -> Percept:
-        """The percept from :meth:`sense_vectors` and the octants of its four vectors,
-        ``sectors`` (cached until the world changes)."""
-        odx, ody, gdx, gdy, ldx, ldy, _, _, gap, object_goal = vectors
-        object_distance = _hypot(odx, ody)
-        result = make_percept({
-            "object_octant": sectors[0],
-            "object_distance": object_distance,
-            "object_visible": self._can_see(object_distance),
-            "goal_octant": sectors[1],
-            "goal_distance": _hypot(gdx, gdy),
-            "nearest_obstacle_octant": sectors[3],
-            "obstacle_distance": gap,
-            "too_close": gap <= self._too_close_distance,
-            "lair_octant": sectors[2],
-            "lair_distance": _hypot(ldx, ldy),
-            "emergency": hears_emergency(object_goal, self._emergency_distance),
-        })
-        self._percept = (self._version, result)
-        return result
+        gx, gy = self._goal_xy
+        lx, ly = self._lair_xy
+        gdx, gdy, ldx, ldy = gx - rx, gy - ry, lx - rx, ly - ry
+        near = self._near = _vectors(_Near, (
+            robot, hit, octant(gdx, gdy), _hypot(gdx, gdy), octant(ldx, ldy),
+            _hypot(ldx, ldy), obstacle_octant, gap, gap <= self._too_close_distance))
+        return near
 
     def snapshot(self) -> Snapshot:
         """A plain-value picture of the world for renderers and logs."""
@@ -316,22 +372,6 @@ class World:
             last_event=self.last_event,
         )
 
-    def _can_see(self, object_distance: float) -> bool:
-        """Object within sight range and no obstacle on the straight line to it."""
-        if object_distance > self._sight_range:
-            return False
-        return not line_blocked(self._bodies, self._robot_xy, self._object_xy, 0)
-
-    def _nearest_blocker(self, robot: Point) -> tuple[float, float, float] | None:
-        """The nearest obstacle or wall point to the robot's centre and its distance
-        (the last answer again while the robot has not moved: same query, same answer)."""
-        last = self._last_blocker
-        if last is not None and last[0] == robot:
-            return last[1]
-        hit = nearest_blocker(self._bodies, robot, self._query_range)
-        self._last_blocker = (robot, hit)
-        return hit
-
     def is_sensed(self) -> bool:
         """Is the percept of the present state cached already?"""
         cached = self._percept
@@ -339,32 +379,11 @@ class World:
 
     # ----- episodes ----------------------------------------------------------
 
-    def _episode_outcome(self) -> str:
-        """Which event, if any, ends the episode now (a catch wins a tie)."""
-        rx, ry = self._robot_xy
-        ox, oy = self._object_xy
-        if _hypot(ox - rx, oy - ry) <= self._catch_distance:  # distance(robot, object)
-            self.catches += 1
-            return EVENT_CAUGHT
-        if self._object_goal <= self._goal_radius:
-            self.goals_reached += 1
-            return EVENT_GOAL
-        return EVENT_NONE
-
     def _start_episode(self) -> None:
         """New random object start; the robot goes home only if ``reset_robot``."""
         if self.reset_robot:
             self._teleport_robot(self.layout.robot_start)
         self._set_object(self._random_object_start())
-
-    def _advance_object(self) -> None:
-        """Move the object ``object_speed`` along its straight line to the goal."""
-        gx, gy = self._goal_xy
-        x, y = self._object_xy
-        remaining = self._object_goal
-        step = min(self._object_speed, remaining)
-        if step > 0:
-            self._set_object((x + (gx - x) * step / remaining, y + (gy - y) * step / remaining))
 
     def _set_object(self, xy: Point) -> None:
         self._object_xy = xy
@@ -413,35 +432,13 @@ class World:
         return not line_blocked(bodies, candidate, layout.goal.centre, layout.object_radius)
 
 
-NUMPY_FROM = 96
-"""From this many worlds on, :func:`percepts` computes the octants with numpy.
-Below it numpy's fixed cost per call outweighs what it saves: per world, the
-loop took 3.7 us at 10 worlds where numpy's path took 6.5 us, and they were about
-equal at 90 (CPU time, on a shared and loaded 2-core machine), since the pymunk
-queries, the distances and the records stay per world either way."""
-
-
 def percepts(worlds: Sequence[World]) -> list[Percept]:
-    """What every robot senses now: the same records as ``[w.percept() for w in
-    worlds]``, bit for bit (tested), and cached in each world as ``percept()``
-    caches its own.
-
-    The pymunk queries and distances (``math.hypot``; numpy's ``hypot`` differs in
-    the last bit) stay per world; from :data:`NUMPY_FROM` worlds on, the octants
-    of all robots are computed in one :func:`~.geometry.octants` call, which gives
-    the same integers as :func:`~.geometry.octant`. The worlds need not share a
-    layout.
-    """
-    if len(worlds) < NUMPY_FROM:
-        return [w.percept() for w in worlds]
-    stale = [w for w in worlds if not w.is_sensed()]
-    if stale:
-        vectors = [w.sense_vectors() for w in stale]
-        table = np.fromiter(chain.from_iterable(vectors), dtype=np.float64,
-                            count=len(vectors) * len(vectors[0])).reshape(len(vectors), -1)
-        found = octants(table[:, 0:8:2], table[:, 1:8:2]).tolist()
-        for world, numbers, sectors in zip(stale, vectors, found, strict=True):
-            world.percept_of(numbers, sectors)
+    """What every robot senses now: ``[w.percept() for w in worlds]``, each cached in
+    its world. (Computing the octants of all robots in one numpy call, as
+    :func:`~.geometry.octants` can, does not pay here: per robot the pymunk queries,
+    the distances (``math.hypot``; numpy's ``hypot`` differs in the last bit) and the
+    record stay anyway, and most of the octants of a robot that has not moved are
+    remembered.)"""
     return [w.percept() for w in worlds]
 
 
