@@ -232,6 +232,32 @@ def test_the_percept_is_its_definition(seed, codes, hold):
             drive([world], [code])
 
 
+def robot_body(world):
+    """The robot's pymunk body: the one dynamic body of the world's space."""
+    return next(b for b in world.space.bodies if b.body_type == pymunk.Body.DYNAMIC)
+
+
+@given(seed=st.integers(0, 1000), codes=st.lists(moves, min_size=1, max_size=60),
+       hold=st.integers(1, 30), reset=st.booleans())
+def test_where_pymunk_keeps_the_object_moves_no_robot(seed, codes, hold, reset):
+    """The world moves pymunk's object body only when its space is read (the body is a
+    sensor no query sees): a world whose space is read every tick drives its robot
+    exactly as one whose space is never read, into walls and obstacles."""
+    looked = World(LAYOUT, seed=seed, reset_robot=reset)
+    unseen = World(LAYOUT, seed=seed, reset_robot=reset)
+    for code in codes:
+        for _ in range(hold):
+            bodies = looked.space.bodies
+            assert looked.object_position in {tuple(b.position) for b in bodies
+                                              if b.body_type == pymunk.Body.KINEMATIC}
+            drive([looked, unseen], [code, code])
+            assert looked.robot_position == unseen.robot_position
+            assert looked.percept() == unseen.percept()
+    one, other = robot_body(looked), robot_body(unseen)
+    assert (one.position, one.velocity, one.angle, one.angular_velocity) == (
+        other.position, other.velocity, other.angle, other.angular_velocity)
+
+
 def test_step_worlds_wants_one_move_per_world():
     with pytest.raises(ValueError, match="one code per world"):
         step_worlds([World(LAYOUT)], [0, 1])

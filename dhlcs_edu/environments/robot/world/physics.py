@@ -31,6 +31,7 @@ by about half.
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -85,6 +86,7 @@ class Bodies:
     c_control: Any = field(init=False, repr=False)
     c_object: Any = field(init=False, repr=False)
     point_info: Any = field(init=False, repr=False)
+    point_buffer: Any = field(init=False, repr=False)
     segment_info: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -95,6 +97,7 @@ class Bodies:
         self.c_control = self.control._body
         self.c_object = self.object._body
         self.point_info = ffi.new("cpPointQueryInfo *")
+        self.point_buffer = ffi.buffer(self.point_info)  # its bytes, for struct to read
         self.segment_info = ffi.new("cpSegmentQueryInfo *")
 
 
@@ -129,11 +132,10 @@ def nearest_blocker(bodies: Bodies, point: tuple[float, float],
                     max_distance: float) -> tuple[float, float, float] | None:
     """``space.point_query_nearest(point, max_distance, BLOCKERS)`` as ``(x, y,
     distance)`` of the hit (its ``point`` and ``distance``), or None for no hit."""
-    info = bodies.point_info
-    if not _cp_point_query(bodies.c_space, point, max_distance, _C_BLOCKERS, info):
+    if not _cp_point_query(bodies.c_space, point, max_distance, _C_BLOCKERS,
+                           bodies.point_info):
         return None
-    hit = info.point
-    return (hit.x, hit.y, info.distance)
+    return _point_and_distance(bodies.point_buffer, _POINT_AT)
 
 
 def line_blocked(bodies: Bodies, start: tuple[float, float], end: tuple[float, float],
@@ -149,6 +151,17 @@ _cp_set_position = cp.cpBodySetPosition
 _cp_set_velocity = cp.cpBodySetVelocity
 _cp_point_query = cp.cpSpacePointQueryNearest
 _cp_segment_query = cp.cpSpaceSegmentQueryFirst
+
+_POINT_AT = ffi.offsetof("cpPointQueryInfo", "point")
+_point_and_distance = struct.Struct("3d").unpack_from
+"""Reads a ``cpPointQueryInfo``'s ``point.x``, ``point.y`` and ``distance`` (three
+doubles in a row from ``_POINT_AT``) as one tuple: the same bytes as the struct's
+fields, without a cdata object per field."""
+if (ffi.sizeof("cpFloat") != 8
+        or ffi.offsetof("cpPointQueryInfo", "distance") != _POINT_AT + 16):
+    raise ImportError("pymunk's cpPointQueryInfo no longer holds its point and distance "
+                      "as three doubles in a row; physics.nearest_blocker must read them "
+                      "field by field")
 
 
 def build_space(layout: Layout) -> Bodies:

@@ -204,8 +204,15 @@ class World:
 
     @property
     def space(self):  # -> pymunk.Space, untyped here to keep pymunk out of the signature
-        """The pymunk space, for inspection and ``debug_draw``; changing it voids determinism."""
-        return self._bodies.space
+        """The pymunk space, for inspection and ``debug_draw``; changing it voids determinism.
+
+        The moving object's body is put where the object is as the space is read: a
+        tick does not move it, since it is a sensor that collides with nothing and no
+        query of the world sees it (:data:`~.physics.BLOCKERS`), so where pymunk keeps
+        it changes no robot's path (tested)."""
+        bodies = self._bodies
+        set_position(bodies.c_object, self._object_xy)
+        return bodies.space
 
     @property
     def emergency(self) -> bool:
@@ -389,8 +396,7 @@ class World:
         self._object_xy = xy
         gx, gy = self._goal_xy
         self._object_goal = _hypot(gx - xy[0], gy - xy[1])  # distance(object, goal)
-        set_position(self._bodies.c_object, xy)
-        self._version += 1
+        self._version += 1  # (pymunk's object body follows when the space is read)
 
     def _teleport_robot(self, xy: Point) -> None:
         bodies = self._bodies
@@ -460,6 +466,7 @@ def step_worlds(worlds: Sequence[World], moves: Sequence[int | None]) -> list[bo
                          f"got {len(moves)}")
     caught = []
     for world, code in zip(worlds, moves, strict=True):
-        world.step(*move_of(code))
+        heading, move = move_of(code)
+        world.step(heading, move)  # (a plain call: Python's star call costs more)
         caught.append(world.last_event == EVENT_CAUGHT)
     return caught
