@@ -245,8 +245,8 @@ class World:
             self._command = velocity
         robot = self._robot_xy = step_space(bodies, self._dt, self.substeps)
         # the object moves object_speed along its straight line to the goal
-        remaining = self._object_goal
-        step = min(self._object_speed, remaining)
+        remaining, speed = self._object_goal, self._object_speed
+        step = remaining if remaining < speed else speed  # min(speed, remaining), minus its call
         if step > 0:
             gx, gy = self._goal_xy
             x, y = self._object_xy
@@ -349,7 +349,8 @@ class World:
         else:
             hx, hy, hit_distance = hit
             obstacle_octant = octant(hx - rx, hy - ry)
-            gap = max(0.0, hit_distance - self._robot_radius)
+            gap = hit_distance - self._robot_radius
+            gap = gap if gap > 0.0 else 0.0  # max(0.0, gap), minus its call
         gx, gy = self._goal_xy
         lx, ly = self._lair_xy
         gdx, gdy, ldx, ldy = gx - rx, gy - ry, lx - rx, ly - ry
