@@ -14,9 +14,11 @@ the contact pushes it back out over the next substeps. Its centre never gets
 near the wall's inner face, let alone past it.
 
 The moving object, the goal and the lair are sensor shapes that collide with
-nothing; queries skip them through :data:`BLOCKERS`.
+nothing; queries skip them through :data:`BLOCKERS`. So where pymunk keeps the
+object's body changes nothing the world computes, and the world moves it only
+when someone reads its space (:attr:`~.world.World.space`).
 
-The world calls pymunk some ten times per tick, so the hot calls here
+The world calls pymunk about five times per tick, so the hot calls here
 (:func:`step_space`, :func:`position`, :func:`set_position`,
 :func:`set_velocity`, :func:`nearest_blocker`, :func:`line_blocked`) go
 straight to Chipmunk's C functions through ``pymunk.cp`` (pymunk's cffi

@@ -57,8 +57,6 @@ MAX_START_TRIES = 10_000
 
 _AT_REST: Point = (0.0, 0.0)
 _hypot = math.hypot
-_OCTANT_AT = (0, 2, 4, 6)
-"""Where the object, goal, lair and blocker vectors start in a :class:`SenseVectors`."""
 
 
 class SenseVectors(NamedTuple):
@@ -292,7 +290,8 @@ class World:
     # ----- sensing -----------------------------------------------------------
 
     def percept(self) -> Percept:
-        """What the robot senses now (computed once per state, then cached)."""
+        """What the robot senses now (computed once per state, then cached; what
+        depends on the robot's centre alone is kept while the robot stands still)."""
         cached = self._percept
         if cached is not None and cached[0] == self._version:
             return cached[1]
@@ -333,10 +332,9 @@ class World:
         near = self._near
         if near[0] != robot:
             near = self._sense_surroundings(robot)
-        hit = near[1]
-        hx, hy = (rx, ry) if hit is None else hit[:2]
+        hx, hy = (rx, ry) if near.hit is None else near.hit[:2]
         return _vectors(SenseVectors, (ox - rx, oy - ry, gx - rx, gy - ry, lx - rx, ly - ry,
-                                       hx - rx, hy - ry, near[7], self._object_goal))
+                                       hx - rx, hy - ry, near.gap, self._object_goal))
 
     def _sense_surroundings(self, robot: Point) -> _Near:
         """The part of the percept that depends only on the robot's centre ``robot``
@@ -441,11 +439,11 @@ class World:
 
 def percepts(worlds: Sequence[World]) -> list[Percept]:
     """What every robot senses now: ``[w.percept() for w in worlds]``, each cached in
-    its world. (Computing the octants of all robots in one numpy call, as
-    :func:`~.geometry.octants` can, does not pay here: per robot the pymunk queries,
-    the distances (``math.hypot``; numpy's ``hypot`` differs in the last bit) and the
-    record stay anyway, and most of the octants of a robot that has not moved are
-    remembered.)"""
+    its world. (The octants of all robots in one numpy call, as
+    :func:`~.geometry.octants` gives them, did not pay below about 90 robots, and
+    do not now: per robot the pymunk queries, the distances (``math.hypot``; numpy's
+    ``hypot`` may differ in the last bit) and the record stay, and while a robot
+    stands still three of its four octants are remembered.)"""
     return [w.percept() for w in worlds]
 
 
