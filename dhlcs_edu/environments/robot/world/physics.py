@@ -14,9 +14,11 @@ the contact pushes it back out over the next substeps. Its centre never gets
 near the wall's inner face, let alone past it.
 
 The moving object, the goal and the lair are sensor shapes that collide with
-nothing; queries skip them through :data:`BLOCKERS`.
+nothing; queries skip them through :data:`BLOCKERS`. So where pymunk keeps the
+object's body changes nothing the world computes, and the world moves it only
+when someone reads its space (:attr:`~.world.World.space`).
 
-The world calls pymunk some ten times per tick, so the hot calls here
+The world calls pymunk about five times per tick, so the hot calls here
 (:func:`step_space`, :func:`position`, :func:`set_position`,
 :func:`set_velocity`, :func:`nearest_blocker`, :func:`line_blocked`) go
 straight to Chipmunk's C functions through ``pymunk.cp`` (pymunk's cffi
@@ -31,6 +33,7 @@ by about half.
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -85,6 +88,7 @@ class Bodies:
     c_control: Any = field(init=False, repr=False)
     c_object: Any = field(init=False, repr=False)
     point_info: Any = field(init=False, repr=False)
+    point_buffer: Any = field(init=False, repr=False)
     segment_info: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -95,15 +99,19 @@ class Bodies:
         self.c_control = self.control._body
         self.c_object = self.object._body
         self.point_info = ffi.new("cpPointQueryInfo *")
+        self.point_buffer = ffi.buffer(self.point_info)  # its bytes, for struct to read
         self.segment_info = ffi.new("cpSegmentQueryInfo *")
 
 
-def step_space(bodies: Bodies, dt: float, substeps: int) -> None:
+def step_space(bodies: Bodies, dt: float, substeps: int) -> tuple[float, float]:
     """``substeps`` calls of ``space.step(dt)`` (the world adds and removes nothing
-    while stepping, has no callbacks and checks its bodies' masses when it builds them)."""
+    while stepping, has no callbacks and checks its bodies' masses when it builds them);
+    returns the robot's centre afterwards (``position(bodies.c_robot)``)."""
     space = bodies.c_space
     for _ in range(substeps):
         _cp_step(space, dt)
+    v = _cp_get_position(bodies.c_robot)
+    return (v.x, v.y)
 
 
 def position(handle) -> tuple[float, float]:
@@ -126,11 +134,10 @@ def nearest_blocker(bodies: Bodies, point: tuple[float, float],
                     max_distance: float) -> tuple[float, float, float] | None:
     """``space.point_query_nearest(point, max_distance, BLOCKERS)`` as ``(x, y,
     distance)`` of the hit (its ``point`` and ``distance``), or None for no hit."""
-    info = bodies.point_info
-    if not _cp_point_query(bodies.c_space, point, max_distance, _C_BLOCKERS, info):
+    if not _cp_point_query(bodies.c_space, point, max_distance, _C_BLOCKERS,
+                           bodies.point_info):
         return None
-    hit = info.point
-    return (hit.x, hit.y, info.distance)
+    return _point_and_distance(bodies.point_buffer, _POINT_AT)
 
 
 def line_blocked(bodies: Bodies, start: tuple[float, float], end: tuple[float, float],
@@ -146,6 +153,17 @@ _cp_set_position = cp.cpBodySetPosition
 _cp_set_velocity = cp.cpBodySetVelocity
 _cp_point_query = cp.cpSpacePointQueryNearest
 _cp_segment_query = cp.cpSpaceSegmentQueryFirst
+
+_POINT_AT = ffi.offsetof("cpPointQueryInfo", "point")
+_point_and_distance = struct.Struct("3d").unpack_from
+"""Reads a ``cpPointQueryInfo``'s ``point.x``, ``point.y`` and ``distance`` (three
+doubles in a row from ``_POINT_AT``) as one tuple: the same bytes as the struct's
+fields, without a cdata object per field."""
+if (ffi.sizeof("cpFloat") != 8
+        or ffi.offsetof("cpPointQueryInfo", "distance") != _POINT_AT + 16):
+    raise ImportError("pymunk's cpPointQueryInfo no longer holds its point and distance "
+                      "as three doubles in a row; physics.nearest_blocker must read them "
+                      "field by field")
 
 
 def build_space(layout: Layout) -> Bodies:
