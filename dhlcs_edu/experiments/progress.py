@@ -11,6 +11,7 @@ as one line and exits with status 130.
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import time
@@ -22,7 +23,9 @@ ESTIMATE_ABOVE = 180.0
 MEMORY_SHARE = 0.8
 """A run may plan to use this share of the memory available when it starts."""
 TIMING = 2.0
-"""Seconds of a run's own work after which its duration is estimated."""
+"""Seconds of a run's own work after which its duration is estimated: measured from the
+first unit done, not from the start, since starting (worker processes, the lockstep
+tables) is not the rate at which the rest goes."""
 
 
 class Interrupted(KeyboardInterrupt):
@@ -58,6 +61,7 @@ class Progress:
 
         self.total, self.done, self.prog = total, 0, prog
         self.start = time.monotonic()
+        self.first: tuple[float, int] | None = None  # (time, units) of the first advance
         self.estimated = not estimate
         self.bar = tqdm(total=total, unit=unit, desc=desc, unit_scale=True, smoothing=0.1,
                         disable=None if bar else True, dynamic_ncols=True)
@@ -74,15 +78,20 @@ class Progress:
         self.bar.set_postfix_str(text, refresh=False)
 
     def _maybe_estimate(self) -> None:
-        elapsed = time.monotonic() - self.start
-        if self.estimated or elapsed < TIMING or not self.done or self.done >= self.total:
+        now = time.monotonic()
+        if self.first is None:
+            self.first = (now, self.done)
+        since, units = self.first
+        if (self.estimated or now - since < TIMING or self.done <= units
+                or self.done >= self.total):
             return
         self.estimated = True
-        whole = elapsed * self.total / self.done
+        rate = (self.done - units) / (now - since) if now > since else math.inf
+        whole = now - self.start + (self.total - self.done) / rate
         if whole > ESTIMATE_ABOVE:
             self.bar.write(f"{self.prog}: this run will take about {_duration(whole)} "
-                           f"(from its first {_duration(elapsed)}); Ctrl-C stops it",
-                           file=sys.stderr)
+                           f"(from the rate of {_duration(now - since)} of its work); "
+                           "Ctrl-C stops it", file=sys.stderr)
 
     def close(self) -> None:
         self.bar.close()
