@@ -8,6 +8,7 @@ Speeds are wall-clock figures of this machine; tests never depend on them.
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import time
 
@@ -148,6 +149,16 @@ def bench_paper_experiment(path: str = "experiments/paper.toml"
             exp.steps, len(exp.references) * len(exp.seeds))
 
 
+def bench_naive_together(steps: int, copies: int) -> float:
+    """The slowest of ``copies`` naive references run at once in separate processes, one
+    per core, as the experiment's workers run: a host whose cores are shared can give one
+    process its full speed and two much less, which a single reference does not show."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(copies) as pool:
+        return min(pool.map(bench_naive, [steps] * copies))
+
+
 NAIVE_AFTER = 20000
 """Cycles of the naive reference taken again after the paper experiment: a host's speed
 can drift within one bench run, so the experiment's work is stated against both."""
@@ -173,6 +184,8 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
          "B and E as printed checked, not run"))]
     seconds, writing, peak_mib, runs, steps, refs = bench_paper_experiment()
     after = bench_naive(NAIVE_AFTER)
+    cores = os.cpu_count() or 1
+    together = bench_naive_together(NAIVE_AFTER, cores)
     rows += [(f"paper experiment ({runs} runs + {refs} references x {steps:,} steps)",
               seconds, "s wall", "figures and tables included, as dhlcs run"),
              ("... of which writing the figures and tables", writing, "s wall", ""),
@@ -181,6 +194,8 @@ def robot_rows(steps: int, naive: float) -> list[tuple]:
              ("naive reference again, right after the experiment", after, "cycles/s", ""),
              ("paper experiment: wall time x that naive", seconds * after, "(work)",
               "(the same targets; hosts drift within a run)"),
+             (f"naive reference, {cores} at once (one per core), the slowest", together,
+              "cycles/s", "what the host gave each of the experiment's workers"),
              ("paper experiment peak memory (largest process)", peak_mib, "MiB", "<= 1,024")]
     return rows
 
